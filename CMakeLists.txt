@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.16)
+project(netsketch VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only facial expression transfer to sketches (NET model, Yang et al. 2011)")
+
+# Tests, examples and benchmarks are on by default only when netsketch is the top-level project,
+# so an engine that add_subdirectory()s it builds nothing it did not ask for.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(NETSKETCH_TOP_LEVEL ON)
+else()
+  set(NETSKETCH_TOP_LEVEL OFF)
+endif()
+option(NETSKETCH_BUILD_TESTS "Build the doctest suite" ${NETSKETCH_TOP_LEVEL})
+option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NETSKETCH_TOP_LEVEL})
+option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${NETSKETCH_TOP_LEVEL})
+option(NETSKETCH_WERROR "Treat warnings as errors on netsketch's own targets" ${NETSKETCH_TOP_LEVEL})
+set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The real face data (see docs/data.md); tests that need it report it missing when absent")
+
+find_package(Eigen3 NO_MODULE REQUIRED)
+
+add_library(netsketch INTERFACE)
+add_library(netsketch::netsketch ALIAS netsketch)
+target_compile_features(netsketch INTERFACE cxx_std_17)
+target_link_libraries(netsketch INTERFACE Eigen3::Eigen)
+target_include_directories(netsketch INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+# Warnings only on our own targets (never global flags: a consumer's build is theirs).
+function(netsketch_warnings target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                             -Wno-sign-conversion)
+    if(NETSKETCH_WERROR)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
+  elseif(MSVC)
+    target_compile_options(${target} PRIVATE /W4 $<$<BOOL:${NETSKETCH_WERROR}>:/WX>)
+  endif()
+endfunction()
+
+# --- install + export: find_package(netsketch) -------------------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS netsketch EXPORT netsketchTargets)
+install(DIRECTORY include/netsketch DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT netsketchTargets NAMESPACE netsketch::
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+configure_package_config_file(cmake/netsketchConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/netsketchConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+# Header-only: any architecture may use the installed package.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/netsketchConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/netsketchConfig.cmake
+              ${PROJECT_BINARY_DIR}/netsketchConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+
+if(NETSKETCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NETSKETCH_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(NETSKETCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

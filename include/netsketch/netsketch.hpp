@@ -1,0 +1,10 @@
+/// @file
+/// Umbrella header: the whole public API (the io/ readers and writers stay separate).
+#pragma once
+
+#include <netsketch/config.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/status.hpp>
+
+#include <netsketch/core/shape.hpp>
+#include <netsketch/core/simplex_qp.hpp>

@@ -1,0 +1,47 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+# One test executable; one source file per public header (tests/<dir>/<header>.cpp).
+file(GLOB_RECURSE NETSKETCH_TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
+target_link_libraries(netsketch_tests PRIVATE netsketch::netsketch doctest::doctest)
+target_include_directories(netsketch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(netsketch_tests PRIVATE
+  NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+netsketch_warnings(netsketch_tests)
+doctest_discover_tests(netsketch_tests)
+
+# The per-frame paths must not allocate. Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is an
+# eigen_assert, silent under NDEBUG, so this executable makes eigen_assert throw and also counts
+# every global operator new.
+add_executable(netsketch_no_malloc no_malloc.cpp)
+target_link_libraries(netsketch_no_malloc PRIVATE netsketch::netsketch doctest::doctest)
+target_include_directories(netsketch_no_malloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(netsketch_no_malloc PRIVATE
+  NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+netsketch_warnings(netsketch_no_malloc)
+# GCC sees malloc/free inside our replacement operator new/delete and warns about the pairing.
+target_compile_options(netsketch_no_malloc PRIVATE
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+add_test(NAME no_malloc COMMAND netsketch_no_malloc)
+
+# Tests build optimised (thousands of random problems) but keep every assert, ours and Eigen's.
+foreach(t netsketch_tests netsketch_no_malloc)
+  target_compile_options(${t} PRIVATE -UNDEBUG)
+endforeach()
+
+# Packaging: a consumer through find_package() after install, and one through add_subdirectory().
+foreach(mode find_package add_subdirectory)
+  add_test(NAME consumer_${mode}
+    COMMAND ${CMAKE_COMMAND}
+      -DMODE=${mode}
+      -DNETSKETCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DNETSKETCH_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
+      -DCXX=${CMAKE_CXX_COMPILER}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumers/run_consumer.cmake)
+  set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
+endforeach()

@@ -1,0 +1,11 @@
+cmake_minimum_required(VERSION 3.16)
+project(netsketch_consumer_add_subdirectory LANGUAGES CXX)
+add_subdirectory(${NETSKETCH_SOURCE_DIR} netsketch)
+# As a subproject netsketch must build nothing of its own.
+foreach(t netsketch_tests netsketch_no_malloc)
+  if(TARGET ${t})
+    message(FATAL_ERROR "netsketch built ${t} as a subproject")
+  endif()
+endforeach()
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE netsketch::netsketch)

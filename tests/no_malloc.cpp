@@ -1,0 +1,115 @@
+// The per-frame paths allocate nothing: Eigen's EIGEN_RUNTIME_NO_MALLOC made to throw, and a
+// counting global operator new, around every per-frame call (and the offline set-up calls that
+// promise the same).
+#include "no_malloc_guard.hpp"
+
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <netsketch/core/simplex_qp.hpp>
+
+#include <Eigen/Dense>
+
+#include <random>
+
+// Counting replacements of the global allocation functions (the sized and aligned forms forward
+// here too, by the standard's default definitions of delete; new[] is replaced explicitly).
+void* operator new(std::size_t n) {
+  ++netsketch_test::allocation_count();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++netsketch_test::allocation_count();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using netsketch_test::NoAllocationScope;
+
+namespace {
+
+// Problems that exercise every branch: active-set growth and shrinkage, duplicated examples
+// (zero-curvature steps), warm starts that stay and warm starts that move.
+template <typename Scalar, int K>
+struct Sequence {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> G;
+  Eigen::Matrix<Scalar, K, K> H;
+  std::vector<Eigen::Matrix<Scalar, K, 1>> fs;
+
+  Sequence(Eigen::Index k, Eigen::Index d, unsigned seed) : H(k, k) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n01;
+    G = Eigen::MatrixXd::NullaryExpr(d, k, [&] { return 3.0 * n01(rng); }).template cast<Scalar>();
+    G.col(1) = G.col(0);  // exact duplicate
+    H = G.transpose() * G;
+    Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(d, [&] { return n01(rng); });
+    for (int frame = 0; frame < 60; ++frame) {
+      b += Eigen::VectorXd::NullaryExpr(d, [&] { return (frame % 10 == 0 ? 2.0 : 0.2) * n01(rng); });
+      fs.push_back((-G.transpose() * b.cast<Scalar>()).eval());
+    }
+  }
+};
+
+template <typename Scalar, int K, int MaxK = K>
+void solve_without_allocating(Eigen::Index k, Eigen::Index d) {
+  Sequence<Scalar, K> seq(k, d, 17);
+  netsketch::SimplexQP<Scalar, K, MaxK> qp(k);
+  Eigen::Matrix<Scalar, K, 1, 0, MaxK, 1> a(k);
+  auto bad = seq.fs.front();
+  bad(0) = std::numeric_limits<Scalar>::quiet_NaN();
+  // No doctest macro inside the scope: the framework allocates for its own bookkeeping.
+  int failures = 0, changes = 0, last_free = -1;
+  netsketch::Status bad_status = netsketch::Status::ok;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    failures += qp.set_hessian(seq.H) != netsketch::Status::ok;
+    for (const auto& f : seq.fs) {
+      failures += qp.solve(f, a) != netsketch::Status::ok;
+      changes += qp.info().free_count != last_free;
+      last_free = qp.info().free_count;
+    }
+    qp.reset();
+    failures += qp.solve(seq.fs.front(), a) != netsketch::Status::ok;
+    bad_status = qp.solve(bad, a);  // the early-return path
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(bad_status == netsketch::Status::non_finite_input);
+  CHECK(allocations == 0);
+  CHECK(changes > 1);  // the sequence really moved the active set
+}
+
+}  // namespace
+
+TEST_CASE("no_malloc: the guard itself catches an allocation") {
+  bool eigen_refused = false;
+  std::size_t counted = 0;
+  {
+    NoAllocationScope scope;
+    try {
+      Eigen::VectorXd v(100);
+      v.setZero();
+    } catch (const netsketch_test::eigen_assert_failure&) {
+      eigen_refused = true;
+    }
+    int* p = new int(3);
+    counted = scope.allocations();
+    delete p;
+  }
+  CHECK(eigen_refused);
+  CHECK(counted == 1);
+}
+
+TEST_CASE("no_malloc: SimplexQP set_hessian and solve, fixed, bounded and dynamic sizes") {
+  solve_without_allocating<double, 10>(10, 136);
+  solve_without_allocating<float, 10>(10, 20);
+  solve_without_allocating<double, Eigen::Dynamic>(10, 136);
+  solve_without_allocating<double, Eigen::Dynamic>(64, 20);
+  solve_without_allocating<double, Eigen::Dynamic, 32>(24, 40);
+}
