@@ -34,6 +34,12 @@ function(netsketch_warnings target)
     if(NETSKETCH_WERROR)
       target_compile_options(${target} PRIVATE -Werror)
     endif()
+    # GCC 12's middle-end warnings fire on Eigen's inlined SIMD code at -O2 (false positives on
+    # fixed-size stores and on outputs written through MatrixBase); they stay on for Clang.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-stringop-overread
+                                               -Wno-array-bounds)
+    endif()
   elseif(MSVC)
     target_compile_options(${target} PRIVATE /W4 $<$<BOOL:${NETSKETCH_WERROR}>:/WX>)
   endif()

@@ -6,6 +6,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/core/simplex_qp.hpp>
 
 #include <Eigen/Dense>
@@ -112,4 +113,42 @@ TEST_CASE("no_malloc: SimplexQP set_hessian and solve, fixed, bounded and dynami
   solve_without_allocating<double, Eigen::Dynamic>(10, 136);
   solve_without_allocating<double, Eigen::Dynamic>(64, 20);
   solve_without_allocating<double, Eigen::Dynamic, 32>(24, 40);
+}
+
+template <int K, int D>
+void least_squares_without_allocating(Eigen::Index k, Eigen::Index d) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n01;
+  const Eigen::MatrixXd E = Eigen::MatrixXd::NullaryExpr(d, k, [&] { return 100 + n01(rng); });
+  const Eigen::MatrixXd N = Eigen::MatrixXd::NullaryExpr(d, k, [&] { return 100 + n01(rng); });
+  const Eigen::Matrix<double, D, K> Ef = E, Nf = N;
+  const Eigen::Matrix<double, D, 1> t = N.col(0);
+  std::vector<Eigen::Matrix<double, D, 1>> frames;
+  Eigen::VectorXd s = E.rowwise().mean();
+  for (int i = 0; i < 50; ++i) {
+    s += Eigen::VectorXd::NullaryExpr(d, [&] { return 0.5 * n01(rng); });
+    frames.push_back(s);
+  }
+  netsketch::SimplexLeastSquares<double, K, D> ls(k, d);
+  Eigen::Matrix<double, K, 1> a = Eigen::Matrix<double, K, 1>::Zero(k);
+  Eigen::Matrix<double, D, 1> out = Eigen::Matrix<double, D, 1>::Zero(d);
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    failures += ls.set_examples(Ef, Nf, t, 0.5) != netsketch::Status::ok;
+    for (const auto& frame : frames) {
+      failures += ls.solve(frame, a) != netsketch::Status::ok;
+      failures += ls.combine(a, out) != netsketch::Status::ok;
+    }
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("no_malloc: SimplexLeastSquares set_examples, solve and combine") {
+  least_squares_without_allocating<10, 136>(10, 136);
+  least_squares_without_allocating<Eigen::Dynamic, Eigen::Dynamic>(10, 136);
+  least_squares_without_allocating<Eigen::Dynamic, Eigen::Dynamic>(64, 20);
 }
