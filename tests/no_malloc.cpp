@@ -6,6 +6,8 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <netsketch/core/alignment.hpp>
+#include <netsketch/core/layout.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/core/simplex_qp.hpp>
 
@@ -151,4 +153,44 @@ TEST_CASE("no_malloc: SimplexLeastSquares set_examples, solve and combine") {
   least_squares_without_allocating<10, 136>(10, 136);
   least_squares_without_allocating<Eigen::Dynamic, Eigen::Dynamic>(10, 136);
   least_squares_without_allocating<Eigen::Dynamic, Eigen::Dynamic>(64, 20);
+}
+
+template <typename Scalar, int N>
+void alignment_without_allocating() {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n01;
+  using Face = netsketch::Shape<Scalar, N>;
+  Face face = Eigen::MatrixXd::NullaryExpr(2, 68, [&] { return 150 + 40 * n01(rng); }).template cast<Scalar>();
+  Face moved = face, out = face, recovered = face;
+  const netsketch::Layout layout = netsketch::ibug68();  // offline: a layout allocates
+  netsketch::Similarity<Scalar, 2> t, back;
+  netsketch::NormalizedPair<Scalar, N> pair{face, face, {}};  // outputs sized by the caller
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    failures += netsketch::canonical_transform(face, layout, t) != netsketch::Status::ok;
+    failures += t.apply(face, moved) != netsketch::Status::ok;
+    failures += netsketch::similarity_procrustes(moved, face, back) != netsketch::Status::ok;
+    failures += back.apply(moved, recovered) != netsketch::Status::ok;
+    out = recovered;
+    failures += (t * back).apply(out, out) != netsketch::Status::ok;  // in place
+    failures += netsketch::normalize_pair(face, moved, layout, netsketch::CanonicalFrame{}, pair) !=
+                netsketch::Status::ok;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+  // The results are right, not just allocation-free: Procrustes undoes t, t * back is the
+  // identity, and normalize_pair moves the neutral face by the same t.
+  const double tol = std::is_same<Scalar, float>::value ? 1e-3 : 1e-9;
+  CHECK((recovered - face).cwiseAbs().maxCoeff() <= tol);
+  CHECK((out - face).cwiseAbs().maxCoeff() <= tol);
+  CHECK((pair.neutral - moved).cwiseAbs().maxCoeff() <= tol);
+}
+
+TEST_CASE("no_malloc: alignment estimates and applies similarities without allocating") {
+  alignment_without_allocating<double, 68>();
+  alignment_without_allocating<float, 68>();
+  alignment_without_allocating<double, Eigen::Dynamic>();
 }

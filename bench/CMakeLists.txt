@@ -1,0 +1,22 @@
+find_package(benchmark REQUIRED)
+# ALGLIB (Debian libalglib-dev) is the dense-QP peer of bench/simplex_qp.cpp; without it the
+# benchmark still builds and says so in its output.
+find_package(ALGLIB QUIET)
+
+function(netsketch_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE netsketch::netsketch benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE NETSKETCH_BENCH_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(${name})
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME bench_${name})
+endfunction()
+
+netsketch_benchmark(simplex_qp)
+if(ALGLIB_FOUND)
+  target_include_directories(simplex_qp SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS})
+  target_link_libraries(simplex_qp PRIVATE ${ALGLIB_LIB})
+  target_compile_definitions(simplex_qp PRIVATE NETSKETCH_BENCH_HAVE_ALGLIB=1)
+else()
+  message(STATUS "netsketch: ALGLIB not found; bench_simplex_qp runs without the ALGLIB peer")
+  target_compile_definitions(simplex_qp PRIVATE NETSKETCH_BENCH_HAVE_ALGLIB=0)
+endif()

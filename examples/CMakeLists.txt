@@ -1,0 +1,17 @@
+function(netsketch_example name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE netsketch::netsketch)
+  target_compile_definitions(${name} PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(${name})
+endfunction()
+
+netsketch_example(denoise_expression)
+
+if(NETSKETCH_BUILD_TESTS)
+  # Examples run as tests, on the real data. NET must beat the noisy input it was given at the
+  # larger noise levels; the output is parsed here so a regression fails the test.
+  add_test(NAME example_denoise_expression
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:denoise_expression>
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/denoise_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_denoise.cmake)
+endif()

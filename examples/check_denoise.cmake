@@ -1,0 +1,18 @@
+# Runs denoise_expression and checks what it printed: at noise variance 16 the NET
+# reconstruction's MSE is below the noisy input's, and the figure was written.
+execute_process(COMMAND ${EXE} --out ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "denoise_expression failed (${rc})")
+endif()
+string(REGEX MATCH "\n *16\\.0 +([0-9.]+) +[0-9.]+ +([0-9.]+)" row "${out}")
+if(NOT row)
+  message(FATAL_ERROR "no row for variance 16 in the output")
+endif()
+if(NOT CMAKE_MATCH_2 LESS CMAKE_MATCH_1)
+  message(FATAL_ERROR "NET did not reduce the noise: mse_net ${CMAKE_MATCH_2} >= mse_noisy ${CMAKE_MATCH_1}")
+endif()
+file(GLOB svg ${OUT}/denoise_*.svg)
+if(NOT svg)
+  message(FATAL_ERROR "no SVG written to ${OUT}")
+endif()

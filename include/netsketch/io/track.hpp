@@ -1,0 +1,230 @@
+/// @file
+/// Per-frame landmark tracks (`frame x0 y0 ... x67 y67`, one line per frame with a face): the
+/// Track type, its reader and its writer.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <netsketch/core/shape.hpp>
+#include <netsketch/detail/text_io.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/status.hpp>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace netsketch {
+
+/// A tracked performance: the video frames in which a face was found, strictly increasing, and
+/// the landmarks of each.
+///
+/// Storage is one 2N x F matrix, a column per frame holding x0 y0 x1 y1 ...: the whole track is a
+/// single allocation, a frame's column is exactly the flat shape vector the models stack, and
+/// shape(i) views it as a 2 x N Shape without a copy (the column-major layout makes the column
+/// an interleaved buffer). A vector of shapes would cost an allocation per frame for nothing.
+template <typename Scalar = double>
+class Track {
+  static_assert(std::is_floating_point_v<Scalar>, "Track: Scalar must be floating point");
+
+ public:
+  using Coordinates = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using FrameIndex = std::int64_t;
+
+  /// An empty track of `landmark_count` landmarks per frame. Throws netsketch::invalid_argument
+  /// for a negative count.
+  explicit Track(Eigen::Index landmark_count = 68)
+      : coordinates_(2 * checked_count(landmark_count), 0) {}
+
+  /// From frame indices and their coordinates (2N x F, column i = frame frames[i]). Throws
+  /// netsketch::invalid_argument when the column count differs from frames.size(), the row count
+  /// is odd, a frame index is negative or not greater than the one before, or a coordinate is not
+  /// finite. Takes ownership of both (moves, no copy).
+  Track(std::vector<FrameIndex> frames, Coordinates coordinates)
+      : frames_(std::move(frames)), coordinates_(std::move(coordinates)) {
+    const auto raise = [](const std::string& what, Status s) {
+      detail::raise_invalid_argument(what, s);
+    };
+    if (coordinates_.rows() % 2 != 0)
+      raise("coordinates: expected 2N rows (x, y per landmark), got " +
+                std::to_string(coordinates_.rows()),
+            Status::size_mismatch);
+    if (coordinates_.cols() != static_cast<Eigen::Index>(frames_.size()))
+      raise("coordinates: expected " + std::to_string(frames_.size()) +
+                " columns (one per frame), got " + std::to_string(coordinates_.cols()),
+            Status::size_mismatch);
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      if (frames_[i] < 0)
+        raise("frames: frame index " + std::to_string(frames_[i]) + " is negative",
+              Status::invalid_parameter);
+      if (i > 0 && frames_[i] <= frames_[i - 1])
+        raise("frames: frame " + std::to_string(frames_[i]) + " at position " + std::to_string(i) +
+                  " does not come after frame " + std::to_string(frames_[i - 1]),
+              Status::invalid_parameter);
+    }
+    for (Eigen::Index j = 0; j < coordinates_.cols(); ++j)
+      if (!all_finite(coordinates_.col(j)))
+        raise("coordinates: frame " + std::to_string(frames_[static_cast<std::size_t>(j)]) +
+                  " has a non-finite coordinate",
+              Status::non_finite_input);
+  }
+
+  /// Number of frames with a face. Never allocates, never throws.
+  Eigen::Index size() const noexcept { return coordinates_.cols(); }
+  bool empty() const noexcept { return coordinates_.cols() == 0; }
+  /// Landmarks per frame (N). Never allocates, never throws.
+  Eigen::Index landmark_count() const noexcept { return coordinates_.rows() / 2; }
+  /// The video frame indices, strictly increasing.
+  const std::vector<FrameIndex>& frames() const noexcept { return frames_; }
+  /// The video frame index of the i-th stored frame (0 <= i < size()).
+  FrameIndex frame(Eigen::Index i) const noexcept { return frames_[static_cast<std::size_t>(i)]; }
+  /// All coordinates, 2N x F.
+  const Coordinates& coordinates() const noexcept { return coordinates_; }
+  /// The i-th stored frame as a 2 x N shape, a view into the track (no copy; valid while the
+  /// track lives and is not reassigned). Never allocates, never throws.
+  Eigen::Map<const Shape<Scalar>> shape(Eigen::Index i) const noexcept {
+    return Eigen::Map<const Shape<Scalar>>(coordinates_.col(i).data(), 2, landmark_count());
+  }
+  /// The position of video frame `frame_index` in the track, or -1 when it has no face there.
+  /// Binary search; never allocates, never throws.
+  Eigen::Index find(FrameIndex frame_index) const noexcept {
+    const auto it = std::lower_bound(frames_.begin(), frames_.end(), frame_index);
+    if (it == frames_.end() || *it != frame_index) return -1;
+    return static_cast<Eigen::Index>(it - frames_.begin());
+  }
+
+ private:
+  // Checked before the member is sized: Eigen asserts on a negative size.
+  static Eigen::Index checked_count(Eigen::Index landmark_count) {
+    if (landmark_count < 0)
+      detail::raise_invalid_argument(
+          "landmark_count: expected a non-negative number, got " + std::to_string(landmark_count),
+          Status::invalid_parameter);
+    return landmark_count;
+  }
+
+  std::vector<FrameIndex> frames_;
+  Coordinates coordinates_;
+};
+
+/// Pass as landmark_count to read_track to take the count from the first frame line (and then
+/// enforce it on every other line).
+inline constexpr Eigen::Index infer_landmark_count = -1;
+
+/// Reads a track from `in`; `name` is the file name used in messages. Every line is
+/// `frame x0 y0 ... x{N-1} y{N-1}` (N = landmark_count, or inferred); blank lines are skipped; an
+/// input without frame lines gives an empty track. Throws netsketch::parse_error (file, line, what
+/// was expected and what was found) for: a wrong token count ("expected 137 numbers (frame + 68
+/// x,y pairs), got 135"), a frame index that is not a non-negative integer or not greater than
+/// the previous one, a non-numeric or NaN/infinite coordinate. Throws netsketch::invalid_argument
+/// for a landmark_count that is neither positive nor infer_landmark_count. Allocates the track.
+template <typename Scalar = double>
+Track<Scalar> read_track(std::istream& in, const std::string& name,
+                         Eigen::Index landmark_count = 68) {
+  if (landmark_count <= 0 && landmark_count != infer_landmark_count)
+    detail::raise_invalid_argument("landmark_count: expected a positive number or "
+                                   "infer_landmark_count, got " + std::to_string(landmark_count),
+                                   Status::invalid_parameter);
+  detail::LineReader reader(in);
+  std::string line;
+  std::vector<std::string_view> tok;
+  std::vector<typename Track<Scalar>::FrameIndex> frames;
+  std::vector<Scalar> xy;
+  long previous_line = 0;
+  const auto fail = [&](const std::string& what) {
+    detail::raise_parse_error(name, reader.line(), what);
+  };
+
+  while (reader.next(line)) {
+    detail::split_tokens(line, tok);
+    if (tok.empty()) continue;
+    if (landmark_count == infer_landmark_count) {
+      if (tok.size() < 3 || tok.size() % 2 == 0)
+        fail("expected an odd number of numbers (frame + x,y pairs) to infer the landmark "
+             "count, got " + std::to_string(tok.size()));
+      landmark_count = static_cast<Eigen::Index>((tok.size() - 1) / 2);
+    }
+    const std::size_t expected = 1 + 2 * static_cast<std::size_t>(landmark_count);
+    if (tok.size() != expected)
+      fail("expected " + std::to_string(expected) + " numbers (frame + " +
+           std::to_string(landmark_count) + " x,y pairs), got " + std::to_string(tok.size()));
+
+    typename Track<Scalar>::FrameIndex frame = 0;
+    if (!detail::parse_number(tok[0], frame) || frame < 0)
+      fail("expected a non-negative integer frame index, found " + detail::shown(tok[0]));
+    if (!frames.empty() && frame <= frames.back())
+      fail("frame " + std::to_string(frame) + " does not come after frame " +
+           std::to_string(frames.back()) + " (line " + std::to_string(previous_line) +
+           "): frame indices must be strictly increasing");
+
+    for (std::size_t k = 1; k < tok.size(); ++k) {
+      const std::size_t landmark = (k - 1) / 2;
+      const char* axis = (k % 2 == 1) ? "x" : "y";
+      Scalar v{};
+      if (!detail::parse_number(tok[k], v))
+        fail(std::string(axis) + std::to_string(landmark) + ": expected a number, found " +
+             detail::shown(tok[k]));
+      if (!std::isfinite(v))
+        fail(std::string(axis) + std::to_string(landmark) + " is not finite (" +
+             detail::shown(tok[k]) + ")");
+      xy.push_back(v);
+    }
+    frames.push_back(frame);
+    previous_line = reader.line();
+  }
+
+  if (landmark_count == infer_landmark_count) landmark_count = 0;  // no frame lines at all
+  const auto count = static_cast<Eigen::Index>(frames.size());
+  if (count == 0) return Track<Scalar>(landmark_count);
+  typename Track<Scalar>::Coordinates coordinates =
+      Eigen::Map<const typename Track<Scalar>::Coordinates>(xy.data(), 2 * landmark_count, count);
+  return Track<Scalar>(std::move(frames), std::move(coordinates));
+}
+
+/// Reads a track file (see the istream form; messages name `file`). A file that cannot be opened
+/// is a parse_error at line 0. Allocates; throws netsketch::parse_error.
+template <typename Scalar = double>
+Track<Scalar> read_track(const std::filesystem::path& file, Eigen::Index landmark_count = 68) {
+  std::ifstream in(file);
+  if (!in) detail::raise_parse_error(file.string(), 0, "cannot open the file for reading");
+  return read_track<Scalar>(in, file.string(), landmark_count);
+}
+
+/// Writes `track` in the same format, each coordinate in the shortest form that reads back
+/// exactly. Throws std::runtime_error when the stream fails. Allocates a line buffer.
+template <typename Scalar>
+void write_track(std::ostream& out, const Track<Scalar>& track) {
+  std::string text;
+  for (Eigen::Index i = 0; i < track.size(); ++i) {
+    text.clear();
+    text += std::to_string(track.frame(i));
+    const auto col = track.coordinates().col(i);
+    for (Eigen::Index k = 0; k < col.size(); ++k) {
+      text += ' ';
+      detail::append_number(text, col(k));
+    }
+    text += '\n';
+    out << text;
+  }
+  if (!out) detail::raise_io_error("write_track: the stream failed while writing");
+}
+
+/// Writes `track` to `file` (replacing it). Throws std::runtime_error naming the file when it
+/// cannot be opened or written.
+template <typename Scalar>
+void write_track(const std::filesystem::path& file, const Track<Scalar>& track) {
+  std::ofstream out(file);
+  if (!out) detail::raise_io_error(file.string() + ": cannot open the file for writing");
+  write_track(out, track);
+  out.close();
+  if (!out) detail::raise_io_error(file.string() + ": writing failed");
+}
+
+}  // namespace netsketch
