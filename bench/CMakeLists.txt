@@ -20,3 +20,13 @@ else()
   message(STATUS "netsketch: ALGLIB not found; bench_simplex_qp runs without the ALGLIB peer")
   target_compile_definitions(simplex_qp PRIVATE NETSKETCH_BENCH_HAVE_ALGLIB=0)
 endif()
+
+# Deformation policies (TPS, RBF, parabola curves): one executable from bench/deformation*.cpp.
+file(GLOB NETSKETCH_DEFORMATION_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deformation*.cpp)
+if(NETSKETCH_DEFORMATION_BENCH)
+  add_executable(deformation ${NETSKETCH_DEFORMATION_BENCH})
+  target_link_libraries(deformation PRIVATE netsketch::netsketch benchmark::benchmark_main)
+  target_compile_definitions(deformation PRIVATE NETSKETCH_BENCH_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(deformation)
+  set_target_properties(deformation PROPERTIES OUTPUT_NAME bench_deformation)
+endif()

@@ -5,6 +5,9 @@ include(doctest)
 file(GLOB_RECURSE NETSKETCH_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/deformation/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
 target_link_libraries(netsketch_tests PRIVATE netsketch::netsketch doctest::doctest)
@@ -17,7 +20,10 @@ doctest_discover_tests(netsketch_tests)
 # The per-frame paths must not allocate. Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is an
 # eigen_assert, silent under NDEBUG, so this executable makes eigen_assert throw and also counts
 # every global operator new.
-add_executable(netsketch_no_malloc no_malloc.cpp)
+# More per-module no-malloc cases live in tests/no_malloc/*.cpp (each includes no_malloc_guard.hpp
+# first); the counting operator new is defined once, in no_malloc.cpp.
+file(GLOB NETSKETCH_NO_MALLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/*.cpp)
+add_executable(netsketch_no_malloc no_malloc.cpp ${NETSKETCH_NO_MALLOC_SOURCES})
 target_link_libraries(netsketch_no_malloc PRIVATE netsketch::netsketch doctest::doctest)
 target_include_directories(netsketch_no_malloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(netsketch_no_malloc PRIVATE
