@@ -17,6 +17,9 @@ set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "The real face data (see docs/data.md); tests that need it report it missing when absent")
 
 find_package(Eigen3 NO_MODULE REQUIRED)
+# Before any target: the install paths below must be known when the target's interface is set.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 add_library(netsketch INTERFACE)
 add_library(netsketch::netsketch ALIAS netsketch)
@@ -46,8 +49,6 @@ function(netsketch_warnings target)
 endfunction()
 
 # --- install + export: find_package(netsketch) -------------------------------------------------
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
 install(TARGETS netsketch EXPORT netsketchTargets)
 install(DIRECTORY include/netsketch DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT netsketchTargets NAMESPACE netsketch::
