@@ -274,20 +274,30 @@ class SimplexQP {
   }
 
   // --- Triangular solves on the leading nf_ x nf_ block of l_ (column oriented: contiguous).
+  // Plain loops over the column-major storage: |F| is small (a handful), where Eigen's
+  // dynamic-size segment expressions cost more in set-up than in arithmetic.
   template <typename V>
   void forward_(V& y) const noexcept {  // y <- L^{-1} y
+    const Scalar* l = l_.data();
+    const Eigen::Index stride = l_.outerStride();
+    Scalar* v = y.data();
     for (Eigen::Index j = 0; j < nf_; ++j) {
-      y(j) /= l_(j, j);
-      const Eigen::Index rest = nf_ - j - 1;
-      if (rest > 0) y.segment(j + 1, rest) -= y(j) * l_.col(j).segment(j + 1, rest);
+      const Scalar* col = l + j * stride;
+      const Scalar yj = v[j] / col[j];
+      v[j] = yj;
+      for (Eigen::Index i = j + 1; i < nf_; ++i) v[i] -= yj * col[i];
     }
   }
   template <typename V>
   void backward_(V& y) const noexcept {  // y <- L^{-T} y
+    const Scalar* l = l_.data();
+    const Eigen::Index stride = l_.outerStride();
+    Scalar* v = y.data();
     for (Eigen::Index i = nf_ - 1; i >= 0; --i) {
-      const Eigen::Index rest = nf_ - i - 1;
-      if (rest > 0) y(i) -= l_.col(i).segment(i + 1, rest).dot(y.segment(i + 1, rest));
-      y(i) /= l_(i, i);
+      const Scalar* col = l + i * stride;
+      Scalar sum = v[i];
+      for (Eigen::Index r = i + 1; r < nf_; ++r) sum -= col[r] * v[r];
+      v[i] = sum / col[i];
     }
   }
 
