@@ -92,15 +92,18 @@ void solve_without_allocating(Eigen::Index k, Eigen::Index d) {
 
 TEST_CASE("no_malloc: the guard itself catches an allocation") {
   bool eigen_refused = false;
-  std::size_t counted = 0;
   {
     NoAllocationScope scope;
     try {
       Eigen::VectorXd v(100);
       v.setZero();
     } catch (const netsketch_test::eigen_assert_failure&) {
-      eigen_refused = true;
+      eigen_refused = true;  // (the exception's own message may allocate: not counted here)
     }
+  }
+  std::size_t counted = 0;
+  {
+    NoAllocationScope scope;
     int* p = new int(3);
     counted = scope.allocations();
     delete p;
