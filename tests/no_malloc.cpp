@@ -104,9 +104,11 @@ TEST_CASE("no_malloc: the guard itself catches an allocation") {
   std::size_t counted = 0;
   {
     NoAllocationScope scope;
-    int* p = new int(3);
+    // A volatile sink: GCC may otherwise elide a new/delete pair whose result is unused.
+    static int* volatile sink = nullptr;
+    sink = new int(3);
     counted = scope.allocations();
-    delete p;
+    delete sink;
   }
   CHECK(eigen_refused);
   CHECK(counted == 1);

@@ -18,6 +18,7 @@ enum class Status {
   not_initialized,    ///< a per-frame call before the offline set-up succeeded
   not_converged,      ///< the iteration limit was reached (a safeguard; the methods are finite)
   invalid_parameter,  ///< a setting outside its domain (negative tolerance, K = 0, ...)
+  overflow,           ///< finite input too large: an intermediate overflowed (rescale it)
 };
 
 /// A short, stable, human-readable name ("size_mismatch"). Never allocates.
@@ -32,6 +33,7 @@ constexpr const char* to_string(Status s) noexcept {
     case Status::not_initialized: return "not_initialized";
     case Status::not_converged: return "not_converged";
     case Status::invalid_parameter: return "invalid_parameter";
+    case Status::overflow: return "overflow";
   }
   return "unknown";
 }

@@ -398,3 +398,112 @@ TEST_CASE("simplex_qp: construction errors name the argument and the sizes") {
   CHECK_THROWS_WITH_AS((netsketch::SimplexQP<double, Eigen::Dynamic, 16>(17)),
                        "SimplexQP: k: expected 1..16, got 17", netsketch::invalid_argument);
 }
+
+// Regressions from an adversarial review: each of these failed before its fix.
+TEST_CASE("simplex_qp: review regressions") {
+  SUBCASE("negative curvature inside the plane hidden below a zero pivot is rejected") {
+    const Eigen::Vector3d v(1, 1, -2);
+    netsketch::SimplexQP<double> qp(3);
+    CHECK(qp.set_hessian(MatrixXd(-0.1 * v * v.transpose())) ==
+          netsketch::Status::not_positive_semidefinite);
+    const Eigen::Vector4d u(1, 1, 1, -3), w(1, 1, -2, 0);
+    netsketch::SimplexQP<double> qp4(4);
+    CHECK(qp4.set_hessian(MatrixXd(u * u.transpose() - 0.1 * w * w.transpose())) ==
+          netsketch::Status::not_positive_semidefinite);
+  }
+  SUBCASE("a large common part of f or H keeps the answer on the simplex") {
+    std::mt19937 rng(77);
+    std::normal_distribution<double> n01;
+    for (const double c : {1e6, 1e8}) {
+      for (int rep = 0; rep < 50; ++rep) {
+        const MatrixXd G = MatrixXd::NullaryExpr(6, 8, [&] { return n01(rng); });
+        const MatrixXd H = G.transpose() * G + MatrixXd::Constant(8, 8, c);
+        const VectorXd f = VectorXd::NullaryExpr(8, [&] { return n01(rng); }).array() + c;
+        netsketch::SimplexQP<double> qp(8);
+        REQUIRE(qp.set_hessian(H) == netsketch::Status::ok);
+        VectorXd a(8);
+        REQUIRE(qp.solve(f, a) == netsketch::Status::ok);
+        CHECK(std::abs(a.sum() - 1) <= 1e-14);
+        CHECK(relative_gap(H, f, a) <= 1e-12);
+      }
+    }
+    netsketch::SimplexQP<double> qp(3);
+    REQUIRE(qp.set_hessian(MatrixXd::Identity(3, 3)) == netsketch::Status::ok);
+    VectorXd a(3);
+    REQUIRE(qp.solve(Eigen::Vector3d(1e16, -3e16, 0), a) == netsketch::Status::ok);
+    CHECK(a == Eigen::Vector3d(0, 1, 0));
+  }
+  SUBCASE("near-duplicate examples converge to the exact answer") {
+    for (const double delta : {1e-6, 1e-9, 1e-12, 1e-13, 1e-15}) {
+      Eigen::Matrix2d H;
+      H << 1, 1 - delta, 1 - delta, 1;
+      netsketch::SimplexQP<double, 2> qp;
+      REQUIRE(qp.set_hessian(H) == netsketch::Status::ok);
+      Eigen::Vector2d a;
+      REQUIRE_MESSAGE(qp.solve(Eigen::Vector2d::Zero(), a) == netsketch::Status::ok, "delta " << delta);
+      CHECK(relative_gap(MatrixXd(H), VectorXd(Eigen::Vector2d::Zero()), VectorXd(a)) <= 1e-15);
+    }
+    Eigen::Matrix2f Hf;
+    Hf << 1, 1 - 1e-4f, 1 - 1e-4f, 1;
+    netsketch::SimplexQP<float, 2> qpf;
+    REQUIRE(qpf.set_hessian(Hf) == netsketch::Status::ok);
+    Eigen::Vector2f af;
+    REQUIRE(qpf.solve(Eigen::Vector2f::Zero(), af) == netsketch::Status::ok);
+    // A NET-shaped case: a face stored to ~7 digits next to itself, the signal between them.
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n01;
+    int failures = 0;
+    for (int rep = 0; rep < 100; ++rep) {
+      MatrixXd G = (MatrixXd::NullaryExpr(136, 10, [&] { return n01(rng); }).array() * 5 + 150).matrix();
+      G.col(1) = G.col(0).array() * (1 + 1e-7 * VectorXd::NullaryExpr(136, [&] { return n01(rng); }).array());
+      const VectorXd b = 0.5 * (G.col(0) + G.col(1));
+      const MatrixXd H = G.transpose() * G;
+      const VectorXd f = -G.transpose() * b;
+      netsketch::SimplexQP<double> qp(10);
+      REQUIRE(qp.set_hessian(H) == netsketch::Status::ok);
+      VectorXd a(10);
+      if (qp.solve(f, a) != netsketch::Status::ok || relative_gap(H, f, a) > 1e-12) ++failures;
+    }
+    CHECK(failures == 0);
+  }
+  SUBCASE("overflowing intermediates are reported, not returned as NaN weights") {
+    Eigen::Matrix3d H;
+    H << 1, 1, 0, 1, 1, 0, 0, 0, 1;
+    netsketch::SimplexQP<double> qp(3);
+    CHECK(qp.set_hessian(MatrixXd(1e308 * H)) != netsketch::Status::ok);
+    REQUIRE(qp.set_hessian(MatrixXd(1e-10 * MatrixXd::Identity(3, 3))) == netsketch::Status::ok);
+    VectorXd a = VectorXd::Constant(3, 5.0);
+    const netsketch::Status s = qp.solve(Eigen::Vector3d(1e300, -1e300, 0), a);
+    if (s == netsketch::Status::ok) {
+      CHECK(a == Eigen::Vector3d(0, 1, 0));
+    } else {
+      CHECK(a == VectorXd::Constant(3, 5.0));
+    }
+  }
+  SUBCASE("no curvature at all: H = 0 is an LP, decided by f at any scale") {
+    netsketch::SimplexQP<double> qp(4);
+    REQUIRE(qp.set_hessian(MatrixXd::Zero(4, 4)) == netsketch::Status::ok);
+    VectorXd a(4);
+    REQUIRE(qp.solve(Eigen::Vector4d(3e-20, 1e-20, -2e-20, 5e-20), a) == netsketch::Status::ok);
+    CHECK(a == Eigen::Vector4d(0, 0, 1, 0));
+    netsketch::SimplexQP<double> tiny(3);
+    REQUIRE(tiny.set_hessian(MatrixXd::Constant(3, 3, 1e-14)) == netsketch::Status::ok);
+    REQUIRE(tiny.solve(Eigen::Vector3d(2e-14, -1e-14, 0), a.head(3)) == netsketch::Status::ok);
+    CHECK(a.head(3) == Eigen::Vector3d(0, 1, 0));
+  }
+  SUBCASE("settings outside their domain are rejected") {
+    netsketch::SimplexQP<double> qp(3);
+    REQUIRE(qp.set_hessian(MatrixXd::Identity(3, 3)) == netsketch::Status::ok);
+    VectorXd a = VectorXd::Constant(3, 5.0);
+    qp.settings().tolerance = std::nan("");
+    CHECK(qp.solve(VectorXd::Zero(3), a) == netsketch::Status::invalid_parameter);
+    qp.settings().tolerance = -1;
+    CHECK(qp.solve(VectorXd::Zero(3), a) == netsketch::Status::invalid_parameter);
+    qp.settings().tolerance = 0;
+    qp.settings().singular_pivot = 1;
+    CHECK(qp.solve(VectorXd::Zero(3), a) == netsketch::Status::invalid_parameter);
+    CHECK(a == VectorXd::Constant(3, 5.0));
+    qp.settings().singular_pivot = 0;
+    CHECK(qp.solve(VectorXd::Zero(3), a) == netsketch::Status::ok);
+  }
+}

@@ -122,15 +122,19 @@ class SimplexQP {
       for (Eigen::Index i = 0; i < k_; ++i) Hw(i, j) += s - u(i) - u(j);
     // rho of the order of the remaining curvature keeps H_w balanced; any rho > 0 is exact.
     const Scalar trace = Hw.trace();
-    const Scalar rho = trace > Scalar(k_) * tol ? trace / Scalar(k_) : std::max(hmax, Scalar(1));
+    // (H = c 11^T or 0 has no curvature in the plane: any rho > 0 works; one of H's own scale
+    // keeps the problem scale-free.)
+    const Scalar rho = trace > Scalar(k_) * tol ? trace / Scalar(k_) : std::max(hmax, tiny_());
     Hw.array() += rho;
+    // Finite input can still overflow here (entries near the largest double).
+    if (!all_finite_(Hw)) return Status::overflow;
     if (!is_positive_semidefinite_(Hw, tol)) return Status::not_positive_semidefinite;
 
     hw_ = Hw;
     center_shift_ = u;
     center_offset_ = s;
     rho_ = rho;
-    hw_max_ = hw_.cwiseAbs().maxCoeff();
+    h_max_ = hmax;
     has_hessian_ = true;
     reset();
     return Status::ok;
@@ -151,6 +155,9 @@ class SimplexQP {
                              const Eigen::MatrixBase<DerivedA>& a_out) noexcept {
     if (!has_hessian_) return Status::not_initialized;
     if (f.size() != k_ || a_out.size() != k_) return Status::size_mismatch;
+    if (!(settings_.tolerance >= 0) || !(settings_.singular_pivot >= 0) ||
+        !(settings_.singular_pivot < 1))
+      return Status::invalid_parameter;
     Scalar fmax = 0;
     for (Eigen::Index i = 0; i < k_; ++i) {
       const Scalar v = static_cast<Scalar>(f(i));
@@ -158,11 +165,15 @@ class SimplexQP {
       fmax = std::max(fmax, std::abs(v));
     }
     fw_ = f.template cast<Scalar>() + center_shift_;
-    scale_ = std::max({hw_max_, fmax, fw_.cwiseAbs().maxCoeff(), tiny_()});
+    if (!all_finite_(fw_)) return Status::overflow;
+    // The user's scale, max(|H|, |f|), never the internal shift rho: tolerances must not depend
+    // on how the problem was transformed.
+    scale_ = std::max({h_max_, fmax, tiny_()});
 
     const bool warm = settings_.warm_start && warm_valid_;
     if (!warm) cold_start_();
-    const Status status = iterate_();
+    Status status = iterate_();
+    if (status == Status::ok && !all_finite_(x_)) status = Status::overflow;
     if (status != Status::ok) {
       reset();  // the state may be mid-way; never warm start from it
       return status;
@@ -198,6 +209,13 @@ class SimplexQP {
  private:
   static constexpr Scalar eps_() noexcept { return std::numeric_limits<Scalar>::epsilon(); }
   static constexpr Scalar tiny_() noexcept { return std::numeric_limits<Scalar>::min(); }
+  template <typename M>
+  static bool all_finite_(const M& m) noexcept {
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i)
+        if (!std::isfinite(m(i, j))) return false;
+    return true;
+  }
 
   void resize_(Eigen::Index k) {
     k_ = k;
@@ -233,12 +251,15 @@ class SimplexQP {
         l_.col(j).swap(l_.col(p));
       }
       const Scalar d = l_(j, j);
-      if (d < -tol) return false;
+      if (!(d >= -tol)) return false;  // also rejects NaN
       if (d <= tol) {
-        // The rest is numerically zero on its diagonal; PSD then needs it zero throughout.
-        for (Eigen::Index c = j; c < n; ++c)
+        // The largest remaining pivot is ~0: PSD then needs the whole rest ~0, diagonal included
+        // (a clearly negative diagonal entry below it is negative curvature).
+        for (Eigen::Index c = j; c < n; ++c) {
+          if (!(l_(c, c) >= -tol)) return false;
           for (Eigen::Index r = c + 1; r < n; ++r)
-            if (std::abs(l_(r, c)) > tol) return false;
+            if (!(std::abs(l_(r, c)) <= tol)) return false;
+        }
         return true;
       }
       for (Eigen::Index c = j + 1; c < n; ++c) {
@@ -310,13 +331,23 @@ class SimplexQP {
   }
 
   // Minimiser of the equality-constrained problem on F into w_ (positions of F); returns mu.
+  // f_F is first reduced by its mean c (exact: H w = (mu + c) 1 - f_F has the same w), so a large
+  // common part of f cannot cancel inside mu v - H^{-1} f and push sum(w) off 1.
   Scalar solve_eqp_() noexcept {
-    for (Eigen::Index p = 0; p < nf_; ++p) w_(p) = fw_(free_(p));
+    Scalar c = 0;
+    for (Eigen::Index p = 0; p < nf_; ++p) c += fw_(free_(p));
+    c /= Scalar(nf_);
+    for (Eigen::Index p = 0; p < nf_; ++p) w_(p) = fw_(free_(p)) - c;
     forward_(w_);
     backward_(w_);
     const Scalar mu = (Scalar(1) + w_.head(nf_).sum()) / sum_v_;
-    w_.head(nf_) = mu * v_.head(nf_) - w_.head(nf_);
-    return mu;
+    Scalar sum = 0;
+    for (Eigen::Index p = 0; p < nf_; ++p) {
+      w_(p) = mu * v_(p) - w_(p);
+      sum += w_(p);
+    }
+    if (sum > 0) w_.head(nf_) /= sum;  // removes the last rounding of the constraint
+    return mu + c;
   }
 
   // grad_ = H_w x + f_w from the free columns only (x is zero elsewhere): |F| contiguous axpys.
@@ -325,20 +356,22 @@ class SimplexQP {
     for (Eigen::Index p = 0; p < nf_; ++p) grad_ += x_(free_(p)) * hw_.col(free_(p));
   }
 
-  // Appends variable j to the factor when the free block stays positive definite.
-  // Returns false (factor untouched) when it would be singular; tmp_a_ then holds l = L^{-1} h.
-  bool try_append_(Eigen::Index j) noexcept {
+  // The pivot that variable j would get in the factor of F + j: fills tmp_a_ with l = L^{-1} h
+  // and returns d2 = h_jj - l^T l, the curvature of H_w along j's entering direction.
+  Scalar candidate_pivot_(Eigen::Index j) noexcept {
     for (Eigen::Index p = 0; p < nf_; ++p) tmp_a_(p) = hw_(free_(p), j);
     forward_(tmp_a_);
-    const Scalar d2 = hw_(j, j) - tmp_a_.head(nf_).squaredNorm();
-    if (!(d2 > settings_.singular_pivot * std::max(hw_(j, j), tiny_()))) return false;
-    l_.row(nf_).head(nf_) = tmp_a_.head(nf_).transpose();
+    return hw_(j, j) - tmp_a_.head(nf_).squaredNorm();
+  }
+
+  // Appends j with l = tmp_a_ (from candidate_pivot_) and pivot d2 > 0.
+  void append_(Eigen::Index j, Scalar d2) noexcept {
+    for (Eigen::Index p = 0; p < nf_; ++p) l_(nf_, p) = tmp_a_(p);
     l_(nf_, nf_) = std::sqrt(d2);
     free_(nf_) = static_cast<int>(j);
     position_(j) = static_cast<int>(nf_);
     ++nf_;
     update_v_();
-    return true;
   }
 
   // Removes the free variable at position q: delete row and column q of L, then restore
@@ -462,20 +495,44 @@ class SimplexQP {
     return Status::not_converged;
   }
 
-  // Brings variable j (bound, with a negative multiplier) into F. When the free block would become
-  // singular, H_w has a zero-curvature direction d = [-L^{-T} l; 1] on F + j (H_w d = 0, so the
-  // gradient does not change along it) and the objective falls linearly at the rate of j's
-  // multiplier: follow it to the first bound, drop that variable, and try again. F shrinks each
-  // round and a single variable always factors (its pivot is >= rho > 0), so this ends.
-  // Returns false only if no bound blocks, which a PSD H on the simplex cannot produce.
+  // Brings variable j (bound, with a negative multiplier) into F.
+  //
+  // Normally j is appended to the factor and the next EQP solve moves to the new minimiser. When
+  // j's pivot d2 is ~0, F + j is (nearly) singular: the entering direction d = [-H_FF^{-1} h; 1]
+  // has curvature d2 and the objective changes along it at the rate `slope` (j's multiplier on
+  // the first round). With no curvature, follow d to the first bound, drop that variable and
+  // try again; F shrinks each round, so this ends. If the curvature would stop the step before
+  // the bound (t d2 >= -slope), or the slope is no longer negative, append j with its small
+  // pivot instead: the EQP step that follows is then the exact line search along d.
+  // Returns false only when the objective falls without bound, which a PSD H cannot produce.
   bool enter_(Eigen::Index j) noexcept {
     bool moved = false;
-    while (!try_append_(j)) {
-      backward_(tmp_a_);
-      for (Eigen::Index p = 0; p < nf_; ++p) tmp_b_(p) = -tmp_a_(p);
+    for (;;) {
+      const Scalar hjj = hw_(j, j);
+      const Scalar d2 = candidate_pivot_(j);
+      if (d2 > settings_.singular_pivot * std::max(hjj, tiny_())) {
+        append_(j, d2);
+        break;
+      }
+      // d on F into tmp_b_ (tmp_a_ keeps l for a later append).
+      for (Eigen::Index p = 0; p < nf_; ++p) tmp_b_(p) = tmp_a_(p);
+      backward_(tmp_b_);
+      for (Eigen::Index p = 0; p < nf_; ++p) tmp_b_(p) = -tmp_b_(p);
+      // The slope from the gradient at the current point (x_j may already be > 0).
+      compute_gradient_();
+      if (x_(j) != 0) grad_ += x_(j) * hw_.col(j);
+      Scalar slope = grad_(j);
+      for (Eigen::Index p = 0; p < nf_; ++p) slope += grad_(free_(p)) * tmp_b_(p);
       Eigen::Index blocking = -1;
       const Scalar t = ratio_test_(tmp_b_, std::numeric_limits<Scalar>::infinity(), blocking);
-      if (blocking < 0) return false;
+      const bool curvature_first = d2 > 0 && (blocking < 0 || t * d2 >= -slope);
+      if (!(slope < 0) || curvature_first || blocking < 0) {
+        if (blocking < 0 && !(d2 > 0) && slope < 0) return false;
+        // A floor keeps the factor defined when d2 rounds to <= 0: a perturbation of H_w of
+        // relative size eps, below the solver's accuracy.
+        append_(j, std::max(d2, eps_() * std::max(hjj, tiny_())));
+        break;
+      }
       for (Eigen::Index p = 0; p < nf_; ++p) x_(free_(p)) += t * tmp_b_(p);
       x_(j) += t;
       moved = moved || t > 0;
@@ -518,7 +575,7 @@ class SimplexQP {
   Scalar sum_v_ = 0;
   Scalar rho_ = 0;            // the 11^T shift in H_w
   Scalar center_offset_ = 0;  // s = 1^T H 1 / K^2
-  Scalar hw_max_ = 0;
+  Scalar h_max_ = 0;          // max |H| of the caller's H
   Scalar scale_ = 1;
   bool has_hessian_ = false;
   bool warm_valid_ = false;

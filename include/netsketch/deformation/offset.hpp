@@ -30,12 +30,7 @@ class Offset {
 
   /// Offline. Throws netsketch::invalid_argument for a non-finite source or a wrong count.
   explicit Offset(const Eigen::Ref<const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>>& source)
-      : source_(source) {
-    check_shape("source", source_, N == Eigen::Dynamic ? -1 : N);
-    if (source_.cols() == 0)
-      detail::raise_invalid_argument("source: expected at least 1 landmark, got 0",
-                                     Status::degenerate_input);
-  }
+      : source_(checked(source)) {}
 
   Eigen::Index size() const noexcept { return source_.cols(); }
   const Points& source() const noexcept { return source_; }
@@ -72,6 +67,16 @@ class Offset {
   }
 
  private:
+  // Checks before the copy: a fixed-size member cannot even hold a wrong-sized source.
+  static const Eigen::Ref<const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>>& checked(
+      const Eigen::Ref<const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>>& source) {
+    check_shape("source", source, N == Eigen::Dynamic ? -1 : N);
+    if (source.cols() == 0)
+      detail::raise_invalid_argument("source: expected at least 1 landmark, got 0",
+                                     Status::degenerate_input);
+    return source;
+  }
+
   Points source_;
 };
 
