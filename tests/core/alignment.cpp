@@ -4,6 +4,8 @@
 // degenerate or invalid input with its Status and message.
 #include <doctest/doctest.h>
 
+#include "test_errors.hpp"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
@@ -71,18 +73,7 @@ double residual(const Similarity<T, Dim>& x, const Eigen::MatrixBase<S>& source,
   return (mapped - target.template cast<double>()).squaredNorm();
 }
 
-// Catches netsketch::invalid_argument and returns its message (and checks its Status).
-template <typename F>
-std::string message_of(F&& f, Status expected_status) {
-  try {
-    f();
-  } catch (const netsketch::invalid_argument& e) {
-    CHECK(e.status() == expected_status);
-    return e.what();
-  }
-  FAIL("no netsketch::invalid_argument thrown");
-  return {};
-}
+using netsketch_test::message_of;
 
 template <typename T, int N>
 struct Sized {

@@ -5,6 +5,8 @@
 // input with its Status and message.
 #include <doctest/doctest.h>
 
+#include "test_errors.hpp"
+
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/deformation/parabola.hpp>
@@ -35,17 +37,7 @@ double tol() {
   return std::is_same_v<T, float> ? 2e-4 : 1e-9;
 }
 
-template <typename F>
-std::string message_of(F&& f, Status expected_status) {
-  try {
-    f();
-  } catch (const netsketch::invalid_argument& e) {
-    CHECK(e.status() == expected_status);
-    return e.what();
-  }
-  FAIL("no netsketch::invalid_argument thrown");
-  return {};
-}
+using netsketch_test::message_of;
 
 netsketch::ParabolaSettings pure_least_squares() {
   netsketch::ParabolaSettings s;

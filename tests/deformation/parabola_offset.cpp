@@ -4,6 +4,8 @@
 // parameter-space entry, the nose-bridge anchor rule, and invalid input.
 #include <doctest/doctest.h>
 
+#include "test_errors.hpp"
+
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/deformation/concepts.hpp>
@@ -42,17 +44,7 @@ using FloatDyn = Sized<float, Dynamic>;
 using Double68 = Sized<double, 68>;
 using DoubleDyn = Sized<double, Dynamic>;
 
-template <typename F>
-std::string message_of(F&& f, Status expected_status) {
-  try {
-    f();
-  } catch (const netsketch::invalid_argument& e) {
-    CHECK(e.status() == expected_status);
-    return e.what();
-  }
-  FAIL("no netsketch::invalid_argument thrown");
-  return {};
-}
+using netsketch_test::message_of;
 
 std::vector<std::string> london_ids() {
   std::vector<std::string> ids;
