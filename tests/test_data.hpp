@@ -2,11 +2,15 @@
 /// Where the tests find the real data of ../shared/data, and a clear failure when it is absent.
 #pragma once
 
+#include <netsketch/io/pts.hpp>
+
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace netsketch_test {
 
@@ -25,6 +29,20 @@ inline std::filesystem::path require_data(const std::string& relative) {
                                << " (set NETSKETCH_DATA or -DNETSKETCH_DATA_DIR to the directory"
                                   " holding london/, ict/, tracks/; see docs/data.md)");
   return path;
+}
+
+/// The London identities (file stems of london/neutral/*.pts), sorted.
+inline std::vector<std::string> london_ids() {
+  std::vector<std::string> ids;
+  for (const auto& e : std::filesystem::directory_iterator(require_data("london/neutral")))
+    if (e.path().extension() == ".pts") ids.push_back(e.path().stem().string());
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+/// One London face: `set` is "neutral" or "smiling".
+inline Eigen::Matrix2Xd london(const std::string& set, const std::string& id) {
+  return netsketch::read_pts(require_data("london/" + set + "/" + id + ".pts"));
 }
 
 }  // namespace netsketch_test

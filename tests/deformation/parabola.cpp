@@ -88,18 +88,8 @@ SyntheticFace synthetic_face(const StructureCurves<double>& sc, std::mt19937& rn
   return f;
 }
 
-std::vector<std::string> london_ids() {
-  std::vector<std::string> ids;
-  for (const auto& e :
-       std::filesystem::directory_iterator(netsketch_test::require_data("london/neutral")))
-    if (e.path().extension() == ".pts") ids.push_back(e.path().stem().string());
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
-Eigen::Matrix2Xd london(const std::string& set, const std::string& id) {
-  return netsketch::read_pts(netsketch_test::require_data("london/" + set + "/" + id + ".pts"));
-}
+using netsketch_test::london;
+using netsketch_test::london_ids;
 
 }  // namespace
 

@@ -46,18 +46,8 @@ using DoubleDyn = Sized<double, Dynamic>;
 
 using netsketch_test::message_of;
 
-std::vector<std::string> london_ids() {
-  std::vector<std::string> ids;
-  for (const auto& e :
-       std::filesystem::directory_iterator(netsketch_test::require_data("london/neutral")))
-    if (e.path().extension() == ".pts") ids.push_back(e.path().stem().string());
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
-Eigen::Matrix2Xd london(const std::string& set, const std::string& id) {
-  return netsketch::read_pts(netsketch_test::require_data("london/" + set + "/" + id + ".pts"));
-}
+using netsketch_test::london;
+using netsketch_test::london_ids;
 
 // A neighbour's pair in the canonical frame (both faces by the neutral's transform).
 netsketch::NormalizedPair<double> pair_of(const std::string& id) {
