@@ -205,7 +205,10 @@ TEST_CASE_TEMPLATE("parabola: with Gaussian noise the error scales with the nois
     } else {
       MESSAGE("sigma " << sigma << ": max |dh| chord / sigma = " << worst_h
                        << ", max |dd| chord |h| / sigma = " << worst_d);
-      CHECK(worst_h < 6.0);
+      // Bounds on the CONVERGED least-squares estimate. With each landmark's own t free, the
+      // estimate at sigma = 2 px on 3-5 point arcs errs in h by up to ~10 sigma / chord; an
+      // earlier 60-iteration cap stopped some fits early, nearer their start, which hid that.
+      CHECK(worst_h < 12.0);
       CHECK(worst_d < 6.0);
     }
   }
@@ -430,4 +433,63 @@ TEST_CASE("parabola: invalid input gives a Status, the throwing forms name the a
   none.curves.clear();
   CHECK(message_of([&] { StructureCurves<double> x(none); }, Status::invalid_parameter) ==
         "layout 'ibug68': has no structure curves");
+}
+
+// Regressions from an adversarial review: each failed before its fix.
+TEST_CASE("parabola: review regressions") {
+  using V = Eigen::Vector2d;
+  SUBCASE("a noisy 15-point arc converges within the default iteration budget") {
+    const std::vector<V> q = {
+        V(0.040316476967057271, -0.082029855021941697), V(0.21706967572405064, -0.026249524101110294),
+        V(0.3183558311734766, -0.080338989590028914),   V(0.46082690343546057, 0.068543015036900967),
+        V(0.4154885499783193, 0.0027075368922446497),   V(0.38119680244131515, -0.025306107953827952),
+        V(0.53169100366439237, 0.096701281374813194),   V(0.70166450829664484, -0.041236914650561174),
+        V(0.66943693420340977, -0.047279323325355616),  V(0.7456124157716576, 0.041563527605995687),
+        V(0.79007981786843928, -0.051875185599254803),  V(0.84332001818055524, 0.04702810003683694),
+        V(0.89016826358240586, -0.0073112322935449461), V(0.90210658301030044, 0.023203410902012975),
+        V(0.99379788934396496, -0.060698428261847431)};
+    netsketch::Layout layout;
+    layout.name = "arc17";
+    layout.point_count = 17;
+    layout.eye_corners = {{0, 16}};
+    netsketch::Component all;
+    all.name = "all";
+    for (int i = 0; i < 17; ++i) all.points.push_back(i);
+    layout.components = {all};
+    netsketch::StructureCurve arc;
+    arc.name = "arc";
+    arc.ends = {{0, 16}};
+    for (int i = 1; i <= 15; ++i) arc.upper.push_back(i);
+    layout.curves = {arc};
+    Eigen::Matrix2Xd face(2, 17);
+    face.col(0) = V(0, 0);
+    face.col(16) = V(100, 0);
+    for (int i = 0; i < 15; ++i) face.col(i + 1) = V(100 * q[std::size_t(i)].x(), -100 * q[std::size_t(i)].y());
+    netsketch::ParabolaSettings many;
+    many.max_iterations = 100000;
+    StructureCurves<double> by_default(layout), exhaustive(layout, many);
+    auto w = by_default.make_parameters(), w_ref = exhaustive.make_parameters();
+    REQUIRE(by_default.fit(face, w) == Status::ok);
+    REQUIRE(exhaustive.fit(face, w_ref) == Status::ok);
+    CHECK((w - w_ref).cwiseAbs().maxCoeff() <= 1e-6);
+  }
+  SUBCASE("huge and tiny coordinates fit like the unscaled face") {
+    const Eigen::Matrix2Xd face = london("neutral", "001");
+    StructureCurves<double> curves(netsketch::ibug68());
+    auto w = curves.make_parameters(), ws = curves.make_parameters();
+    REQUIRE(curves.fit(face, w) == Status::ok);
+    for (const double scale : {1e153, 1e-160}) {
+      REQUIRE_MESSAGE(curves.fit(Eigen::Matrix2Xd(face * scale), ws) == Status::ok, "scale " << scale);
+      for (Eigen::Index k = 0; k < curves.curve_count(); ++k) {
+        const Eigen::Index o = curves.curve_offset(k);
+        for (int a = 0; a < curves.arc_count(k); ++a)
+          CHECK(std::abs(ws(o + 4 + 2 * a) - w(o + 4 + 2 * a)) +
+                    std::abs(ws(o + 5 + 2 * a) - w(o + 5 + 2 * a)) <= 1e-6);
+      }
+    }
+    StructureCurves<float> single(netsketch::ibug68());
+    auto wf = single.make_parameters();
+    REQUIRE(single.fit(Eigen::Matrix2Xf((face * 1e18).cast<float>()), wf) == Status::ok);
+    CHECK(std::abs(double(wf(4)) - w(4)) <= 1e-3);
+  }
 }

@@ -73,7 +73,7 @@ namespace netsketch {
 /// Settings of the structure-curve fit.
 struct ParabolaSettings {
   /// Levenberg-Marquardt iterations per arc at most (a safeguard: typical fits need 5-15).
-  int max_iterations = 60;
+  int max_iterations = 200;
   /// rho, the weight of d^2 (apex offset, in the curve's local units); 0 gives the pure least
   /// squares. The default steadies arcs the data barely determine: an iBUG eye arc has two
   /// interior points, so (c, t_0, t_1) interpolate them exactly and, on the London faces, the
@@ -110,9 +110,12 @@ struct CurveFrame {
     return l.x() * axis + l.y() * perp(axis);
   }
   /// The inverse of direction().
+  /// (Normalises by the length, taken with hypot, before the dot products: |axis|^2 overflows
+  /// for coordinates beyond the square root of the largest Scalar, the length does not.)
   Vec2<Scalar> local_direction(const Vec2<Scalar>& d) const noexcept {
-    const Scalar l2 = axis.squaredNorm();
-    return Vec2<Scalar>(d.dot(axis) / l2, d.dot(perp(axis)) / l2);
+    const Scalar l = std::hypot(axis.x(), axis.y());
+    const Vec2<Scalar> u = axis / l;
+    return Vec2<Scalar>(d.dot(u) / l, d.dot(perp(u)) / l);
   }
   Vec2<Scalar> to_local(const Vec2<Scalar>& p) const noexcept { return local_direction(p - origin); }
 };
@@ -655,8 +658,11 @@ class StructureCurves {
 
   static bool ends_coincide(const Point& a, const Point& b) noexcept {
     const Scalar ref = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-    return !((b - a).norm() > Scalar(64) * std::numeric_limits<Scalar>::epsilon() * ref) ||
-           !((b - a).squaredNorm() > std::numeric_limits<Scalar>::min());
+    // Relative only (no absolute floor on |b - a|^2, which underflows for tiny coordinates);
+    // an infinite distance (overflow of b - a) is rejected too.
+    const Scalar dist = std::hypot(b.x() - a.x(), b.y() - a.y());
+    return !(dist > Scalar(64) * std::numeric_limits<Scalar>::epsilon() * ref) ||
+           !(dist > Scalar(0)) || !std::isfinite(dist);
   }
 
   template <typename P>
