@@ -5,6 +5,7 @@
 
 #include <netsketch/deformation/concepts.hpp>
 #include <netsketch/deformation/radial_basis.hpp>
+#include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/io/pts.hpp>
 
 #include <Eigen/Dense>
@@ -34,7 +35,8 @@ struct GaussianCase {
 struct MultiquadricCase {
   using Kernel = k::Multiquadric;
   static constexpr double shape = 1.0 / 50;
-  static Real phi(Real r) { return std::sqrt(1 + (shape * r) * (shape * r)); }
+  // The conditionally positive definite sign (scipy's too): with it eta smooths.
+  static Real phi(Real r) { return -std::sqrt(1 + (shape * r) * (shape * r)); }
 };
 struct InverseMultiquadricCase {
   using Kernel = k::InverseMultiquadric;
@@ -231,4 +233,83 @@ TEST_CASE("radial_basis: bad shape parameters and singular systems are rejected"
                        netsketch::invalid_argument);
   // ... and regularisation makes it well posed again.
   CHECK_NOTHROW((netsketch::RadialBasis<k::Gaussian, double>(src, k::Gaussian{1.0 / 400}, 1.0)));
+}
+
+// Regressions from an adversarial review: each failed before its fix.
+TEST_CASE("radial_basis: review regressions") {
+  const Eigen::Matrix2Xd src = netsketch::read_pts(netsketch_test::require_data("london/neutral/002.pts"));
+  const Eigen::Matrix2Xd tgt = netsketch::read_pts(netsketch_test::require_data("london/neutral/003.pts"));
+  SUBCASE("eta smooths every kernel: residual at the sources up, bending energy down") {
+    auto check = [&](auto kernel) {
+      using K = decltype(kernel);
+      double last_residual = -1, last_energy = std::numeric_limits<double>::infinity();
+      for (const double eta : {0.0, 0.001, 0.01, 0.1, 1.0, 10.0}) {
+        netsketch::RadialBasis<K, double> rbf(src, kernel, eta);
+        auto ws = rbf.make_workspace();
+        REQUIRE(rbf.fit(tgt, ws) == netsketch::Status::ok);
+        Eigen::Matrix2Xd out(2, src.cols());
+        REQUIRE(rbf.apply(ws, src, out) == netsketch::Status::ok);
+        const double residual = (out - tgt).norm(), energy = rbf.bending_energy(ws);
+        CAPTURE(K::name);
+        CAPTURE(eta);
+        CHECK(residual >= last_residual - 1e-9);
+        CHECK(energy <= last_energy * (1 + 1e-9) + 1e-12);
+        CHECK(energy >= -1e-9);
+        CHECK(residual <= 0.5 * (src - tgt).norm() + 1e-9);  // smoothing, not blowing up
+        last_residual = residual;
+        last_energy = energy;
+      }
+    };
+    check(k::Multiquadric{1.0 / 50});
+    check(k::InverseMultiquadric{1.0 / 50});
+    check(k::Gaussian{1.0 / 50});
+    check(k::Polyharmonic3{1.0});
+    check(k::ThinPlate{1.0});
+  }
+  SUBCASE("float direct apply keeps the far field affine") {
+    netsketch::ThinPlateSpline<double> exact(src);
+    netsketch::ThinPlateSpline<float> single(src.cast<float>());
+    auto we = exact.make_workspace();
+    auto ws = single.make_workspace();
+    REQUIRE(exact.fit(tgt, we) == netsketch::Status::ok);
+    REQUIRE(single.fit(tgt.cast<float>(), ws) == netsketch::Status::ok);
+    for (const double r : {1e3, 1e4, 1e5}) {
+      Eigen::Matrix2Xd q(2, 1);
+      q << r, r;
+      Eigen::Matrix2Xd oe(2, 1);
+      Eigen::Matrix2Xf of(2, 1);
+      REQUIRE(exact.apply(we, q, oe) == netsketch::Status::ok);
+      REQUIRE(single.apply(ws, q.cast<float>(), of) == netsketch::Status::ok);
+      CAPTURE(r);
+      CHECK((of.cast<double>() - oe).cwiseAbs().maxCoeff() <= 1e-6 * r + 1e-2);
+    }
+  }
+  SUBCASE("an evaluator over more than 256 sources refuses an output aliasing its target") {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 300);
+    const Eigen::Matrix2Xd many = Eigen::Matrix2Xd::NullaryExpr(2, 300, [&] { return u(rng); });
+    netsketch::ThinPlateSpline<double> tps(many, 1.0);
+    const auto ev = tps.make_evaluator(many);
+    Eigen::Matrix2Xd t2 = many.array() + 1.0, out(2, 300);
+    REQUIRE(ev.apply(t2, out) == netsketch::Status::ok);
+    const Eigen::Matrix2Xd before = t2;
+    CHECK(ev.apply(t2, t2) == netsketch::Status::invalid_parameter);
+    CHECK(t2 == before);
+  }
+  SUBCASE("overflow in fit is reported and the workspace stays as it was") {
+    netsketch::ThinPlateSpline<float> single(src.cast<float>());
+    auto ws = single.make_workspace();
+    REQUIRE(single.fit(tgt.cast<float>(), ws) == netsketch::Status::ok);
+    const auto kept = ws.coefficients;
+    Eigen::Matrix2Xd huge = tgt;
+    huge(0, 5) = 1e39;  // finite as double, infinite as float
+    CHECK(single.fit(huge, ws) == netsketch::Status::overflow);
+    CHECK(ws.coefficients == kept);
+  }
+  SUBCASE("sources 1e-5 px apart are merged, not rejected as singular") {
+    Eigen::Matrix2Xd near = src;
+    near.col(1) = near.col(0) + Eigen::Vector2d(1e-5, 0);
+    netsketch::ThinPlateSpline<double> tps(near);
+    CHECK(tps.centre_count() == near.cols() - 1);
+  }
 }

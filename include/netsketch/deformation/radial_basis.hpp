@@ -48,14 +48,17 @@ struct Gaussian {
   }
 };
 
-/// phi(r) = sqrt(1 + (e r)^2). Conditionally (negative) definite of order 1.
+/// phi(r) = -sqrt(1 + (e r)^2): the multiquadric with the sign that makes it conditionally
+/// POSITIVE definite of order 1 (scipy's RBFInterpolator uses the same sign). The interpolant at
+/// eta = 0 is the same for either sign; with this one the eta on the diagonal smooths (with
+/// +sqrt it drove the system towards singular), and the bending energy is non-negative.
 struct Multiquadric {
   double shape = 1;
   static constexpr const char* name = "multiquadric";
   template <typename T>
   T operator()(T r2) const noexcept {
     const T e = static_cast<T>(shape);
-    return std::sqrt(T(1) + e * e * r2);
+    return -std::sqrt(T(1) + e * e * r2);
   }
   Multiquadric normalized(double s, double& factor) const noexcept {
     factor = 1;
@@ -127,7 +130,9 @@ template <typename Scalar>
 inline double merge_tolerance() noexcept {
   // Relative to the source's extent. Generous enough that points meant to coincide but rounded
   // differently (float input) still merge; far below any real landmark spacing.
-  return 0.1 * std::sqrt(static_cast<double>(std::numeric_limits<Scalar>::epsilon()));
+  // At least 1e-6 of the extent: pairs between that and the singularity threshold of the
+  // factorisation (~1e-8 relative) would otherwise be neither merged nor solvable.
+  return std::max(1e-6, 0.1 * std::sqrt(static_cast<double>(std::numeric_limits<Scalar>::epsilon())));
 }
 
 }  // namespace detail
@@ -178,7 +183,9 @@ class RadialBasis {
   /// the coordinates' large common part never enters the products, which is what keeps float
   /// accurate on pixel coordinates.
   struct Workspace {
-    Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> coefficients;  ///< Dim x (centres + Dim + 1): w, d
+    /// Dim x (centres + Dim + 1): w, d, kept in set-up precision (double for float): cast to
+    /// float they break the tail constraints sum w = 0, sum w c = 0 and the far field drifts.
+    Eigen::Matrix<detail::setup_real_t<Scalar>, Dim, Eigen::Dynamic> coefficients;
     Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> displacement;  ///< Dim x n: target - source
     bool fitted = false;
     /// Internal: the coefficients accumulated in set-up precision.
@@ -238,17 +245,24 @@ class RadialBasis {
         ws.coefficients.cols() != nc_ + Dim + 1 || ws.scratch.rows() != nc_ + Dim + 1)
       return Status::size_mismatch;
     if (!all_finite(target)) return Status::non_finite_input;
+    // [w; d]^T = solve_operator * displacement^T, one column axpy per landmark, accumulated in
+    // set-up precision (double for float): float rounding here would break the tail
+    // constraints sum w = 0, sum w c = 0 that keep the far field affine. Into scratch first:
+    // finite input can still overflow (a double target cast to float, coordinates near the
+    // largest float), and then the workspace must stay as it was.
+    ws.scratch.setZero();
+    bool finite = true;
+    for (Eigen::Index j = 0; j < n_; ++j)
+      for (int i = 0; i < Dim; ++i) {
+        const Scalar v = static_cast<Scalar>(target(i, j)) - source_s_(i, j);
+        finite = finite && std::isfinite(v);
+        ws.scratch.col(i) += solve_operator_.col(j) * static_cast<Real>(v);
+      }
+    if (!finite || !all_finite(ws.scratch)) return Status::overflow;
     for (Eigen::Index j = 0; j < n_; ++j)
       for (Eigen::Index i = 0; i < Dim; ++i)
         ws.displacement(i, j) = static_cast<Scalar>(target(i, j)) - source_s_(i, j);
-    // [w; d]^T = solve_operator * displacement^T, one column axpy per landmark, accumulated in
-    // set-up precision (double for float): float rounding here would break the tail
-    // constraints sum w = 0, sum w c = 0 that keep the far field affine.
-    ws.scratch.setZero();
-    for (Eigen::Index j = 0; j < n_; ++j)
-      for (int i = 0; i < Dim; ++i)
-        ws.scratch.col(i) += solve_operator_.col(j) * static_cast<Real>(ws.displacement(i, j));
-    ws.coefficients = ws.scratch.transpose().template cast<Scalar>();
+    ws.coefficients = ws.scratch.transpose();
     ws.fitted = true;
     return Status::ok;
   }
@@ -267,17 +281,20 @@ class RadialBasis {
       return Status::size_mismatch;
     if (!ws.fitted) return Status::not_initialized;
     if (!all_finite(query)) return Status::non_finite_input;
+    // In set-up precision (double for float): the kernel sum cancels to an affine far field
+    // only at the precision the coefficients satisfy the tail constraints.
     const auto& c = ws.coefficients;
+    using RV = Eigen::Matrix<Real, Dim, 1>;
     for (Eigen::Index m = 0; m < query.cols(); ++m) {
-      Vec p, x;
+      RV p, x;
       for (int i = 0; i < Dim; ++i) {
-        p(i) = static_cast<Scalar>(query(i, m));
-        x(i) = (p(i) - centre_(i)) * inv_scale_;
+        p(i) = static_cast<Real>(static_cast<Scalar>(query(i, m)));
+        x(i) = (p(i) - static_cast<Real>(centre_(i))) * static_cast<Real>(inv_scale_);
       }
-      Vec y = p + c.col(nc_);
+      RV y = p + c.col(nc_);
       for (int i = 0; i < Dim; ++i) y += c.col(nc_ + 1 + i) * x(i);
       for (Eigen::Index j = 0; j < nc_; ++j)
-        y += c.col(j) * normalized_kernel_((x - centres_s_.col(j)).squaredNorm());
+        y += c.col(j) * normalized_kernel_((x - centres_s_.col(j).template cast<Real>()).squaredNorm());
       for (int i = 0; i < Dim; ++i) out(i, m) = static_cast<typename DO::Scalar>(y(i));
     }
     return Status::ok;
@@ -285,9 +302,8 @@ class RadialBasis {
 
   /// w^T K w summed over the Dim coordinates, in the caller's units: the spline's bending energy
   /// up to the kernel's constant (8 pi w^T K w is the thin-plate energy of Eq. 10 in 2D). Zero
-  /// for an affine fit; decreases as eta grows. Non-negative for the conditionally positive
-  /// definite kernels (thin plate, r^3, Gaussian, inverse multiquadric), non-positive for the
-  /// multiquadric. 0 before a fit. O(centres^2), no allocation.
+  /// for an affine fit; decreases as eta grows. Non-negative for every kernel here (all are
+  /// conditionally positive definite in the signs used). 0 before a fit. O(centres^2), no allocation.
   Scalar bending_energy(const Workspace& ws) const noexcept {
     if (!ws.fitted || ws.coefficients.cols() != nc_ + Dim + 1) return Scalar(0);
     Real e = 0;
@@ -601,6 +617,9 @@ class RadialBasis<Kernel, Scalar_, N, Dim>::Evaluator {
         for (int d = 0; d < Dim; ++d) v(d, j) = static_cast<Scalar>(target(d, j)) - source_(d, j);
       return run_([&](Eigen::Index j) { return Vec(v.col(j)); }, out);
     }
+    // Without room for the displacement, the target is re-read per panel: an output that
+    // overlaps it would be read after being written.
+    if (overlaps_(target, out)) return Status::invalid_parameter;
     return run_(
         [&](Eigen::Index j) {
           Vec v;
@@ -622,6 +641,21 @@ class RadialBasis<Kernel, Scalar_, N, Dim>::Evaluator {
   friend class RadialBasis;
   static constexpr int kBlock = 4 * Eigen::internal::packet_traits<Scalar>::size;
   static constexpr int kStackLandmarks = 256;
+
+  // Whether two dense operands share memory (an output written while the input is still read).
+  template <typename A, typename B>
+  static bool overlaps_(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) noexcept {
+    if constexpr (bool(A::Flags & Eigen::DirectAccessBit) && bool(B::Flags & Eigen::DirectAccessBit)) {
+      if (a.size() == 0 || b.size() == 0) return false;
+      const auto* a0 = reinterpret_cast<const char*>(a.derived().data());
+      const auto* a1 = reinterpret_cast<const char*>(&a.derived().coeff(a.rows() - 1, a.cols() - 1) + 1);
+      const auto* b0 = reinterpret_cast<const char*>(b.derived().data());
+      const auto* b1 = reinterpret_cast<const char*>(&b.derived().coeff(b.rows() - 1, b.cols() - 1) + 1);
+      return a0 < b1 && b0 < a1;
+    } else {
+      return false;  // an expression has no storage to share
+    }
+  }
 
   template <typename RealMatrixT>
   Evaluator(const RealMatrixT& weights, const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& source,
