@@ -2,6 +2,8 @@
 // malformed file is rejected with its file name, the right line number and what was wrong.
 #include <doctest/doctest.h>
 
+#include "test_errors.hpp"
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -28,19 +30,8 @@ using netsketch_test::TempFile;
 template <int N = Eigen::Dynamic>
 void expect_error(const std::string& content, long line, const std::string& fragment) {
   const TempFile f("bad.pts", content);
-  bool thrown = false;
-  try {
-    (void)netsketch::read_pts<double, N>(f.path());
-  } catch (const netsketch::parse_error& e) {
-    thrown = true;
-    const std::string what = e.what();
-    CAPTURE(what);
-    CHECK(e.file() == f.path().string());
-    CHECK(e.line() == line);
-    CHECK(what.find(f.path().string() + ":" + std::to_string(line) + ": ") == 0);
-    CHECK(what.find(fragment) != std::string::npos);
-  }
-  CHECK_MESSAGE(thrown, "no parse_error for:\n" << content);
+  netsketch_test::expect_parse_error(
+      f.path().string(), [&] { (void)netsketch::read_pts<double, N>(f.path()); }, line, fragment, content);
 }
 
 std::string header(int n) { return "version: 1\nn_points: " + std::to_string(n) + "\n{\n"; }

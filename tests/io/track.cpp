@@ -3,6 +3,8 @@
 // the file name, the line number and what was wrong.
 #include <doctest/doctest.h>
 
+#include "test_errors.hpp"
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <limits>
@@ -26,19 +28,8 @@ using netsketch_test::TempFile;
 void expect_error(const std::string& content, long line, const std::string& fragment,
                   Eigen::Index landmarks = 68) {
   const TempFile f("bad.lm68.txt", content);
-  bool thrown = false;
-  try {
-    (void)netsketch::read_track(f.path(), landmarks);
-  } catch (const netsketch::parse_error& e) {
-    thrown = true;
-    const std::string what = e.what();
-    CAPTURE(what);
-    CHECK(e.file() == f.path().string());
-    CHECK(e.line() == line);
-    CHECK(what.find(f.path().string() + ":" + std::to_string(line) + ": ") == 0);
-    CHECK(what.find(fragment) != std::string::npos);
-  }
-  CHECK_MESSAGE(thrown, "no parse_error for:\n" << content);
+  netsketch_test::expect_parse_error(
+      f.path().string(), [&] { (void)netsketch::read_track(f.path(), landmarks); }, line, fragment, content);
 }
 
 // A line of `n` landmarks for frame `frame`, coordinates frame*1000 + k.
