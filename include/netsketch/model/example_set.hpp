@@ -34,6 +34,11 @@ class ExampleSet {
            const Eigen::MatrixBase<DE>& expression) {
     const std::string who = "example '" + identity + "' (" + label + ")";
     const Eigen::Index expected = empty() ? neutral.cols() : points();
+    if (neutral.rows() != 2 || expression.rows() != 2)
+      detail::raise_invalid_argument(who + ": expected 2 x n faces, got " +
+                                         std::to_string(neutral.rows()) + " and " +
+                                         std::to_string(expression.rows()) + " rows",
+                                     Status::size_mismatch);
     check_shape((who + ": neutral").c_str(), neutral, expected);
     check_shape((who + ": expression").c_str(), expression, expected);
     if (neutral.cols() == 0)

@@ -1,0 +1,168 @@
+/// @file
+/// ExampleDatabase: example pairs in pixels, aligned into the canonical frame and per component.
+#pragma once
+
+#include <netsketch/core/alignment.hpp>
+#include <netsketch/core/layout.hpp>
+#include <netsketch/core/shape.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/model/example_set.hpp>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace netsketch {
+
+/// A face in a model frame and the similarity that took it there from pixels.
+template <typename Scalar>
+struct FramedFace {
+  Shape<Scalar, Eigen::Dynamic, 2> face;
+  Similarity<Scalar, 2> transform;  ///< pixels (or the face frame, for a component) -> this frame
+};
+
+/// The example pairs of the models, from faces in their photos' pixel frames.
+///
+/// add() normalises each pair into the canonical 300 x 300 frame with its NEUTRAL face's
+/// similarity (core/alignment.hpp): the rigid motion of a component during an expression (a jaw
+/// dropping, brows rising) is kept. component() gives the same pairs restricted to one component
+/// of the layout, each pair moved by the translation that centres ITS neutral component: the
+/// models compare component shapes, not where a component sits on the face, and the expression
+/// component keeps its motion relative to its neutral. Rotation and scale are not re-estimated per
+/// component: the face frame has already fixed them, and a per-component rotation or scale would
+/// erase identity (slanted eyes, a wide mouth) that NET's neutral-similarity term relies on.
+/// Offline only: allocates, throws netsketch::invalid_argument naming the example.
+template <typename Scalar_ = double>
+class ExampleDatabase {
+ public:
+  using Scalar = Scalar_;
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+
+  explicit ExampleDatabase(Layout layout = ibug68(), CanonicalFrame frame = {})
+      : layout_(std::move(layout)), frame_(std::move(frame)) {
+    check_layout(layout_);
+  }
+
+  /// Appends one pair given in pixels. Throws netsketch::invalid_argument naming the identity and
+  /// the label for a wrong landmark count, a non-finite landmark or coincident eye corners.
+  template <typename DN, typename DE>
+  void add(const std::string& identity, const std::string& label,
+           const Eigen::MatrixBase<DN>& neutral_pixels,
+           const Eigen::MatrixBase<DE>& expression_pixels) {
+    const std::string who = "example '" + identity + "' (" + label + ")";
+    check_shape((who + ": neutral").c_str(), neutral_pixels, layout_.point_count);
+    check_shape((who + ": expression").c_str(), expression_pixels, layout_.point_count);
+    NormalizedPair<Scalar> pair;
+    const Status status =
+        normalize_pair(neutral_pixels.template cast<Scalar>(),
+                       expression_pixels.template cast<Scalar>(), layout_, frame_, pair);
+    if (status != Status::ok)
+      detail::raise_invalid_argument(who + ": cannot align to the canonical frame (" +
+                                         std::string(to_string(status)) +
+                                         ": are the eye corners distinct?)",
+                                     status);
+    examples_.add(identity, label, pair.neutral, pair.expression);
+    transforms_.push_back(pair.transform);
+  }
+
+  const Layout& layout() const noexcept { return layout_; }
+  const CanonicalFrame& frame() const noexcept { return frame_; }
+  Eigen::Index size() const noexcept { return examples_.size(); }
+
+  /// The pairs in the canonical frame (whole faces).
+  const ExampleSet<Scalar>& examples() const noexcept { return examples_; }
+  /// The similarity that took pair i's pixels to the canonical frame (its neutral's).
+  const Similarity<Scalar, 2>& transform(Eigen::Index i) const {
+    return transforms_.at(static_cast<std::size_t>(i));
+  }
+
+  /// Any neutral face (pixels) in the canonical frame with its own transform: how a target
+  /// enters the models. Throws like add().
+  template <typename D>
+  FramedFace<Scalar> normalize(const Eigen::MatrixBase<D>& neutral_pixels,
+                               const std::string& name = "target neutral") const {
+    check_shape(name.c_str(), neutral_pixels, layout_.point_count);
+    FramedFace<Scalar> out;
+    const Face pixels = neutral_pixels.template cast<Scalar>();
+    const Status status = canonical_transform(pixels, layout_, frame_, out.transform);
+    if (status != Status::ok)
+      detail::raise_invalid_argument(name + ": cannot align to the canonical frame (" +
+                                         std::string(to_string(status)) + ")",
+                                     status);
+    out.face.resize(2, pixels.cols());
+    (void)out.transform.apply(pixels, out.face);
+    return out;
+  }
+
+  /// The index of the component named `name` in the layout; throws naming it when absent.
+  int component_index(const std::string& name) const {
+    for (std::size_t c = 0; c < layout_.components.size(); ++c)
+      if (layout_.components[c].name == name) return static_cast<int>(c);
+    std::string known;
+    for (const Component& c : layout_.components) known += (known.empty() ? "" : ", ") + c.name;
+    detail::raise_invalid_argument("component: expected one of " + known + ", got '" + name + "'",
+                                   Status::invalid_parameter);
+    return -1;
+  }
+
+  /// Component c's points of a canonical face in the component frame (its centroid at the
+  /// origin), and that translation. For the TARGET's neutral component; the expression
+  /// component then uses the same transform (component_of).
+  template <typename D>
+  FramedFace<Scalar> component_frame(const Eigen::MatrixBase<D>& canonical_neutral, int c) const {
+    const Face points = gather(canonical_neutral, c);
+    FramedFace<Scalar> out;
+    out.transform = Similarity<Scalar, 2>(Scalar(1), Similarity<Scalar, 2>::Rotation::Identity(),
+                                          -points.rowwise().mean());
+    out.face.resize(2, points.cols());
+    (void)out.transform.apply(points, out.face);
+    return out;
+  }
+
+  /// Component c's points of any canonical face moved by `transform` (a neutral's
+  /// component_frame transform). Throws for a bad component or face size.
+  template <typename D>
+  Face component_of(const Eigen::MatrixBase<D>& canonical_face, int c,
+                    const Similarity<Scalar, 2>& transform) const {
+    const Face points = gather(canonical_face, c);
+    Face out(2, points.cols());
+    (void)transform.apply(points, out);
+    return out;
+  }
+
+  /// Every pair restricted to component c, each in its neutral component's frame.
+  ExampleSet<Scalar> component(int c) const {
+    ExampleSet<Scalar> out;
+    for (Eigen::Index i = 0; i < examples_.size(); ++i) {
+      const FramedFace<Scalar> neutral = component_frame(examples_.neutral(i), c);
+      out.add(examples_.identity(i), examples_.label(i), neutral.face,
+              component_of(examples_.expression(i), c, neutral.transform));
+    }
+    return out;
+  }
+
+ private:
+  template <typename D>
+  Face gather(const Eigen::MatrixBase<D>& face, int c) const {
+    if (c < 0 || c >= static_cast<int>(layout_.components.size()))
+      detail::raise_invalid_argument("component: expected an index in [0, " +
+                                         std::to_string(layout_.components.size()) + "), got " +
+                                         std::to_string(c),
+                                     Status::invalid_parameter);
+    check_shape("face", face, layout_.point_count);
+    const std::vector<int>& points = layout_.components[static_cast<std::size_t>(c)].points;
+    Face out(2, static_cast<Eigen::Index>(points.size()));
+    for (std::size_t j = 0; j < points.size(); ++j)
+      out.col(static_cast<Eigen::Index>(j)) = face.col(points[j]).template cast<Scalar>();
+    return out;
+  }
+
+  Layout layout_;
+  CanonicalFrame frame_;
+  ExampleSet<Scalar> examples_;
+  std::vector<Similarity<Scalar, 2>> transforms_;
+};
+
+}  // namespace netsketch

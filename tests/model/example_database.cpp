@@ -1,0 +1,99 @@
+// Tests for model/example_set.hpp and model/example_database.hpp: alignment with the NEUTRAL's
+// transform, component frames, leave-one-out filters, and invalid input.
+#include "model/london_database.hpp"
+#include "test_errors.hpp"
+
+#include <netsketch/model/example_database.hpp>
+
+#include <doctest/doctest.h>
+
+using netsketch::ExampleDatabase;
+using netsketch::ExampleSet;
+using netsketch::Status;
+using netsketch_test::london;
+using netsketch_test::london_database;
+using netsketch_test::message_of;
+
+TEST_CASE("model/example_database: pairs are aligned with their neutral face's transform") {
+  const auto& db = london_database();
+  REQUIRE(db.size() == 82);
+  for (Eigen::Index i = 0; i < db.size(); ++i) {
+    const auto& set = db.examples();
+    // The neutral's outer eye corners land on the frame's targets...
+    CHECK((set.neutral(i).col(36) - Eigen::Vector2d(90, 110)).norm() < 1e-9);
+    CHECK((set.neutral(i).col(45) - Eigen::Vector2d(210, 110)).norm() < 1e-9);
+    // ...and the expression face moved with that same transform, not its own.
+    const Eigen::Matrix2Xd pixels = london("smiling", set.identity(i));
+    Eigen::Matrix2Xd expected(2, 68);
+    REQUIRE(db.transform(i).apply(pixels, expected) == Status::ok);
+    CHECK((set.expression(i) - expected).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  // A smile moves the eye corners a little: had the expression been aligned by its own corners,
+  // they would sit exactly on the targets for every face.
+  double moved = 0;
+  for (Eigen::Index i = 0; i < db.size(); ++i)
+    moved = std::max(moved, (db.examples().expression(i).col(36) - Eigen::Vector2d(90, 110)).norm());
+  CHECK(moved > 1.0);
+}
+
+TEST_CASE("model/example_database: a component set is each pair moved by its neutral component's centring") {
+  const auto& db = london_database();
+  const int mouth = db.component_index("mouth");
+  const ExampleSet<double> set = db.component(mouth);
+  const auto& points = db.layout().components[static_cast<std::size_t>(mouth)].points;
+  REQUIRE(set.size() == db.size());
+  REQUIRE(set.points() == static_cast<Eigen::Index>(points.size()));
+  for (Eigen::Index i = 0; i < set.size(); ++i) {
+    CHECK(set.neutral(i).rowwise().mean().norm() < 1e-9);
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (int p : points) centroid += db.examples().neutral(i).col(p);
+    centroid /= static_cast<double>(points.size());
+    for (std::size_t j = 0; j < points.size(); ++j)
+      CHECK((set.expression(i).col(static_cast<Eigen::Index>(j)) -
+             (db.examples().expression(i).col(points[j]) - centroid))
+                .norm() < 1e-9);
+  }
+  CHECK(message_of([&] { (void)db.component_index("beard"); }, Status::invalid_parameter)
+            .find("'beard'") != std::string::npos);
+  CHECK_THROWS_AS((void)db.component(7), netsketch::invalid_argument);
+}
+
+TEST_CASE("model/example_set: leave-one-out filters never keep the held-out identity") {
+  const ExampleSet<double>& set = london_database().examples();
+  const std::string id = set.identity(5);
+  const ExampleSet<double> rest = set.without_identity(id);
+  CHECK(rest.size() == set.size() - 1);
+  for (Eigen::Index i = 0; i < rest.size(); ++i) CHECK(rest.identity(i) != id);
+  CHECK(set.of_identity(id).size() == 1);
+  CHECK(set.with_label("smiling").size() == set.size());
+  CHECK(set.with_label("anger").size() == 0);
+  CHECK(set.with_label("").size() == set.size());
+  const Eigen::MatrixXd E = set.expression_matrix();
+  CHECK(E.rows() == 136);
+  CHECK(E(2 * 48 + 1, 3) == set.expression(3)(1, 48));
+  const ExampleSet<double> sub = set.subset({4, 2});
+  CHECK(sub.identity(0) == set.identity(4));
+  CHECK(sub.identity(1) == set.identity(2));
+}
+
+TEST_CASE("model/example_database: bad pairs are rejected naming the example") {
+  ExampleDatabase<double> db;
+  const Eigen::Matrix2Xd neutral = london("neutral", "001"), smile = london("smiling", "001");
+  const std::string short_face =
+      message_of([&] { db.add("001", "smiling", neutral, smile.leftCols(67)); }, Status::size_mismatch);
+  CHECK(short_face.find("'001' (smiling): expression: expected 68 landmarks, got 67") != std::string::npos);
+  Eigen::Matrix2Xd nan = neutral;
+  nan(0, 12) = std::nan("");
+  CHECK(message_of([&] { db.add("001", "smiling", nan, smile); }, Status::non_finite_input)
+            .find("landmark 12") != std::string::npos);
+  Eigen::Matrix2Xd collapsed = neutral;
+  collapsed.col(45) = collapsed.col(36);
+  CHECK(message_of([&] { db.add("001", "smiling", collapsed, smile); }, Status::degenerate_input)
+            .find("'001'") != std::string::npos);
+  CHECK(db.size() == 0);  // nothing half-added
+  ExampleSet<double> set;
+  set.add("a", "x", neutral, smile);
+  CHECK(message_of([&] { set.add("b", "x", neutral.leftCols(60), smile.leftCols(60)); },
+                   Status::size_mismatch)
+            .find("'b' (x): neutral: expected 68 landmarks, got 60") != std::string::npos);
+}

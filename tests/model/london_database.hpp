@@ -1,0 +1,22 @@
+/// @file
+/// The London pairs as an ExampleDatabase, built once per test run (82 real smiles).
+#pragma once
+
+#include "test_data.hpp"
+
+#include <netsketch/model/example_database.hpp>
+
+namespace netsketch_test {
+
+/// Every London identity's neutral -> smiling pair, aligned to the canonical frame.
+inline const netsketch::ExampleDatabase<double>& london_database() {
+  static const netsketch::ExampleDatabase<double> db = [] {
+    netsketch::ExampleDatabase<double> out;
+    for (const std::string& id : london_ids())
+      out.add(id, "smiling", london("neutral", id), london("smiling", id));
+    return out;
+  }();
+  return db;
+}
+
+}  // namespace netsketch_test

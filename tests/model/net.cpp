@@ -1,0 +1,298 @@
+// Tests for model/net.hpp, model/neighbour_examples.hpp, model/blendshapes.hpp and core/knn.hpp:
+// the special cases' closed forms, reproduction inside the hull, optimality of Eq. 3 against an
+// independently formed QP, the lambda limit, fixed == dynamic sizes, and invalid input.
+#include "model/london_database.hpp"
+#include "test_errors.hpp"
+
+#include <netsketch/core/knn.hpp>
+#include <netsketch/deformation/offset.hpp>
+#include <netsketch/deformation/parabola_offset.hpp>
+#include <netsketch/deformation/thin_plate_spline.hpp>
+#include <netsketch/model/blendshapes.hpp>
+#include <netsketch/model/evaluation.hpp>
+#include <netsketch/model/net.hpp>
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+
+#include <random>
+
+using Eigen::Index;
+using netsketch::ExampleSet;
+using netsketch::NET;
+using netsketch::NETParameters;
+using netsketch::Offset;
+using netsketch::Status;
+using netsketch_test::london_database;
+using netsketch_test::message_of;
+using Face = Eigen::Matrix2Xd;
+
+namespace {
+
+// London target `id` with every pair of that identity removed from its examples.
+struct LeaveOneOut {
+  ExampleSet<double> rest;
+  Face neutral, smile;
+};
+LeaveOneOut leave_out(Index i) {
+  const ExampleSet<double>& all = london_database().examples();
+  return {all.without_identity(all.identity(i)), all.neutral(i), all.expression(i)};
+}
+
+// Duality gap of Eq. 3 at `a`, with H and f formed the way METHOD.md writes them (uncentred),
+// in long double: a'g - min_i g_i, g = H a + f. Zero exactly at the optimum of a convex QP on
+// the simplex; it bounds the objective's distance from the optimum.
+long double duality_gap(const Eigen::MatrixXd& E, const Eigen::MatrixXd& N, const Eigen::VectorXd& s,
+                        const Eigen::VectorXd& t, double lambda, const Eigen::VectorXd& a) {
+  using LM = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using LV = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const LM El = E.cast<long double>(), Nl = N.cast<long double>();
+  const long double l = lambda;
+  const LV g = 2 * (El.transpose() * (El * a.cast<long double>() - s.cast<long double>())) +
+               2 * l * (Nl.transpose() * (Nl * a.cast<long double>() - t.cast<long double>()));
+  return a.cast<long double>().dot(g) - g.minCoeff();
+}
+
+}  // namespace
+
+TEST_CASE("core/knn: nearest columns, nearest first, ties by index") {
+  Eigen::MatrixXd columns(1, 5);
+  columns << 4, 1, 3, 1, 0;
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 1.0);
+  const netsketch::Neighbours nn = netsketch::nearest_neighbours(columns, q, 4);
+  CHECK(nn.index == std::vector<Index>{1, 3, 4, 2});
+  CHECK(nn.squared_distance == std::vector<double>{0, 0, 1, 4});
+  CHECK_THROWS_AS(netsketch::nearest_neighbours(columns, q, 6), netsketch::invalid_argument);
+  CHECK_THROWS_AS(netsketch::nearest_neighbours(columns, q, 0), netsketch::invalid_argument);
+}
+
+TEST_CASE("model/net: the neighbours are the k nearest example neutrals (brute force)") {
+  const LeaveOneOut loo = leave_out(0);
+  const NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{12, 0.5});
+  std::vector<std::pair<double, Index>> all;
+  for (Index i = 0; i < loo.rest.size(); ++i)
+    all.emplace_back((loo.rest.neutral(i) - loo.neutral).squaredNorm(), i);
+  std::sort(all.begin(), all.end());
+  for (Index j = 0; j < 12; ++j) {
+    CHECK(net.neighbours().index[static_cast<std::size_t>(j)] == all[static_cast<std::size_t>(j)].second);
+    // F_j is the Offset learned from that neighbour, applied to the target.
+    const Index i = all[static_cast<std::size_t>(j)].second;
+    const Face expected = loo.neutral + (loo.rest.expression(i) - loo.rest.neutral(i));
+    CHECK((net.synthesized(j) - expected).cwiseAbs().maxCoeff() < 1e-9);
+  }
+}
+
+TEST_CASE("model/net: special case 2 with k = 1 is the nearest neighbour's F applied to the target") {
+  for (Index i : {Index(0), Index(17), Index(60)}) {
+    const LeaveOneOut loo = leave_out(i);
+    const NET<netsketch::ThinPlateSpline<double>> net(loo.rest, loo.neutral, NETParameters{1, 1.0});
+    const Index nn = net.neighbours().index[0];
+    const netsketch::ThinPlateSpline<double> tps(loo.rest.neutral(nn));
+    auto ws = tps.make_workspace();
+    REQUIRE(tps.fit(loo.rest.expression(nn), ws) == Status::ok);
+    Face expected(2, 68);
+    REQUIRE(tps.apply(ws, loo.neutral, expected) == Status::ok);
+    Eigen::VectorXd a;
+    const Face synthesized = net.synthesize(&a);
+    CHECK(a.size() == 1);
+    CHECK(a(0) == doctest::Approx(1.0));
+    CHECK((synthesized - expected).cwiseAbs().maxCoeff() < 1e-9);
+  }
+}
+
+TEST_CASE("model/net: special case 2 weights minimise the neutral distance on the simplex") {
+  const LeaveOneOut loo = leave_out(3);
+  const NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{10, 1.0});
+  Eigen::VectorXd a;
+  const Face synthesized = net.synthesize(&a);
+  const Eigen::MatrixXd& N = net.examples().neutral;
+  const Eigen::VectorXd t = netsketch::as_flat(loo.neutral);
+  // Eq. 8 is Eq. 3 with the expression term removed: E = 0.
+  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(N.rows(), N.cols());
+  CHECK(double(duality_gap(zero, N, Eigen::VectorXd::Zero(N.rows()), t, 1.0, a)) <
+        1e-9 * t.squaredNorm());
+  CHECK(a.minCoeff() >= 0);
+  CHECK(a.sum() == doctest::Approx(1.0));
+  // S = sum a_i F_i(t).
+  CHECK((netsketch::as_flat(synthesized) - net.examples().synthesized * a).norm() < 1e-9);
+}
+
+TEST_CASE("model/net: with lambda = 0 and no noise, an expression inside the synthesised hull is reproduced") {
+  const LeaveOneOut loo = leave_out(9);
+  NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{8, 0.0});
+  Eigen::VectorXd w(8);
+  w << 0.3, 0.0, 0.25, 0.05, 0.1, 0.0, 0.2, 0.1;
+  const Eigen::VectorXd inside = net.examples().synthesized * w;
+  const Face s = Eigen::Map<const Face>(inside.data(), 2, 68);
+  Face out(2, 68);
+  REQUIRE(net.reconstruct(s, out) == Status::ok);
+  CHECK((out - s).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK(net.residual() < 1e-12);
+  CHECK(net.weights().sum() == doctest::Approx(1.0));
+}
+
+TEST_CASE("model/net: reconstruct solves Eq. 3 as METHOD.md writes it (real London noise)") {
+  std::mt19937_64 rng(4);
+  for (double lambda : {0.0, 0.1, 1.0, 10.0})
+    for (Index i : {Index(1), Index(40)}) {
+      const LeaveOneOut loo = leave_out(i);
+      NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{20, lambda});
+      Face noisy = loo.smile;
+      netsketch::add_gaussian_noise(noisy, 16.0, rng);
+      Face out(2, 68);
+      REQUIRE(net.reconstruct(noisy, out) == Status::ok);
+      const Eigen::VectorXd a = net.weights();
+      CHECK(a.minCoeff() >= 0);
+      CHECK(a.sum() == doctest::Approx(1.0).epsilon(1e-12));
+      const Eigen::VectorXd s = netsketch::as_flat(noisy), t = netsketch::as_flat(loo.neutral);
+      const long double scale = 2 * (s.squaredNorm() + lambda * t.squaredNorm());
+      CHECK(double(duality_gap(net.examples().synthesized, net.examples().neutral, s, t, lambda, a) /
+                   scale) < 1e-12);
+      // Eq. 4 and the residual agree with the weights.
+      const Eigen::VectorXd rebuilt = net.examples().synthesized * a;
+      CHECK((netsketch::as_flat(out) - rebuilt).norm() < 1e-9);
+      CHECK(double(net.residual()) == doctest::Approx((rebuilt - s).squaredNorm()).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("model/net: a large lambda gives special case 2 whatever the signal") {
+  const LeaveOneOut loo = leave_out(22);
+  NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{10, 1e8});
+  const Face known = net.synthesize();
+  Face out(2, 68);
+  Face wild = loo.smile;
+  wild.row(1).array() += 40.0;  // far from every example
+  REQUIRE(net.reconstruct(wild, out) == Status::ok);
+  CHECK((out - known).cwiseAbs().maxCoeff() < 1e-3);
+}
+
+TEST_CASE("model/net: fixed sizes give the dynamic result; float follows double") {
+  const LeaveOneOut loo = leave_out(30);
+  NET<Offset<double>> dynamic(loo.rest, loo.neutral, NETParameters{10, 0.3});
+  NET<Offset<double, 68>, 10, 68> fixed(loo.rest, loo.neutral, NETParameters{10, 0.3});
+  std::mt19937_64 rng(8);
+  Face noisy = loo.smile;
+  netsketch::add_gaussian_noise(noisy, 9.0, rng);
+  Face a(2, 68), b(2, 68);
+  REQUIRE(dynamic.reconstruct(noisy, a) == Status::ok);
+  REQUIRE(fixed.reconstruct(noisy, b) == Status::ok);
+  CHECK((a - b).cwiseAbs().maxCoeff() < 1e-9);
+
+  ExampleSet<float> rest_f;
+  for (Index i = 0; i < loo.rest.size(); ++i)
+    rest_f.add(loo.rest.identity(i), loo.rest.label(i), loo.rest.neutral(i).cast<float>(),
+               loo.rest.expression(i).cast<float>());
+  NET<Offset<float>> single(rest_f, loo.neutral.cast<float>(), NETParameters{10, 0.3});
+  Eigen::Matrix2Xf c(2, 68);
+  REQUIRE(single.reconstruct(noisy.cast<float>(), c) == Status::ok);
+  CHECK((c.cast<double>() - a).cwiseAbs().maxCoeff() < 1e-2);
+}
+
+TEST_CASE("model/net: the deformation policy is a template parameter (TPS with eta, parabola offset)") {
+  const LeaveOneOut loo = leave_out(11);
+  const auto smooth = [](const Face& source) { return netsketch::ThinPlateSpline<double>(source, 5.0); };
+  NET<netsketch::ThinPlateSpline<double>> tps(loo.rest, loo.neutral, NETParameters{10, 0.1}, smooth);
+  NET<netsketch::ParabolaOffset<double>> parabola(loo.rest, loo.neutral, NETParameters{10, 0.1});
+  // Each synthesised example changes the target's mouth width the way its neighbour's own smile
+  // changed the neighbour's (most smiles widen the mouth; a few real ones narrow it).
+  const auto width = [](const auto& face) { return (face.col(54) - face.col(48)).norm(); };
+  for (const auto* net_examples : {&tps.examples(), &parabola.examples()}) {
+    int agree = 0;
+    for (Index j = 0; j < 10; ++j) {
+      const auto face = Eigen::Map<const Face>(net_examples->synthesized.col(j).data(), 2, 68);
+      const Index i = net_examples->neighbours.index[static_cast<std::size_t>(j)];
+      const double own = width(loo.rest.expression(i)) - width(loo.rest.neutral(i));
+      const double transferred = width(face) - width(loo.neutral);
+      agree += (own > 0) == (transferred > 0);
+    }
+    CHECK(agree >= 9);
+  }
+  Face out(2, 68);
+  CHECK(tps.reconstruct(loo.smile, out) == Status::ok);
+  CHECK(parabola.reconstruct(loo.smile, out) == Status::ok);
+}
+
+TEST_CASE("model/net: NET on one component") {
+  const auto& db = london_database();
+  const int eye = db.component_index("right_eye");
+  const ExampleSet<double> set = db.component(eye);
+  const ExampleSet<double> rest = set.without_identity(set.identity(0));
+  NET<netsketch::ThinPlateSpline<double>> net(rest, set.neutral(0), NETParameters{10, 0.1});
+  Face out(2, set.points());
+  REQUIRE(net.reconstruct(set.expression(0), out) == Status::ok);
+  CHECK(netsketch::mean_squared_error(out, set.expression(0)) < 4.0);
+}
+
+TEST_CASE("model/net: invalid input") {
+  const LeaveOneOut loo = leave_out(2);
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, loo.neutral, NETParameters{0, 1.0}); },
+                   Status::invalid_parameter)
+            .find("k: expected a value in [1, 81]") != std::string::npos);
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, loo.neutral, NETParameters{82, 1.0}); },
+                   Status::invalid_parameter)
+            .find("got 82") != std::string::npos);
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, loo.neutral, NETParameters{5, -1.0}); },
+                   Status::invalid_parameter)
+            .find("lambda") != std::string::npos);
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, loo.neutral, NETParameters{5, std::nan("")}); },
+                   Status::invalid_parameter)
+            .find("lambda") != std::string::npos);
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, loo.neutral.leftCols(60), NETParameters{5, 1.0}); },
+                   Status::size_mismatch)
+            .find("target neutral: expected 68 landmarks, got 60") != std::string::npos);
+  Face nan = loo.neutral;
+  nan(1, 30) = std::nan("");
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, nan, NETParameters{5, 1.0}); },
+                   Status::non_finite_input)
+            .find("landmark 30") != std::string::npos);
+  CHECK(message_of([&] { NET<Offset<double>, 10>(loo.rest, loo.neutral, NETParameters{5, 1.0}); },
+                   Status::size_mismatch)
+            .find("compile-time K") != std::string::npos);
+  CHECK(message_of([&] { NET<Offset<double>>(ExampleSet<double>{}, loo.neutral, NETParameters{5, 1.0}); },
+                   Status::degenerate_input)
+            .find("got 0") != std::string::npos);
+
+  // Per frame: a bad frame returns a status and changes nothing.
+  NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{10, 1.0});
+  Face out = Face::Constant(2, 68, 7.0);
+  REQUIRE(net.reconstruct(loo.smile, out) == Status::ok);
+  const Face good = out;
+  const Eigen::VectorXd weights = net.weights();
+  Face bad = loo.smile;
+  bad(0, 3) = std::numeric_limits<double>::infinity();
+  CHECK(net.reconstruct(bad, out) == Status::non_finite_input);
+  CHECK(net.reconstruct(loo.smile.leftCols(67), out) == Status::size_mismatch);
+  Face wrong(2, 67);
+  CHECK(net.reconstruct(loo.smile, wrong) == Status::size_mismatch);
+  CHECK(out == good);
+  CHECK(net.weights() == weights);
+}
+
+TEST_CASE("model/blendshapes: special case 1 recovers a blend of the face's own examples exactly") {
+  // One London face's neutral and smile plus two synthetic variants: the target's own examples.
+  const ExampleSet<double>& set = london_database().examples();
+  std::vector<Face> own{set.neutral(4), set.expression(4), set.expression(4), set.neutral(4)};
+  own[2].row(1).array() += 3.0 * Eigen::RowVectorXd::LinSpaced(68, 0, 1).array();  // jaw drop-like
+  own[3].row(0) *= 1.02;
+  netsketch::Blendshapes<double> blend(own);
+  const Eigen::Vector4d w(0.1, 0.5, 0.3, 0.1);
+  const Face s = w(0) * own[0] + w(1) * own[1] + w(2) * own[2] + w(3) * own[3];
+  Face out(2, 68);
+  REQUIRE(blend.reconstruct(s, out) == Status::ok);
+  CHECK((out - s).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK((blend.weights() - w).cwiseAbs().maxCoeff() < 1e-7);  // affinely independent: unique
+  // Outside the hull it returns the nearest blend: the residual is orthogonal to every feasible
+  // direction that would lower it (duality gap zero).
+  Face far = s;
+  far.row(0).array() += 5.0;
+  REQUIRE(blend.reconstruct(far, out) == Status::ok);
+  Eigen::MatrixXd E(136, 4);
+  for (Index j = 0; j < 4; ++j) E.col(j) = netsketch::as_flat(own[static_cast<std::size_t>(j)]);
+  const Eigen::VectorXd f = netsketch::as_flat(far);
+  CHECK(double(duality_gap(E, E, f, f, 0.0, blend.weights())) < 1e-9 * f.squaredNorm());
+  CHECK_THROWS_AS(netsketch::Blendshapes<double>(std::vector<Face>{}), netsketch::invalid_argument);
+  std::vector<Face> mixed{own[0], own[1].leftCols(60)};
+  CHECK(message_of([&] { netsketch::Blendshapes<double>{mixed}; }, Status::size_mismatch)
+            .find("example 1: expected 68 landmarks, got 60") != std::string::npos);
+}
