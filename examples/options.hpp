@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace examples {
 
@@ -32,21 +33,29 @@ class Options {
       }
       if (arg.rfind("--", 0) != 0) fail("unexpected argument '" + arg + "'");
       if (i + 1 >= argc) fail(arg + ": missing value");
-      values_[arg] = argv[++i];
+      values_[arg].push_back(argv[++i]);
     }
   }
 
   std::string get(const std::string& name, const std::string& fallback) {
     used_.insert(name);
     const auto it = values_.find(name);
-    return it == values_.end() ? fallback : it->second;
+    if (it == values_.end()) return fallback;
+    if (it->second.size() > 1) fail(name + ": given " + std::to_string(it->second.size()) + " times, expected once");
+    return it->second.front();
   }
   std::string required(const std::string& name) {
     used_.insert(name);
-    const auto it = values_.find(name);
-    if (it == values_.end()) fail(name + ": required");
-    return it->second;
+    if (values_.find(name) == values_.end()) fail(name + ": required");
+    return get(name, "");
   }
+  /// Every value of an option that may repeat (--database A --database B), in order.
+  std::vector<std::string> get_all(const std::string& name) {
+    used_.insert(name);
+    const auto it = values_.find(name);
+    return it == values_.end() ? std::vector<std::string>{} : it->second;
+  }
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
   int get_int(const std::string& name, int fallback) {
     const std::string v = get(name, std::to_string(fallback));
     char* end = nullptr;
@@ -86,7 +95,7 @@ class Options {
   }
 
   std::string usage_;
-  std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> values_;
   std::set<std::string> used_;
 };
 

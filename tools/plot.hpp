@@ -1,0 +1,93 @@
+/// @file
+/// A small SVG line chart for the tools' curves (MSE against noise, SDR against noise).
+#pragma once
+
+#include <netsketch/io/svg.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tools {
+
+struct Series {
+  std::string name;
+  std::string color;
+  std::vector<double> x, y;
+  bool dashed = false;
+};
+
+/// Axis ticks at 1, 2 or 5 times a power of ten, about `count` of them over [lo, hi].
+inline std::vector<double> nice_ticks(double lo, double hi, int count = 6) {
+  const double span = std::max(hi - lo, 1e-12);
+  const double raw = span / count, p = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
+  std::vector<double> out;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) out.push_back(v);
+  return out;
+}
+
+inline std::string tick_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+
+/// Draws the series as polylines with dots, axes from 0 (y) and a legend; saves to `file`.
+inline void save_line_plot(const std::filesystem::path& file, const std::string& title,
+                           const std::string& x_label, const std::string& y_label,
+                           const std::vector<Series>& series) {
+  const double width = 640, height = 420, left = 70, right = 170, top = 40, bottom = 55;
+  double x_lo = 1e300, x_hi = -1e300, y_hi = 0;
+  for (const Series& s : series)
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      x_lo = std::min(x_lo, s.x[i]);
+      x_hi = std::max(x_hi, s.x[i]);
+      if (std::isfinite(s.y[i])) y_hi = std::max(y_hi, s.y[i]);
+    }
+  if (x_lo > x_hi) x_lo = 0, x_hi = 1;
+  if (x_hi == x_lo) x_hi = x_lo + 1;
+  const std::vector<double> y_ticks = nice_ticks(0, y_hi > 0 ? y_hi * 1.05 : 1);
+  const double y_top = y_ticks.back() < y_hi ? y_hi : y_ticks.back();
+  const double pw = width - left - right, ph = height - top - bottom;
+  const auto X = [&](double x) { return left + (x - x_lo) / (x_hi - x_lo) * pw; };
+  const auto Y = [&](double y) { return top + ph - y / y_top * ph; };
+
+  netsketch::SvgDocument svg(width, height);
+  netsketch::SvgStyle paper = netsketch::SvgStyle::line("none", 0);
+  paper.fill = "white";
+  svg.rect(0, 0, width, height, paper);
+  svg.text(left, 24, title, 15);
+  const auto grid = netsketch::SvgStyle::line("#dddddd", 1);
+  const auto axis = netsketch::SvgStyle::line("#333333", 1.2);
+  for (double t : y_ticks) {
+    svg.line(left, Y(t), left + pw, Y(t), grid);
+    svg.text(left - 8, Y(t) + 4, tick_label(t), 11, "end");
+  }
+  for (double t : nice_ticks(x_lo, x_hi, 8)) {
+    svg.line(X(t), top, X(t), top + ph, grid);
+    svg.text(X(t), top + ph + 18, tick_label(t), 11, "middle");
+  }
+  svg.line(left, top + ph, left + pw, top + ph, axis);
+  svg.line(left, top, left, top + ph, axis);
+  svg.text(left + pw / 2, height - 12, x_label, 12, "middle");
+  svg.text(16, top - 10, y_label, 12);
+  double legend_y = top + 10;
+  for (const Series& s : series) {
+    Eigen::Matrix2Xd points(2, static_cast<Eigen::Index>(s.x.size()));
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      points.col(static_cast<Eigen::Index>(i)) << X(s.x[i]), Y(s.y[i]);
+    const auto style = netsketch::SvgStyle::line(s.color, 2, 1.0, s.dashed ? "6 4" : "");
+    svg.polyline(points, false, style);
+    svg.dots(points, 3, s.color);
+    svg.line(left + pw + 15, legend_y, left + pw + 40, legend_y, style);
+    svg.text(left + pw + 46, legend_y + 4, s.name, 12);
+    legend_y += 20;
+  }
+  svg.save(file);
+}
+
+}  // namespace tools
