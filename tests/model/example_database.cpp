@@ -3,6 +3,7 @@
 #include "model/london_database.hpp"
 #include "test_errors.hpp"
 
+#include <netsketch/model/evaluation.hpp>
 #include <netsketch/model/example_database.hpp>
 
 #include <doctest/doctest.h>
@@ -96,4 +97,38 @@ TEST_CASE("model/example_database: bad pairs are rejected naming the example") {
   CHECK(message_of([&] { set.add("b", "x", neutral.leftCols(60), smile.leftCols(60)); },
                    Status::size_mismatch)
             .find("'b' (x): neutral: expected 68 landmarks, got 60") != std::string::npos);
+}
+
+TEST_CASE("model/example_database: stable-point alignment removes the head motion between the photos") {
+  netsketch::ExampleDatabase<double> db(netsketch::ibug68(), {},
+                                        netsketch::ExpressionAlignment::stable_points);
+  const auto& paper = london_database();
+  for (Eigen::Index i = 0; i < 10; ++i) {
+    const std::string id = paper.examples().identity(i);
+    db.add(id, "smiling", london("neutral", id), london("smiling", id));
+  }
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(68);
+  for (int p : netsketch::ibug68_stable_points()) w(p) = 1;
+  double before = 0, after = 0;
+  for (Eigen::Index i = 0; i < 10; ++i) {
+    // The neutral is untouched; the expression's stable points already fit the neutral's best:
+    // a second fit is the identity.
+    CHECK((db.examples().neutral(i) - paper.examples().neutral(i)).cwiseAbs().maxCoeff() < 1e-12);
+    const auto again = netsketch::similarity_procrustes(db.examples().expression(i),
+                                                        db.examples().neutral(i), w);
+    CHECK(std::abs(again.scale() - 1) < 1e-9);
+    CHECK(again.translation().norm() < 1e-7);
+    // It is the paper's expression face moved by one similarity (shape unchanged).
+    const auto move = netsketch::similarity_procrustes(paper.examples().expression(i),
+                                                       db.examples().expression(i));
+    Eigen::Matrix2Xd moved(2, 68);
+    REQUIRE(move.apply(paper.examples().expression(i), moved) == Status::ok);
+    CHECK((moved - db.examples().expression(i)).cwiseAbs().maxCoeff() < 1e-8);
+    before += netsketch::mean_squared_error(paper.examples().expression(i), paper.examples().neutral(i));
+    after += netsketch::mean_squared_error(db.examples().expression(i), db.examples().neutral(i));
+  }
+  CHECK(after < 0.2 * before);  // London: ~636 -> ~18 px^2 over all 82 pairs
+  CHECK_THROWS_AS(netsketch::ExampleDatabase<double>(netsketch::ibug68(), {},
+                                                     netsketch::ExpressionAlignment::stable_points, {3}),
+                  netsketch::invalid_argument);
 }

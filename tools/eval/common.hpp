@@ -58,6 +58,8 @@ inline std::vector<std::string> split(const std::string& text) {
 /// The pairs of every --database source (pair directories, ICT model files), aligned. With no
 /// --database, the London pairs of the data directory.
 struct Database {
+  explicit Database(netsketch::ExpressionAlignment alignment)
+      : db(netsketch::ibug68(), netsketch::CanonicalFrame{}, alignment) {}
   netsketch::ExampleDatabase<double> db;
   std::vector<std::string> sources;  // as given, for the result files
 };
@@ -68,8 +70,18 @@ inline void add_source(Database& out, const std::string& spec) {
   out.sources.push_back(spec);
 }
 
-inline Database load_database(examples::Options& options, const std::string& name) {
-  Database out;
+/// --align neutral (the paper: expression faces keep everything relative to their neutral's
+/// frame) or stable (head motion between the two photos removed on the stable points).
+inline netsketch::ExpressionAlignment parse_alignment(examples::Options& options) {
+  const std::string a = options.get("--align", "neutral");
+  if (a == "neutral") return netsketch::ExpressionAlignment::neutral_transform;
+  if (a == "stable") return netsketch::ExpressionAlignment::stable_points;
+  throw std::invalid_argument("--align: expected neutral or stable, got '" + a + "'");
+}
+
+inline Database load_database(examples::Options& options, const std::string& name,
+                              netsketch::ExpressionAlignment alignment) {
+  Database out(alignment);
   std::vector<std::string> specs = options.get_all(name);
   if (specs.empty() && name == "--database") specs.push_back((options.data_dir() / "london").string());
   for (const std::string& spec : specs) add_source(out, spec);

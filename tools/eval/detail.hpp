@@ -20,7 +20,7 @@ namespace eval {
 
 inline const char* detail_usage =
     "netsketch-eval detail [--database SRC ...] [--expression LABEL] [--size 10] [--raise 8]\n"
-    "    [--variance 4] [--trials 5] [--k N] [--lambda 1] [--seed S] [--limit N] [--data DIR]\n"
+    "    [--variance 4] [--trials 5] [--k N] [--lambda 1] [--seed S] [--limit N] [--align neutral|stable] [--data DIR]\n"
     "    [--out detail.csv] [--figure detail.svg]\n"
     "  Each target (left out) gets its brows (points 17-26) raised by --raise px in both its\n"
     "  neutral and its expression face; the database is --size random pairs of the others.\n"
@@ -28,7 +28,8 @@ inline const char* detail_usage =
     "  raised brows, 0 loses them. brow_mse is the MSE over the brow points.";
 
 inline int detail_command(examples::Options& options) {
-  const Database database = load_database(options, "--database");
+  const netsketch::ExpressionAlignment alignment = parse_alignment(options);
+  const Database database = load_database(options, "--database", alignment);
   const std::string label = choose_label(database.db.examples(), options.get("--expression", ""));
   const long size = options.get_int("--size", 10);
   const double raise = options.get_double("--raise", 8.0);
@@ -98,6 +99,9 @@ inline int detail_command(examples::Options& options) {
     csv.add_comment("netsketch-eval", "detail (paper 6.1.2): raised brows no example has");
     for (const auto& s : database.sources) csv.add_comment("database", s);
     csv.add_comment("expression", label);
+    csv.add_comment("alignment", alignment == netsketch::ExpressionAlignment::stable_points
+                                     ? "stable (head motion removed on points 27-30, 36, 39, 42, 45)"
+                                     : "neutral (each expression face with its neutral's transform)");
     csv.add_comment("setup", "brows raised " + examples::short_number(raise) + " px, " +
                                  std::to_string(size) + " random pairs per target, variance " +
                                  examples::short_number(variance) + ", " + std::to_string(targets.size()) +

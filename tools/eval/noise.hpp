@@ -21,7 +21,7 @@ inline const char* noise_usage =
     "netsketch-eval noise [--database SRC ...] [--targets SRC ...] [--expression LABEL]\n"
     "    [--variances 0,2,4,...,16] [--models net,mm,asm,input] [--k auto|N] [--lambda auto|L]\n"
     "    [--deformation offset|tps|rbf|parabola] [--trials 5] [--seed S] [--limit N]\n"
-    "    [--cv-variance 8] [--cv-folds 20] [--cv-trials 1] [--data DIR]\n"
+    "    [--cv-variance 8] [--cv-folds 20] [--cv-trials 1] [--align neutral|stable] [--data DIR]\n"
     "    [--out results.csv] [--plot mse.svg]\n"
     "  SRC: a pair directory (DIR/neutral/ID.pts + DIR/<label>/ID.pts) or an ICT model file\n"
     "  with options (ict_lm68.txt,identities=40,seed=1). Without --targets every database\n"
@@ -106,8 +106,9 @@ inline std::string model_title(const std::string& model) {
 }
 
 inline int noise_command(examples::Options& options) {
-  const Database database = load_database(options, "--database");
-  Database target_source;
+  const netsketch::ExpressionAlignment alignment = parse_alignment(options);
+  const Database database = load_database(options, "--database", alignment);
+  Database target_source(alignment);
   for (const std::string& spec : options.get_all("--targets")) add_source(target_source, spec);
   const std::string label = choose_label(database.db.examples(), options.get("--expression", ""));
   const std::vector<double> variances =
@@ -160,6 +161,9 @@ inline int noise_command(examples::Options& options) {
     for (const auto& s : database.sources) csv.add_comment("database", s);
     for (const auto& s : target_source.sources) csv.add_comment("targets", s);
     csv.add_comment("expression", label);
+    csv.add_comment("alignment", alignment == netsketch::ExpressionAlignment::stable_points
+                                     ? "stable (head motion removed on points 27-30, 36, 39, 42, 45)"
+                                     : "neutral (each expression face with its neutral's transform)");
     csv.add_comment("target count", std::to_string(targets.size()) + (loo ? " (leave-one-out)" : ""));
     csv.add_comment("deformation", deformation);
     csv.add_comment("net k", std::string(choice.auto_k ? "auto -> " : "") + k_text);

@@ -16,15 +16,16 @@ namespace eval {
 
 inline const char* synthesis_usage =
     "netsketch-eval synthesis [--database SRC ...] [--targets SRC ...] [--expression LABEL]\n"
-    "    [--ks 1,10] [--deformation offset|tps|rbf|parabola] [--limit N] [--data DIR]\n"
+    "    [--ks 1,10] [--deformation offset|tps|rbf|parabola] [--limit N] [--align neutral|stable] [--data DIR]\n"
     "    [--out synthesis.csv] [--figure synthesis.svg]\n"
     "  For every target (left out of its database) the expression is synthesised from the\n"
     "  target's neutral face alone with K neighbours, and compared with its real expression.\n"
     "  'neutral' is the MSE of doing nothing (the neutral face itself).";
 
 inline int synthesis_command(examples::Options& options) {
-  const Database database = load_database(options, "--database");
-  Database target_source;
+  const netsketch::ExpressionAlignment alignment = parse_alignment(options);
+  const Database database = load_database(options, "--database", alignment);
+  Database target_source(alignment);
   for (const std::string& spec : options.get_all("--targets")) add_source(target_source, spec);
   const std::string label = choose_label(database.db.examples(), options.get("--expression", ""));
   std::vector<long> ks;
@@ -85,6 +86,9 @@ inline int synthesis_command(examples::Options& options) {
     csv.add_comment("netsketch-eval", "synthesis (special case 2, Eq. 8); MSE of Eq. 13 in px^2, mean over targets");
     for (const auto& s : database.sources) csv.add_comment("database", s);
     csv.add_comment("expression", label);
+    csv.add_comment("alignment", alignment == netsketch::ExpressionAlignment::stable_points
+                                     ? "stable (head motion removed on points 27-30, 36, 39, 42, 45)"
+                                     : "neutral (each expression face with its neutral's transform)");
     csv.add_comment("target count", std::to_string(targets.size()));
     csv.add_comment("deformation", deformation);
     csv.add_row({"neutral", 0, neutral_mse});

@@ -128,8 +128,11 @@ class SimplexLeastSquares {
     if (s.size() != d_) return Status::size_mismatch;
     // Subtract the mean first: E^T s and E^T m are both large and nearly equal.
     for (Eigen::Index i = 0; i < d_; ++i) point_(i) = static_cast<Scalar>(s(i)) - mean_(i);
-    f_.noalias() = centered_.transpose() * point_;
-    f_ = f_fixed_ - Scalar(2) * f_;
+    // One dot product per (contiguous) example column: as fast as Eigen's transposed GEMV here,
+    // and GCC 12 misreads that GEMV's loop bounds for fixed float sizes
+    // (-Waggressive-loop-optimizations), which a consumer building with -Werror would hit.
+    for (Eigen::Index j = 0; j < qp_.size(); ++j)
+      f_(j) = f_fixed_(j) - Scalar(2) * centered_.col(j).dot(point_);
     return qp_.solve(f_, a);  // rejects a non-finite f, so a NaN in s never reaches a
   }
 

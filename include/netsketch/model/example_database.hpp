@@ -23,6 +23,22 @@ struct FramedFace {
   Similarity<Scalar, 2> transform;  ///< pixels (or the face frame, for a component) -> this frame
 };
 
+/// How an expression face enters the canonical frame.
+enum class ExpressionAlignment {
+  /// With its neutral face's transform (the paper): everything the face did between the two
+  /// shots stays, including any head or camera motion.
+  neutral_transform,
+  /// Then also moved by the similarity that best fits its stable points (ExampleDatabase's
+  /// `stable_points`) onto the neutral's: head motion between two separate photos is removed,
+  /// the components' motion relative to those points stays. The pipeline aligns every tracked
+  /// frame to the source neutral the same way, so its database should match.
+  stable_points,
+};
+
+/// The points of iBUG 68 that move least with expression: nose bridge (27-30) and the four eye
+/// corners (36, 39, 42, 45).
+inline std::vector<int> ibug68_stable_points() { return {27, 28, 29, 30, 36, 39, 42, 45}; }
+
 /// The example pairs of the models, from faces in their photos' pixel frames.
 ///
 /// add() normalises each pair into the canonical 300 x 300 frame with its NEUTRAL face's
@@ -40,10 +56,27 @@ class ExampleDatabase {
   using Scalar = Scalar_;
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
 
-  explicit ExampleDatabase(Layout layout = ibug68(), CanonicalFrame frame = {})
-      : layout_(std::move(layout)), frame_(std::move(frame)) {
+  explicit ExampleDatabase(Layout layout = ibug68(), CanonicalFrame frame = {},
+                           ExpressionAlignment alignment = ExpressionAlignment::neutral_transform,
+                           std::vector<int> stable_points = ibug68_stable_points())
+      : layout_(std::move(layout)), frame_(std::move(frame)), alignment_(alignment),
+        stable_(std::move(stable_points)) {
     check_layout(layout_);
+    if (alignment_ == ExpressionAlignment::stable_points) {
+      if (stable_.size() < 2)
+        detail::raise_invalid_argument("stable_points: expected at least 2 points, got " +
+                                           std::to_string(stable_.size()),
+                                       Status::invalid_parameter);
+      for (int p : stable_)
+        if (p < 0 || p >= layout_.point_count)
+          detail::raise_invalid_argument("stable_points: point " + std::to_string(p) +
+                                             " outside [0, " + std::to_string(layout_.point_count) +
+                                             ")",
+                                         Status::invalid_parameter);
+    }
   }
+
+  ExpressionAlignment alignment() const noexcept { return alignment_; }
 
   /// Appends one pair given in pixels. Throws netsketch::invalid_argument naming the identity and
   /// the label for a wrong landmark count, a non-finite landmark or coincident eye corners.
@@ -63,6 +96,18 @@ class ExampleDatabase {
                                          std::string(to_string(status)) +
                                          ": are the eye corners distinct?)",
                                      status);
+    if (alignment_ == ExpressionAlignment::stable_points) {
+      Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights =
+          Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(layout_.point_count);
+      for (int p : stable_) weights(p) = Scalar(1);
+      Similarity<Scalar, 2> head;
+      const Status fitted = similarity_procrustes(pair.expression, pair.neutral, weights, head);
+      if (fitted != Status::ok)
+        detail::raise_invalid_argument(who + ": cannot fit the stable points (" +
+                                           std::string(to_string(fitted)) + ")",
+                                       fitted);
+      (void)head.apply(pair.expression, pair.expression);
+    }
     examples_.add(identity, label, pair.neutral, pair.expression);
     transforms_.push_back(pair.transform);
   }
@@ -73,7 +118,7 @@ class ExampleDatabase {
 
   /// The pairs in the canonical frame (whole faces).
   const ExampleSet<Scalar>& examples() const noexcept { return examples_; }
-  /// The similarity that took pair i's pixels to the canonical frame (its neutral's).
+  /// The similarity that took pair i's neutral pixels to the canonical frame.
   const Similarity<Scalar, 2>& transform(Eigen::Index i) const {
     return transforms_.at(static_cast<std::size_t>(i));
   }
@@ -161,6 +206,8 @@ class ExampleDatabase {
 
   Layout layout_;
   CanonicalFrame frame_;
+  ExpressionAlignment alignment_;
+  std::vector<int> stable_;
   ExampleSet<Scalar> examples_;
   std::vector<Similarity<Scalar, 2>> transforms_;
 };

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Regenerates the tables and figures of docs/results.md with netsketch-eval (a Release build in
+# build/, as scripts/test.sh makes, or $NETSKETCH_BUILD). Takes a few minutes on 2 cores.
+#   scripts/results.sh [DATA_DIR]     (default ../shared/data, or $NETSKETCH_DATA)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+data=${1:-${NETSKETCH_DATA:-$root/../shared/data}}
+eval_tool="${NETSKETCH_BUILD:-$root/build}/tools/netsketch-eval"
+[ -x "$eval_tool" ] || { echo "results: build first (scripts/test.sh): no $eval_tool" >&2; exit 1; }
+[ -d "$data/london" ] || { echo "results: no london/ in $data (pass the data directory)" >&2; exit 1; }
+out="$root/docs/results"
+fig="$root/docs/figures"
+mkdir -p "$out" "$fig"
+london="$data/london"
+ict="$data/ict/ict_lm68.txt,identities=40,seed=1"
+models=net,mm,asm,input
+
+run() { echo "+ netsketch-eval $*" >&2; "$eval_tool" "$@" | grep -v ' targets$'; }
+
+# London smiles, every target left out of its database; automatic K and lambda.
+for deformation in offset tps parabola; do
+  run noise --database "$london" --models $models --deformation $deformation \
+      --out "$out/noise_london_$deformation.csv" --plot "$fig/noise_london_$deformation.svg"
+done
+# The same with the head motion between the two London photos removed (--align stable).
+for deformation in offset tps; do
+  run noise --database "$london" --align stable --models $models --deformation $deformation \
+      --out "$out/noise_london_stable_$deformation.csv" --plot "$fig/noise_london_stable_$deformation.svg"
+done
+# The paper's parameters, for comparison.
+run noise --database "$london" --models $models --k 10 --lambda 1 \
+    --out "$out/noise_london_paper_k10_l1.csv" --plot "$fig/noise_london_paper_k10_l1.svg"
+# ICT-generated faces, the six basic expressions.
+for e in happiness sadness surprise fear anger disgust; do
+  run noise --database "$ict" --expression $e --models $models --trials 3 \
+      --out "$out/noise_ict_$e.csv" --plot "$fig/noise_ict_$e.svg"
+done
+# Special case 2 (Fig. 9) and the personal detail (6.1.2).
+run synthesis --database "$london" --ks 1,10,40 --out "$out/synthesis_london.csv" \
+    --figure "$fig/synthesis_london.svg"
+run synthesis --database "$ict" --expression surprise --ks 1,10 --out "$out/synthesis_ict_surprise.csv" \
+    --figure "$fig/synthesis_ict_surprise.svg"
+run synthesis --database "$london" --align stable --ks 1,10,40 --out "$out/synthesis_london_stable.csv" \
+    --figure "$fig/synthesis_london_stable.svg"
+run detail --database "$london" --align stable --out "$out/detail_london_stable.csv" \
+    --figure "$fig/detail_london_stable.svg"
+run detail --database "$london" --out "$out/detail_london.csv" --figure "$fig/detail_london.svg"
+echo "results: wrote $out/*.csv and $fig/*.svg" >&2
