@@ -4,7 +4,8 @@
 #   scripts/results.sh [DATA_DIR]     (default ../shared/data, or $NETSKETCH_DATA)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-data=${1:-${NETSKETCH_DATA:-$root/../shared/data}}
+cd "$root"  # the result files record the data paths as given: relative ones read better
+data=${1:-${NETSKETCH_DATA:-../shared/data}}
 eval_tool="${NETSKETCH_BUILD:-$root/build}/tools/netsketch-eval"
 [ -x "$eval_tool" ] || { echo "results: build first (scripts/test.sh): no $eval_tool" >&2; exit 1; }
 [ -d "$data/london" ] || { echo "results: no london/ in $data (pass the data directory)" >&2; exit 1; }

@@ -117,11 +117,13 @@ inline int detail_command(examples::Options& options) {
     paper.fill = "white";
     svg.rect(0, 0, 3 * 250 + 20, 300, paper);
     const Face truth = targets[0].expression + detail;
+    svg.text(10, 18, targets[0].identity + ": truth with raised brows (black), reconstruction (colour), database of " +
+                         std::to_string(size) + " pairs, noise variance " + examples::short_number(variance), 12);
     for (std::size_t i = 0; i < 3; ++i) {
-      svg.begin_group(10 + 250.0 * static_cast<double>(i) - 20, -30, 0.8);
+      svg.begin_group(10 + 250.0 * static_cast<double>(i) - 20, -20, 0.8);
       examples::draw_face(svg, truth, netsketch::SvgStyle::line("#222", 1.2));
       examples::draw_face(svg, shown[i], netsketch::SvgStyle::line(i == 0 ? "#d62728" : i == 1 ? "#1f77b4" : "#2ca02c", 1.4));
-      svg.text(150, 355, models[i] + " (colour) vs truth with raised brows (black)", 13, "middle");
+      svg.text(150, 350, i == 0 ? "NET" : i == 1 ? "morphable model" : "ASM", 15, "middle");
       svg.end_group();
     }
     svg.save(figure_path);

@@ -114,10 +114,10 @@ inline int synthesis_command(examples::Options& options) {
         examples::draw_face(svg, targets[index].expression, netsketch::SvgStyle::line("#222", 1.2));
         if (j == 0) {
           examples::draw_face(svg, targets[index].neutral, netsketch::SvgStyle::line("#999", 1.2, 1.0, "3 2"));
-          svg.text(150, 335, targets[index].identity + ": neutral (grey)", 14, "middle");
+          svg.text(150, 318, targets[index].identity + ": neutral (grey)", 14, "middle");
         } else {
           examples::draw_face(svg, faces[index][j - 1], netsketch::SvgStyle::line(colors[(j - 1) % 4], 1.4));
-          svg.text(150, 335, "K = " + std::to_string(ks[j - 1]) + ", MSE " +
+          svg.text(150, 318, "K = " + std::to_string(ks[j - 1]) + ", MSE " +
                                  examples::short_number(mse[index][j - 1]), 14, "middle");
         }
         svg.end_group();
