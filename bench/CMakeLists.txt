@@ -21,6 +21,9 @@ else()
   target_compile_definitions(simplex_qp PRIVATE NETSKETCH_BENCH_HAVE_ALGLIB=0)
 endif()
 
+# The models' per-frame reconstruct (morphable model, ASM; NET joins as one more fixture).
+netsketch_benchmark(models)
+
 # Deformation policies (TPS, RBF, parabola curves): one executable from bench/deformation*.cpp.
 file(GLOB NETSKETCH_DEFORMATION_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deformation*.cpp)
 if(NETSKETCH_DEFORMATION_BENCH)
