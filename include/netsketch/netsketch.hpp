@@ -7,7 +7,27 @@
 #include <netsketch/status.hpp>
 
 #include <netsketch/core/alignment.hpp>
+#include <netsketch/core/knn.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/core/simplex_qp.hpp>
+
+#include <netsketch/deformation/concepts.hpp>
+#include <netsketch/deformation/offset.hpp>
+#include <netsketch/deformation/parabola.hpp>
+#include <netsketch/deformation/parabola_offset.hpp>
+#include <netsketch/deformation/radial_basis.hpp>
+#include <netsketch/deformation/thin_plate_spline.hpp>
+
+#include <netsketch/model/active_shape_model.hpp>
+#include <netsketch/model/blendshapes.hpp>
+#include <netsketch/model/displacement_transfer.hpp>
+#include <netsketch/model/evaluation.hpp>
+#include <netsketch/model/example_database.hpp>
+#include <netsketch/model/example_set.hpp>
+#include <netsketch/model/morphable_model.hpp>
+#include <netsketch/model/neighbour_examples.hpp>
+#include <netsketch/model/net.hpp>
+#include <netsketch/model/parameter_selection.hpp>
+#include <netsketch/model/simplex_reconstruction.hpp>
