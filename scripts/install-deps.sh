@@ -9,6 +9,7 @@ packages=(
   doctest-dev                 # tests
   libbenchmark-dev            # benchmarks
   libalglib-dev               # benchmark peer (ALGLIB's dense QP solvers)
+  clang-14 libclang-rt-14-dev # scripts/fuzz.sh: clang++-14 and its libFuzzer/sanitizer runtimes
 )
 
 missing=()
