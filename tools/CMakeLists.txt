@@ -4,6 +4,12 @@ target_link_libraries(netsketch-eval PRIVATE netsketch::netsketch Threads::Threa
 target_compile_definitions(netsketch-eval PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
 netsketch_warnings(netsketch-eval)
 
+# netsketch-animate: the main job (a sketch animated by a tracked performance).
+add_executable(netsketch-animate animate/main.cpp)
+target_link_libraries(netsketch-animate PRIVATE netsketch::netsketch Threads::Threads)
+target_compile_definitions(netsketch-animate PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
+netsketch_warnings(netsketch-animate)
+
 if(NETSKETCH_BUILD_TESTS)
   # End to end on a subset of the real London pairs: the CSV and plot must appear, and at
   # variance 16 NET must beat the morphable model and the noisy input (checked in the script).
@@ -11,4 +17,19 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-eval>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/eval_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_noise.cmake)
+  add_test(NAME tool_animate
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate.cmake)
+endif()
+
+# netsketch-track (tools/track): the video front end, built only when dlib and OpenCV are
+# installed (scripts/install-deps.sh --video); without them the rest of the build is unchanged.
+find_package(dlib QUIET)
+find_package(OpenCV QUIET COMPONENTS core imgproc videoio)
+if(dlib_FOUND AND OpenCV_FOUND)
+  add_subdirectory(track)
+else()
+  message(STATUS "netsketch-track skipped: dlib and OpenCV not found "
+                 "(Debian: libdlib-dev libdlib-data libopencv-dev, or scripts/install-deps.sh --video)")
 endif()

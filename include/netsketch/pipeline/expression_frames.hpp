@@ -1,0 +1,131 @@
+/// @file
+/// choose_expression_frames: which frames of a performance show the known expressions best.
+#pragma once
+
+#include <netsketch/core/shape.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/model/example_set.hpp>
+#include <netsketch/pipeline/source_alignment.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace netsketch {
+
+/// One known expression and the frame chosen to show it.
+struct ExpressionFrame {
+  std::string label;
+  Eigen::Index frame = -1;  ///< index into the frames given (-1: none matched)
+  double score = 0;         ///< see choose_expression_frames
+};
+
+/// For each label, the frame whose change from the neutral frame best matches the database's
+/// mean expression change for that label (the mean of expression - neutral over its pairs; the
+/// database should be aligned with ExpressionAlignment::stable_points like the frames, which
+/// SourceAlignment removes the head motion from). The score is the cosine between the two
+/// changes times min(1, |frame change| / |mean change|): the direction must match and the
+/// expression must be about as strong. Labels take frames greedily, best score first, and no
+/// frame serves two labels (two labels on one frame would make level 1's weights ambiguous); a
+/// label whose best remaining score is below `min_score` gets frame -1. Offline: allocates;
+/// throws netsketch::invalid_argument for a label without examples or frames of the wrong size.
+template <typename Scalar>
+std::vector<ExpressionFrame> choose_expression_frames(
+    const SourceAlignment<Scalar>& source,
+    const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
+    const ExampleSet<Scalar>& examples, const std::vector<std::string>& labels,
+    double min_score = 0.3) {
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  const Eigen::Index n = source.points();
+  std::vector<Face> change;
+  for (std::size_t f = 0; f < frames_pixels.size(); ++f) {
+    Face aligned(2, n);
+    Similarity<Scalar, 2> head;
+    const Status s = source.align(frames_pixels[f], aligned, head);
+    if (s == Status::size_mismatch)
+      detail::raise_invalid_argument("frame " + std::to_string(f) + ": expected " +
+                                         std::to_string(n) + " landmarks, got " +
+                                         std::to_string(frames_pixels[f].cols()),
+                                     s);
+    change.push_back(s == Status::ok ? Face(aligned - source.neutral_canonical())
+                                     : Face::Zero(2, n));  // a lost face matches nothing
+  }
+  // scores[l][f]
+  std::vector<std::vector<double>> scores(labels.size(), std::vector<double>(frames_pixels.size(), 0));
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    const ExampleSet<Scalar> pairs = examples.with_label(labels[l]);
+    if (pairs.empty())
+      detail::raise_invalid_argument("choose_expression_frames: no example of '" + labels[l] + "'",
+                                     Status::invalid_parameter);
+    if (pairs.points() != n)
+      detail::raise_invalid_argument("choose_expression_frames: examples have " +
+                                         std::to_string(pairs.points()) + " landmarks, frames " +
+                                         std::to_string(n),
+                                     Status::size_mismatch);
+    Face mean = Face::Zero(2, n);
+    for (Eigen::Index i = 0; i < pairs.size(); ++i) mean += pairs.expression(i) - pairs.neutral(i);
+    mean /= static_cast<Scalar>(pairs.size());
+    const double mean_norm = static_cast<double>(mean.norm());
+    for (std::size_t f = 0; f < change.size(); ++f) {
+      const double norm = static_cast<double>(change[f].norm());
+      if (norm == 0 || mean_norm == 0) continue;
+      const double cosine = static_cast<double>((change[f].array() * mean.array()).sum()) / (norm * mean_norm);
+      scores[l][f] = cosine * std::min(1.0, norm / mean_norm);
+    }
+  }
+  std::vector<ExpressionFrame> out(labels.size());
+  std::vector<bool> label_done(labels.size(), false), frame_used(frames_pixels.size(), false);
+  for (std::size_t round = 0; round < labels.size(); ++round) {
+    double best = -2;
+    std::size_t best_l = 0, best_f = 0;
+    for (std::size_t l = 0; l < labels.size(); ++l)
+      if (!label_done[l])
+        for (std::size_t f = 0; f < frames_pixels.size(); ++f)
+          if (!frame_used[f] && scores[l][f] > best) best = scores[l][f], best_l = l, best_f = f;
+    if (best == -2) break;
+    label_done[best_l] = true;
+    out[best_l].label = labels[best_l];
+    out[best_l].score = best;
+    if (best >= min_score) {
+      out[best_l].frame = static_cast<Eigen::Index>(best_f);
+      frame_used[best_f] = true;
+    }
+  }
+  for (std::size_t l = 0; l < labels.size(); ++l) out[l].label = labels[l];
+  return out;
+}
+
+}  // namespace netsketch
+
+namespace netsketch {
+
+/// The frame that looks most neutral: least Procrustes distance (a similarity fitted on all
+/// points) to the mean neutral face of the examples. Across one performance the identity is
+/// constant, so what the distance sees is mostly the expression. Returns -1 when no frame can be
+/// aligned. Offline: allocates.
+template <typename Scalar>
+Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
+                                  const ExampleSet<Scalar>& examples) {
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  if (examples.empty()) return -1;
+  Face mean = Face::Zero(2, examples.points());
+  for (Eigen::Index i = 0; i < examples.size(); ++i) mean += examples.neutral(i);
+  mean /= static_cast<Scalar>(examples.size());
+  Eigen::Index best = -1;
+  double best_distance = 0;
+  Face aligned(2, examples.points());
+  for (std::size_t f = 0; f < frames_pixels.size(); ++f) {
+    if (frames_pixels[f].cols() != examples.points()) continue;
+    Similarity<Scalar, 2> to_mean;
+    if (similarity_procrustes(frames_pixels[f], mean, to_mean) != Status::ok) continue;
+    if (to_mean.apply(frames_pixels[f], aligned) != Status::ok) continue;
+    const double d = static_cast<double>((aligned - mean).squaredNorm());
+    if (best < 0 || d < best_distance) best = static_cast<Eigen::Index>(f), best_distance = d;
+  }
+  return best;
+}
+
+}  // namespace netsketch

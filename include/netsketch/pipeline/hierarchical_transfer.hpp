@@ -1,0 +1,126 @@
+/// @file
+/// HierarchicalTransfer<Levels...>: the levels of the hierarchy composed at compile time, with an
+/// offline prepare() and a per-frame step() (METHOD.md, "Hierarchical expression transfer").
+#pragma once
+
+#include <netsketch/core/shape.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/pipeline/component_level.hpp>
+#include <netsketch/pipeline/render_level.hpp>
+#include <netsketch/pipeline/structure_level.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>
+#include <netsketch/status.hpp>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <tuple>
+#include <type_traits>
+
+namespace netsketch {
+
+/// One frame's result, in the TARGET's pixel frame (the frame of its neutral feature points and
+/// sketch). make_output() sizes it; step() writes it only when the whole frame succeeded.
+template <typename Scalar>
+struct TransferOutput {
+  Shape<Scalar, Eigen::Dynamic, 2> landmarks;              ///< the target's animated feature points
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_points;  ///< warped stroke points (level 3)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights;        ///< level 1's b over the known expressions
+};
+
+/// The hierarchy's levels, in order; the first must be StructureLevel (every other level reads
+/// its curve samples or its face). For example
+///
+///   HierarchicalTransfer<StructureLevel<float>>                                  level 1 only
+///   HierarchicalTransfer<StructureLevel<float>, ComponentLevel<ThinPlateSpline<float>>>
+///   HierarchicalTransfer<StructureLevel<float>, ComponentLevel<Offset<float>>, RenderLevel<float>>
+///
+/// prepare() builds everything (allocates, throws netsketch::invalid_argument naming the input);
+/// step() is noexcept, allocates nothing and commits its output only when the whole frame
+/// succeeded: a frame with a lost face (NaN, a wrong count) leaves the last good output in place.
+template <typename... Levels>
+class HierarchicalTransfer {
+  using First = std::tuple_element_t<0, std::tuple<Levels...>>;
+
+ public:
+  using Scalar = typename First::Scalar;
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  static_assert(std::is_same_v<First, StructureLevel<Scalar>>,
+                "HierarchicalTransfer: the first level must be StructureLevel (level 1)");
+  static_assert((std::is_same_v<typename Levels::Scalar, Scalar> && ...),
+                "HierarchicalTransfer: every level must use one Scalar");
+  static constexpr bool renders = (... || (Levels::level == 3));
+
+  /// Offline: the context and every level. Allocates; throws netsketch::invalid_argument.
+  void prepare(const TransferInputs<Scalar>& inputs, const TransferSettings& settings = {}) {
+    context_.emplace(inputs, settings);
+    frame_ = TransferFrame<Scalar>{};
+    frame_.source.setZero(2, context_->layout.point_count);
+    std::apply([&](auto&... level) { (level.prepare(*context_, frame_), ...); }, levels_);
+    landmarks_.setZero(2, context_->layout.point_count);
+    sketch_.setZero(2, renders ? context_->sketch_canonical.cols() : 0);
+  }
+
+  /// An output of the right sizes (allocates; call once, offline).
+  TransferOutput<Scalar> make_output() const {
+    TransferOutput<Scalar> out;
+    out.landmarks = landmarks_;
+    out.sketch_points = sketch_;
+    out.weights.setZero(frame_.weights.size());
+    return out;
+  }
+
+  /// Per frame: the performer's landmarks (2 x n pixels; any Eigen expression, e.g. a Map of an
+  /// interleaved float buffer) to the animated target. Returns not_initialized, size_mismatch
+  /// (input or output sizes), non_finite_input, or a level's status; `out` is unchanged unless ok.
+  /// Never allocates, never throws.
+  template <typename DF>
+  [[nodiscard]] Status step(const Eigen::MatrixBase<DF>& frame_pixels,
+                            TransferOutput<Scalar>& out) noexcept {
+    if (!context_) return Status::not_initialized;
+    if (out.landmarks.cols() != landmarks_.cols() || out.landmarks.rows() != 2 ||
+        out.sketch_points.cols() != sketch_.cols() || out.weights.size() != frame_.weights.size())
+      return Status::size_mismatch;
+    Status s = context_->source.align(frame_pixels, frame_.source, frame_.head);
+    if (s != Status::ok) return s;
+    s = run_levels(std::index_sequence_for<Levels...>{});
+    if (s != Status::ok) return s;
+    // Back to the target's pixels, optionally through the performer's head motion first.
+    const Similarity<Scalar, 2> back =
+        context_->settings.reapply_head_motion
+            ? context_->target_canonical.inverse() * frame_.head
+            : context_->target_canonical.inverse();
+    s = back.apply(frame_.face, landmarks_);
+    if (s != Status::ok) return s;
+    if constexpr (renders) {
+      s = back.apply(frame_.sketch, sketch_);
+      if (s != Status::ok) return s;
+    }
+    out.landmarks = landmarks_;
+    out.sketch_points = sketch_;
+    out.weights = frame_.weights;
+    return Status::ok;
+  }
+
+  const TransferContext<Scalar>& context() const { return *context_; }
+  const TransferFrame<Scalar>& frame() const noexcept { return frame_; }
+  template <std::size_t I>
+  const auto& level() const noexcept { return std::get<I>(levels_); }
+
+ private:
+  template <std::size_t... I>
+  Status run_levels(std::index_sequence<I...>) noexcept {
+    Status s = Status::ok;
+    // Left to right, stopping at the first failure.
+    ((s = (s == Status::ok ? std::get<I>(levels_).step(*context_, frame_) : s)), ...);
+    return s;
+  }
+
+  std::optional<TransferContext<Scalar>> context_;
+  std::tuple<Levels...> levels_;
+  TransferFrame<Scalar> frame_;
+  Face landmarks_;
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_;
+};
+
+}  // namespace netsketch

@@ -1,0 +1,48 @@
+/// @file
+/// RenderLevel: level 3 of the hierarchy, the sketch's strokes warped by the motion of its
+/// feature points.
+#pragma once
+
+#include <netsketch/deformation/thin_plate_spline.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+
+namespace netsketch {
+
+/// Offline: a thin-plate spline on the target's neutral feature points (canonical) and its
+/// evaluator for the sketch's stroke points, which never change: a frame's warp is one product.
+/// Per frame: the stroke points moved by the spline taking the neutral feature points to the
+/// current expression (the latest level's face). Widths, colours and layers are the sketch's own
+/// and are not touched here.
+template <typename Scalar_>
+class RenderLevel {
+ public:
+  using Scalar = Scalar_;
+  static constexpr int level = 3;
+
+  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
+    if (ctx.sketch_canonical.cols() == 0)
+      detail::raise_invalid_argument("level 3: the sketch has no stroke points",
+                                     Status::degenerate_input);
+    spline_.emplace(ctx.target_neutral, regularization_);
+    evaluator_.emplace(spline_->make_evaluator(ctx.sketch_canonical));
+    frame.sketch = ctx.sketch_canonical;
+  }
+
+  /// Per frame. Never allocates, never throws.
+  [[nodiscard]] Status step(const TransferContext<Scalar>&, TransferFrame<Scalar>& frame) noexcept {
+    return evaluator_->apply(frame.face, frame.sketch);
+  }
+
+ private:
+  double regularization_ = 0;  // interpolate: the feature points are level 2's result
+  std::optional<ThinPlateSpline<Scalar>> spline_;
+  std::optional<typename ThinPlateSpline<Scalar>::Evaluator> evaluator_;
+};
+
+}  // namespace netsketch

@@ -1,0 +1,95 @@
+/// @file
+/// StructureLevel: level 1 of the hierarchy, the structure curves animated by weights over the
+/// source's known expressions (METHOD.md, "Level 1").
+#pragma once
+
+#include <netsketch/deformation/parabola_offset.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/model/blendshapes.hpp>
+#include <netsketch/model/net.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace netsketch {
+
+/// Offline: the target's known expressions synthesised by special case 2 (Eq. 8) with
+/// ParabolaOffset F_i (a neighbour's change of structure-curve parameters, in each curve's own
+/// frame), and both sides' curve samples for every known expression (the neutral included).
+/// Per frame: the source frame's curve samples U_new, b = argmin ||U_new - sum b_i U_i|| on the
+/// simplex (special case 1), then V_new = sum b_i V_i and the target face sum b_i F_i. The
+/// samples are what level 2's correspondence splines need; blending samples rather than curve
+/// parameters keeps the blend linear in points (parameters mix pixels and curve-relative units).
+template <typename Scalar_>
+class StructureLevel {
+ public:
+  using Scalar = Scalar_;
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  static constexpr int level = 1;
+
+  /// Allocates; throws netsketch::invalid_argument when the database has no pair of a known
+  /// expression's label (naming it) or a curve fit fails.
+  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
+    const ExampleSet<Scalar>& all = ctx.database->examples();
+    target_faces_.clear();
+    target_samples_.clear();
+    std::vector<Face> source_samples;
+    for (std::size_t i = 0; i < ctx.labels.size(); ++i) {
+      Face target = ctx.target_neutral;
+      if (i > 0) {
+        const ExampleSet<Scalar> examples = all.with_label(ctx.labels[i]);
+        if (examples.empty())
+          detail::raise_invalid_argument("level 1: the database has no example of '" +
+                                             ctx.labels[i] + "'",
+                                         Status::invalid_parameter);
+        const Eigen::Index k = std::min(ctx.settings.synthesis_k, examples.size());
+        const NET<ParabolaOffset<Scalar>> net(examples, ctx.target_neutral, {k, 0.0});
+        target = net.synthesize();
+      }
+      target_faces_.push_back(target);
+      target_samples_.push_back(ctx.sample_curves(target));
+      source_samples.push_back(ctx.sample_curves(ctx.source_known[i]));
+    }
+    blend_.emplace(source_samples);
+    params_ = ctx.curves.make_parameters();
+    scratch_.setZero(2, ctx.sample_count());
+    frame.source_samples.setZero(2, ctx.sample_count());
+    frame.target_samples.setZero(2, ctx.sample_count());
+    frame.face = ctx.target_neutral;
+    frame.weights.setZero(static_cast<Eigen::Index>(ctx.labels.size()));
+  }
+
+  /// Per frame. Never allocates, never throws; `frame` is left partly written on error (the
+  /// transfer commits nothing then).
+  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) noexcept {
+    Status s = ctx.sample_curves(frame.source, params_, frame.source_samples);
+    if (s != Status::ok) return s;
+    s = blend_->reconstruct(frame.source_samples, scratch_);
+    if (s != Status::ok) return s;
+    frame.weights = blend_->weights();
+    frame.target_samples.setZero();
+    frame.face.setZero();
+    for (std::size_t i = 0; i < target_faces_.size(); ++i) {
+      const Scalar b = frame.weights(static_cast<Eigen::Index>(i));
+      frame.target_samples += b * target_samples_[i];
+      frame.face += b * target_faces_[i];
+    }
+    return Status::ok;
+  }
+
+  /// The target's known expression faces (canonical), [0] its neutral face.
+  const std::vector<Face>& target_expressions() const noexcept { return target_faces_; }
+
+ private:
+  std::vector<Face> target_faces_, target_samples_;
+  std::optional<Blendshapes<Scalar>> blend_;
+  typename StructureCurves<Scalar>::Parameters params_;
+  Face scratch_;
+};
+
+}  // namespace netsketch

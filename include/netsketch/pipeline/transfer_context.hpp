@@ -1,0 +1,182 @@
+/// @file
+/// What the hierarchy's levels share: the offline inputs and settings (TransferInputs,
+/// TransferSettings), the prepared data (TransferContext) and one frame's working state
+/// (TransferFrame).
+#pragma once
+
+#include <netsketch/core/alignment.hpp>
+#include <netsketch/core/layout.hpp>
+#include <netsketch/core/shape.hpp>
+#include <netsketch/deformation/parabola.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/model/example_database.hpp>
+#include <netsketch/model/net.hpp>
+#include <netsketch/model/parameter_selection.hpp>
+#include <netsketch/pipeline/source_alignment.hpp>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace netsketch {
+
+/// The offline inputs of HierarchicalTransfer::prepare, all in pixels of their own images.
+template <typename Scalar>
+struct TransferInputs {
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  /// Example pairs of other people; align them with ExpressionAlignment::stable_points so they
+  /// match the head-motion-free source frames. Must outlive prepare() only.
+  const ExampleDatabase<Scalar>* database = nullptr;
+  Face source_neutral;                          ///< the performer's neutral frame
+  std::vector<std::string> expression_labels;   ///< the known expressions of level 1 ...
+  std::vector<Face> source_expressions;         ///< ... and the performer's frame for each
+  Face target_neutral;                          ///< the sketch's neutral feature points
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_points;  ///< stroke points (level 3), may be empty
+};
+
+/// The method's knobs, with the defaults the tools use.
+struct TransferSettings {
+  Eigen::Index synthesis_k = 10;       ///< level 1: neighbours of special case 2 (the paper's K = 10)
+  Eigen::Index curve_samples = 2;      ///< level 1-2: interior samples per structure-curve arc
+  double curve_regularization = 1e-3;  ///< level 2: eta of T_neu and T_exp (normalised units)
+  NETParameters component{10, 0.1};    ///< level 2: NET per component, when not selected
+  bool select_component_parameters = true;  ///< level 2: K, lambda by cross-validation per component
+  bool refine_components = true;       ///< level 2: Eq. 12 (NET per component) after Eq. 11
+  /// Level 2: NET's candidates are the K nearest neighbours of EACH expression label (their
+  /// union), not the K nearest overall: the nearest neutral components may all come from one
+  /// label (the London smiles, for a London target), and a hull of smiles cannot open a mouth.
+  bool neighbours_per_label = true;
+  SelectionSettings selection = [] {
+    SelectionSettings s;
+    s.folds = 10;
+    return s;
+  }();
+  bool reapply_head_motion = false;    ///< put the performer's head motion back on the target
+};
+
+/// Everything prepare() derives once and every level reads: the canonical frames of source and
+/// target, the known expressions, the structure curves and their sampling.
+template <typename Scalar>
+struct TransferContext {
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  using Curves = StructureCurves<Scalar>;
+
+  TransferContext(const TransferInputs<Scalar>& in, const TransferSettings& s)
+      : settings(s),
+        database(checked_database(in.database)),
+        layout(database->layout()),
+        source(in.source_neutral, layout),
+        curves(layout),
+        sample_t(Curves::interior_parameters(checked_samples(s.curve_samples))) {
+    check_shape("target neutral", in.target_neutral, layout.point_count);
+    if (in.expression_labels.size() != in.source_expressions.size())
+      detail::raise_invalid_argument(
+          "expression_labels: expected one per source expression frame (" +
+              std::to_string(in.source_expressions.size()) + "), got " +
+              std::to_string(in.expression_labels.size()),
+          Status::size_mismatch);
+    const FramedFace<Scalar> target = database->normalize(in.target_neutral, "target neutral");
+    target_canonical = target.transform;
+    target_neutral = target.face;
+    labels.push_back("neutral");
+    source_known.push_back(source.neutral_canonical());
+    for (std::size_t i = 0; i < in.source_expressions.size(); ++i) {
+      const std::string name = "source expression '" + in.expression_labels[i] + "'";
+      check_shape(name.c_str(), in.source_expressions[i], layout.point_count);
+      Face aligned(2, layout.point_count);
+      Similarity<Scalar, 2> head;
+      const Status st = source.align(in.source_expressions[i], aligned, head);
+      if (st != Status::ok)
+        detail::raise_invalid_argument(name + ": cannot be aligned (" + to_string(st) + ")", st);
+      labels.push_back(in.expression_labels[i]);
+      source_known.push_back(aligned);
+    }
+    sketch_canonical.resize(2, in.sketch_points.cols());
+    if (in.sketch_points.cols() > 0) {
+      check_shape("sketch points", in.sketch_points);
+      (void)target_canonical.apply(in.sketch_points, sketch_canonical);
+    }
+  }
+
+  /// Curve samples of a face: `curve_samples` per arc, then both end points of every curve.
+  Eigen::Index sample_count() const noexcept {
+    return curves.sample_count(sample_t.size()) + 2 * curves.curve_count();
+  }
+
+  /// Per frame: the structure curves of `face` fitted into `params`, sampled into `out`
+  /// (2 x sample_count()). Never allocates, never throws.
+  template <typename DF, typename DP, typename DO>
+  [[nodiscard]] Status sample_curves(const Eigen::MatrixBase<DF>& face,
+                                     const Eigen::MatrixBase<DP>& params_,
+                                     const Eigen::MatrixBase<DO>& out_) const noexcept {
+    Eigen::MatrixBase<DP>& params = const_cast<Eigen::MatrixBase<DP>&>(params_);
+    Eigen::MatrixBase<DO>& out = const_cast<Eigen::MatrixBase<DO>&>(out_);
+    if (out.rows() != 2 || out.cols() != sample_count()) return Status::size_mismatch;
+    Status s = curves.fit(face, params);
+    if (s != Status::ok) return s;
+    const Eigen::Index interior = curves.sample_count(sample_t.size());
+    s = curves.sample(params, sample_t, out.leftCols(interior));
+    if (s != Status::ok) return s;
+    for (Eigen::Index k = 0; k < curves.curve_count(); ++k)
+      for (int end = 0; end < 2; ++end) {
+        typename Curves::Point p;
+        s = curves.evaluate(params, k, 0, Scalar(end), p);
+        if (s != Status::ok) return s;
+        out.col(interior + 2 * k + end) = p;
+      }
+    return Status::ok;
+  }
+
+  /// Offline form: allocates the parameters and the samples.
+  Face sample_curves(const Face& face) const {
+    typename Curves::Parameters params = curves.make_parameters();
+    Face out(2, sample_count());
+    const Status s = sample_curves(face, params, out);
+    if (s != Status::ok)
+      detail::raise_invalid_argument("structure curves: " + std::string(to_string(s)), s);
+    return out;
+  }
+
+  TransferSettings settings;
+  const ExampleDatabase<Scalar>* database;
+  Layout layout;
+  SourceAlignment<Scalar> source;
+  Similarity<Scalar, 2> target_canonical;       ///< target pixels -> canonical
+  Face target_neutral;                          ///< canonical
+  std::vector<std::string> labels;              ///< "neutral", then the known expressions
+  std::vector<Face> source_known;               ///< canonical, head motion removed; [0] neutral
+  Curves curves;
+  typename Curves::Parameters sample_t;
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_canonical;  ///< stroke points, canonical
+
+ private:
+  static const ExampleDatabase<Scalar>* checked_database(const ExampleDatabase<Scalar>* db) {
+    if (!db || db->size() == 0)
+      detail::raise_invalid_argument("database: expected example pairs, got none",
+                                     Status::degenerate_input);
+    return db;
+  }
+  static Eigen::Index checked_samples(Eigen::Index m) {
+    if (m < 1)
+      detail::raise_invalid_argument("curve_samples: expected >= 1, got " + std::to_string(m),
+                                     Status::invalid_parameter);
+    return m;
+  }
+};
+
+/// One frame's working state, passed through the levels in order. Sized by prepare(); the levels
+/// write into it and never resize it.
+template <typename Scalar>
+struct TransferFrame {
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  Face source;                              ///< the frame, canonical, head motion removed
+  Similarity<Scalar, 2> head;               ///< the head motion taken out (canonical)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights;  ///< level 1: b over the known expressions
+  Face source_samples, target_samples;      ///< level 1: curve samples U_new, V_new
+  Face face;                                ///< the target's expression, canonical (latest level)
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch;  ///< level 3: warped stroke points, canonical
+};
+
+}  // namespace netsketch

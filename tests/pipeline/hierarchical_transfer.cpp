@@ -1,0 +1,223 @@
+// Tests for pipeline/hierarchical_transfer.hpp and its levels (structure, component, render),
+// source_alignment.hpp and expression_frames.hpp, on the real London + ICT database and the real
+// Pexels performance: closed forms (the neutral frame gives the target's neutral face, a known
+// expression frame gives exactly that expression's weights), invariance to head motion, the
+// target following the source, and frames with a lost face.
+#include "pipeline/pipeline_data.hpp"
+#include "test_errors.hpp"
+
+#include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/hierarchical_transfer.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using netsketch::ComponentLevel;
+using netsketch::HierarchicalTransfer;
+using netsketch::RenderLevel;
+using netsketch::Status;
+using netsketch::StructureLevel;
+using netsketch::ThinPlateSpline;
+using netsketch_test::pexels;
+using netsketch_test::pipeline_inputs;
+using Face = Eigen::Matrix2Xd;
+
+namespace {
+
+using Full = HierarchicalTransfer<StructureLevel<double>, ComponentLevel<netsketch::Offset<double>>,
+                                  RenderLevel<double>>;
+
+netsketch::TransferSettings fast_settings() {
+  netsketch::TransferSettings s;
+  s.select_component_parameters = false;  // the selection has its own tests
+  s.component = {10, 0.1};
+  return s;
+}
+
+// A similarity applied to a face: how a head moves in the image.
+Face moved(const Face& f, double scale, double angle, const Eigen::Vector2d& shift) {
+  const netsketch::Similarity<double, 2> t(scale, angle, shift);
+  Face out(2, f.cols());
+  REQUIRE(t.apply(f, out) == Status::ok);
+  return out;
+}
+
+double mouth_opening(const Face& f) {
+  return (f.col(66) - f.col(62)).norm() / (f.col(45) - f.col(36)).norm();
+}
+
+}  // namespace
+
+TEST_CASE("pipeline/source_alignment: head motion is removed, expression kept") {
+  const auto& track = pexels();
+  const netsketch::SourceAlignment<double> source(track.shape(0));
+  Face a(2, 68), b(2, 68);
+  netsketch::Similarity<double, 2> head_a, head_b;
+  REQUIRE(source.align(track.shape(0), a, head_a) == Status::ok);
+  CHECK((a - source.neutral_canonical()).cwiseAbs().maxCoeff() < 1e-9);
+  const Face frame = track.shape(300);
+  REQUIRE(source.align(frame, a, head_a) == Status::ok);
+  REQUIRE(source.align(moved(frame, 1.3, 0.4, {20, -7}), b, head_b) == Status::ok);
+  CHECK((a - b).cwiseAbs().maxCoeff() < 1e-8);
+  // The head motion, re-applied, puts the aligned face where the moved frame's head is.
+  Face back(2, 68), expected(2, 68);
+  REQUIRE(head_b.apply(b, back) == Status::ok);
+  REQUIRE(source.canonical().apply(moved(frame, 1.3, 0.4, {20, -7}), expected) == Status::ok);
+  CHECK((back - expected).cwiseAbs().maxCoeff() < 1e-7);
+  Face nan = frame;
+  nan(0, 5) = std::nan("");
+  const Face before = a;
+  CHECK(source.align(nan, a, head_a) == Status::non_finite_input);
+  CHECK(a == before);
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: level 1 gives the known expressions' closed forms") {
+  HierarchicalTransfer<StructureLevel<double>> level1;
+  const auto in = pipeline_inputs();
+  level1.prepare(in, fast_settings());
+  auto out = level1.make_output();
+  REQUIRE(out.weights.size() == Eigen::Index(in.expression_labels.size() + 1));
+  // The neutral frame: b = e_0 and the target's own neutral face, in its pixels.
+  REQUIRE(level1.step(in.source_neutral, out) == Status::ok);
+  CHECK(out.weights(0) == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK((out.landmarks - in.target_neutral).cwiseAbs().maxCoeff() < 1e-6);
+  // A known-expression frame: exactly that expression's weight, and the target's synthesised
+  // expression (special case 2) for it.
+  for (Eigen::Index e = 0; e < Eigen::Index(in.expression_labels.size()); ++e) {
+    REQUIRE(level1.step(in.source_expressions[static_cast<std::size_t>(e)], out) == Status::ok);
+    CHECK(out.weights(e + 1) == doctest::Approx(1.0).epsilon(1e-6));
+    const Face& known = level1.level<0>().target_expressions()[static_cast<std::size_t>(e + 1)];
+    Face known_pixels(2, 68);
+    REQUIRE(level1.context().target_canonical.inverse().apply(known, known_pixels) == Status::ok);
+    CHECK((out.landmarks - known_pixels).cwiseAbs().maxCoeff() < 1e-4);
+  }
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: the output does not depend on the performer's head motion") {
+  Full transfer;
+  const auto in = pipeline_inputs();
+  transfer.prepare(in, fast_settings());
+  auto a = transfer.make_output(), b = transfer.make_output();
+  const Face frame = pexels().shape(420);
+  REQUIRE(transfer.step(frame, a) == Status::ok);
+  REQUIRE(transfer.step(moved(frame, 0.8, -0.3, {-40, 25}), b) == Status::ok);
+  CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK((a.sketch_points - b.sketch_points).cwiseAbs().maxCoeff() < 1e-6);
+
+  // With reapply_head_motion the target moves with the head instead.
+  netsketch::TransferSettings s = fast_settings();
+  s.reapply_head_motion = true;
+  Full follow;
+  follow.prepare(in, s);
+  auto c = follow.make_output();
+  REQUIRE(follow.step(in.source_neutral, c) == Status::ok);
+  const Face still = c.landmarks;
+  REQUIRE(follow.step(moved(in.source_neutral, 1.0, 0.2, {0, 0}), c) == Status::ok);
+  // A pure rotation of the head turns the target's face by the same angle.
+  const Eigen::Vector2d d0 = still.col(45) - still.col(36), d1 = c.landmarks.col(45) - c.landmarks.col(36);
+  CHECK(std::atan2(d1(1), d1(0)) - std::atan2(d0(1), d0(0)) == doctest::Approx(0.2).epsilon(1e-6));
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: the animated target follows the real performance") {
+  Full transfer;
+  const auto in = pipeline_inputs();
+  transfer.prepare(in, fast_settings());
+  auto out = transfer.make_output();
+  const auto& track = pexels();
+  std::vector<double> source, target;
+  const netsketch::SourceAlignment<double>& align = transfer.context().source;
+  for (Eigen::Index f = 0; f < track.size(); f += 2) {
+    REQUIRE(transfer.step(track.shape(f), out) == Status::ok);
+    REQUIRE(out.landmarks.allFinite());
+    REQUIRE(out.sketch_points.allFinite());
+    REQUIRE(out.sketch_points.cols() == in.sketch_points.cols());  // no stroke point lost
+    Face aligned(2, 68);
+    netsketch::Similarity<double, 2> head;
+    REQUIRE(align.align(track.shape(f), aligned, head) == Status::ok);
+    source.push_back(mouth_opening(aligned));
+    target.push_back(mouth_opening(out.landmarks));
+  }
+  double ms = 0, mt = 0;
+  for (std::size_t i = 0; i < source.size(); ++i) ms += source[i], mt += target[i];
+  ms /= double(source.size());
+  mt /= double(source.size());
+  double sst = 0, sss = 0, stt = 0;
+  for (std::size_t i = 0; i < source.size(); ++i)
+    sst += (source[i] - ms) * (target[i] - mt), sss += (source[i] - ms) * (source[i] - ms),
+        stt += (target[i] - mt) * (target[i] - mt);
+  const double r = sst / std::sqrt(sss * stt);
+  MESSAGE("mouth opening correlation, target vs source: " << r);
+  CHECK(r > 0.7);
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: a lost face or a bad frame repeats the last good output") {
+  Full transfer;
+  const auto in = pipeline_inputs();
+  transfer.prepare(in, fast_settings());
+  auto out = transfer.make_output();
+  REQUIRE(transfer.step(pexels().shape(100), out) == Status::ok);
+  const auto good = out;
+  Face nan = pexels().shape(101);
+  nan(1, 40) = std::nan("");
+  CHECK(transfer.step(nan, out) == Status::non_finite_input);
+  CHECK(transfer.step(pexels().shape(101).leftCols(67), out) == Status::size_mismatch);
+  CHECK(transfer.step(Face::Constant(2, 68, 3.0), out) == Status::degenerate_input);
+  CHECK(out.landmarks == good.landmarks);
+  CHECK(out.sketch_points == good.sketch_points);
+  CHECK(out.weights == good.weights);
+  auto wrong = out;
+  wrong.sketch_points.resize(2, 3);
+  CHECK(transfer.step(pexels().shape(101), wrong) == Status::size_mismatch);
+  Full unprepared;
+  CHECK(unprepared.step(pexels().shape(101), out) == Status::not_initialized);
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
+  using netsketch_test::message_of;
+  auto in = pipeline_inputs();
+  in.expression_labels.back() = "joy";
+  Full a;
+  CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::invalid_parameter)
+            .find("no example of 'joy'") != std::string::npos);
+  in = pipeline_inputs();
+  in.target_neutral = in.target_neutral.leftCols(60);
+  CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::size_mismatch)
+            .find("target neutral: expected 68 landmarks, got 60") != std::string::npos);
+  in = pipeline_inputs();
+  in.expression_labels.pop_back();
+  CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::size_mismatch)
+            .find("expression_labels") != std::string::npos);
+  in = pipeline_inputs();
+  in.database = nullptr;
+  CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::degenerate_input)
+            .find("database") != std::string::npos);
+}
+
+TEST_CASE("pipeline/expression_frames: each label gets the frame that shows its mean change") {
+  const auto& db = netsketch_test::pipeline_database();
+  const auto& track = pexels();
+  const netsketch::SourceAlignment<double> source(track.shape(0));
+  // Synthetic performance: the neutral frame plus each label's mean change at frame 3 + 2l.
+  const std::vector<std::string> labels{"surprise", "happiness", "anger"};
+  std::vector<Face> frames(10, Face(track.shape(0)));
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    const auto pairs = db.examples().with_label(labels[l]);
+    Face mean = Face::Zero(2, 68);
+    for (Eigen::Index i = 0; i < pairs.size(); ++i) mean += pairs.expression(i) - pairs.neutral(i);
+    mean /= double(pairs.size());
+    // Back to the frame's pixels: canonical change / the neutral's canonical scale.
+    frames[3 + 2 * l] = Face(track.shape(0)) + (source.canonical().rotation().transpose() * mean) /
+                                                   source.canonical().scale();
+  }
+  const auto chosen = netsketch::choose_expression_frames(source, frames, db.examples(), labels);
+  REQUIRE(chosen.size() == 3);
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    CHECK(chosen[l].label == labels[l]);
+    CHECK(chosen[l].frame == Eigen::Index(3 + 2 * l));
+    CHECK(chosen[l].score > 0.99);
+  }
+  CHECK(netsketch::choose_neutral_frame(frames, db.examples()) != 3);
+  CHECK_THROWS_AS(netsketch::choose_expression_frames(source, frames, db.examples(), {"joy"}),
+                  netsketch::invalid_argument);
+}

@@ -1,0 +1,64 @@
+/// @file
+/// Real inputs for the pipeline tests: the London + ICT database (stable alignment), the Pexels
+/// performance, and a London target with its sketch points.
+#pragma once
+
+#include "test_data.hpp"
+
+#include <netsketch/io/example_pairs.hpp>
+#include <netsketch/io/tem.hpp>
+#include <netsketch/io/track.hpp>
+#include <netsketch/model/example_database.hpp>
+#include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>
+
+namespace netsketch_test {
+
+template <typename Scalar = double>
+const netsketch::ExampleDatabase<Scalar>& pipeline_database() {
+  static const netsketch::ExampleDatabase<Scalar> db = [] {
+    netsketch::ExampleDatabase<Scalar> out(netsketch::ibug68(), {},
+                                           netsketch::ExpressionAlignment::stable_points);
+    for (const std::string& spec :
+         {require_data("london").string(), require_data("ict/ict_lm68.txt").string() + ",identities=20,seed=3"})
+      for (const auto& p : netsketch::read_database_source<Scalar>(spec))
+        out.add(p.identity, p.label, p.neutral, p.expression);
+    return out;
+  }();
+  return db;
+}
+
+inline const netsketch::Track<double>& pexels() {
+  static const netsketch::Track<double> track =
+      netsketch::read_track(require_data("tracks/pexels_woman.lm68.txt"));
+  return track;
+}
+
+/// Inputs as netsketch-animate makes them: the most neutral frame of the Pexels track, and the
+/// frame that best shows each of the database's expressions.
+template <typename Scalar = double>
+netsketch::TransferInputs<Scalar> pipeline_inputs(const std::string& target = "001") {
+  using Face = netsketch::Shape<Scalar, Eigen::Dynamic, 2>;
+  netsketch::TransferInputs<Scalar> in;
+  in.database = &pipeline_database<Scalar>();
+  const auto& track = pexels();
+  std::vector<Face> frames;
+  for (Eigen::Index f = 0; f < track.size(); ++f) frames.push_back(track.shape(f).cast<Scalar>());
+  const Eigen::Index neutral = netsketch::choose_neutral_frame(frames, in.database->examples());
+  REQUIRE(neutral >= 0);
+  in.source_neutral = frames[static_cast<std::size_t>(neutral)];
+  const netsketch::SourceAlignment<Scalar> source(in.source_neutral);
+  for (const auto& c : netsketch::choose_expression_frames(source, frames, in.database->examples(),
+                                                           in.database->examples().labels()))
+    if (c.frame >= 0) {
+      in.expression_labels.push_back(c.label);
+      in.source_expressions.push_back(frames[static_cast<std::size_t>(c.frame)]);
+    }
+  REQUIRE(in.expression_labels.size() >= 3);
+  in.target_neutral = london("neutral", target).cast<Scalar>();
+  in.sketch_points =
+      netsketch::read_tem<Scalar>(require_data("london/sketch/" + target + ".tem")).points;
+  return in;
+}
+
+}  // namespace netsketch_test
