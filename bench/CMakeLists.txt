@@ -24,6 +24,9 @@ endif()
 # The models' per-frame reconstruct (morphable model, ASM; NET joins as one more fixture).
 netsketch_benchmark(models)
 
+# The whole per-frame step of the hierarchy (HierarchicalTransfer::step), per level set.
+netsketch_benchmark(frame)
+
 # Deformation policies (TPS, RBF, parabola curves): one executable from bench/deformation*.cpp.
 file(GLOB NETSKETCH_DEFORMATION_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deformation*.cpp)
 if(NETSKETCH_DEFORMATION_BENCH)

@@ -1,0 +1,96 @@
+// The whole per-frame step of the hierarchy, per level set: HierarchicalTransfer::step on the
+// real Pexels performance (all 472 frames, cycled) with a real London sketch (face 001, 189
+// stroke points), the London smiles plus 40 ICT identities x 6 expressions as the database
+// (head motion removed), the neutral and known-expression frames chosen automatically as
+// netsketch-animate does. Level 2 uses Offset F_i with K = 10 nearest per expression label.
+#include <benchmark/benchmark.h>
+
+#include <netsketch/io/example_pairs.hpp>
+#include <netsketch/io/pts.hpp>
+#include <netsketch/io/tem.hpp>
+#include <netsketch/io/track.hpp>
+#include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/hierarchical_transfer.hpp>
+
+#include <optional>
+#include <vector>
+
+#include "real_problems.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+template <typename S>
+struct Data {
+  using Face = netsketch::Shape<S, Eigen::Dynamic, 2>;
+  netsketch::ExampleDatabase<S> db{netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points};
+  std::vector<Face> frames;
+  netsketch::TransferInputs<S> inputs;
+
+  Data() {
+    const fs::path dir = netsketch_bench::data_dir();
+    for (const std::string& spec : {(dir / "london").string(), (dir / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"})
+      for (const auto& p : netsketch::read_database_source<S>(spec)) db.add(p.identity, p.label, p.neutral, p.expression);
+    const auto track = netsketch::read_track(dir / "tracks/pexels_woman.lm68.txt");
+    for (Eigen::Index f = 0; f < track.size(); ++f) frames.push_back(track.shape(f).template cast<S>());
+    inputs.database = &db;
+    inputs.source_neutral = frames[static_cast<std::size_t>(netsketch::choose_neutral_frame(frames, db.examples()))];
+    const netsketch::SourceAlignment<S> source(inputs.source_neutral);
+    for (const auto& c : netsketch::choose_expression_frames(source, frames, db.examples(), db.examples().labels()))
+      if (c.frame >= 0) {
+        inputs.expression_labels.push_back(c.label);
+        inputs.source_expressions.push_back(frames[static_cast<std::size_t>(c.frame)]);
+      }
+    inputs.target_neutral = netsketch::read_pts(dir / "london/neutral/001.pts").template cast<S>();
+    inputs.sketch_points = netsketch::read_tem<S>(dir / "london/sketch/001.tem").points;
+  }
+  static const Data& get() {
+    static const Data d;
+    return d;
+  }
+};
+
+template <typename Transfer>
+void BM_Step(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  Transfer transfer;
+  netsketch::TransferSettings settings;
+  settings.select_component_parameters = false;  // prepare() cost is not measured here
+  transfer.prepare(data.inputs, settings);
+  auto out = transfer.make_output();
+  std::size_t f = 0;
+  for (auto _ : state) {
+    const netsketch::Status s = transfer.step(data.frames[f], out);
+    if (s != netsketch::Status::ok) {
+      state.SkipWithError(netsketch::to_string(s));
+      break;
+    }
+    benchmark::DoNotOptimize(out.landmarks.data());
+    benchmark::DoNotOptimize(out.sketch_points.data());
+    benchmark::ClobberMemory();
+    f = (f + 1) % data.frames.size();
+  }
+  state.counters["known"] = double(data.inputs.expression_labels.size());
+  state.counters["stroke_points"] = double(data.inputs.sketch_points.cols());
+}
+
+template <typename S>
+using L1 = netsketch::StructureLevel<S>;
+template <typename S>
+using L2 = netsketch::ComponentLevel<netsketch::Offset<S>>;
+template <typename S>
+using L3 = netsketch::RenderLevel<S>;
+using netsketch::HierarchicalTransfer;
+
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>, L2<float>, L3<float>>)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
