@@ -1,7 +1,20 @@
 #!/usr/bin/env bash
 # Installs netsketch's build, test and benchmark dependencies from Debian packages (Debian 12).
 # Idempotent: does nothing when everything is present. Never downloads anything by hand.
+#   scripts/install-deps.sh           the library, tests, benchmarks, fuzzing
+#   scripts/install-deps.sh --video   also dlib (with its 68-point shape predictor) and OpenCV,
+#                                     which the video front end netsketch-track needs (CMake
+#                                     builds it only when they are installed)
 set -euo pipefail
+
+video=0
+for arg in "$@"; do
+  case "$arg" in
+    --video) video=1 ;;
+    -h|--help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (expected --video)" >&2; exit 1 ;;
+  esac
+done
 
 packages=(
   cmake make g++ pkg-config   # toolchain
@@ -11,6 +24,11 @@ packages=(
   libalglib-dev               # benchmark peer (ALGLIB's dense QP solvers)
   clang-14 libclang-rt-14-dev # scripts/fuzz.sh: clang++-14 and its libFuzzer/sanitizer runtimes
 )
+if ((video)); then
+  # netsketch-track: dlib's HOG face detector and shape predictor (libdlib-data installs
+  # /usr/share/dlib/shape_predictor_68_face_landmarks.dat), OpenCV's video reading (FFmpeg).
+  packages+=(libdlib-dev libdlib-data libopencv-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

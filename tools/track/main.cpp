@@ -1,0 +1,252 @@
+// netsketch-track: the video front end. Reads a video with OpenCV, finds the face in each frame
+// with dlib's frontal face detector (HOG), fits dlib's 68-point shape predictor and writes a
+// netsketch track (io/track.hpp): one line `frame x0 y0 ... x67 y67` per frame with a face,
+// frame the 0-based index in the video, frames without a face absent. The same format as
+// ../shared/data/tracks/*.lm68.txt, which this reproduces exactly with the default settings
+// (face_tracker.cpp says how; tools/track/check_track.cmake checks it). Errors exit with 1.
+//
+//   netsketch-track VIDEO --out FILE [--predictor PATH] [--every N] [--max-frames N]
+//                   [--upsample N]
+#include <netsketch/io/track.hpp>
+
+#include "face_tracker.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#ifndef NETSKETCH_DLIB_PREDICTOR
+#define NETSKETCH_DLIB_PREDICTOR "/usr/share/dlib/shape_predictor_68_face_landmarks.dat"
+#endif
+
+namespace {
+
+const char* const usage =
+    "netsketch-track VIDEO --out FILE [--predictor PATH] [--every N] [--max-frames N] "
+    "[--upsample N]\n"
+    "  VIDEO            any video OpenCV can read (FFmpeg backend)\n"
+    "  --out FILE       the track to write: one line 'frame x0 y0 ... x67 y67' per frame with a\n"
+    "                   face (0-based frame index; frames without a face are absent)\n"
+    "  --predictor PATH dlib's 68-point shape predictor (default " NETSKETCH_DLIB_PREDICTOR
+    ",\n"
+    "                   installed by the Debian package libdlib-data)\n"
+    "  --every N        track every N-th frame only (frames 0, N, 2N, ...; default 1)\n"
+    "  --max-frames N   read at most the first N frames of the video (default: all)\n"
+    "  --upsample N     enlarge each frame 2^N times before detecting, to find smaller faces\n"
+    "                   (0 to 3; default 1, which reproduces the shipped tracks; 0 is ~3x faster\n"
+    "                   and finds only faces larger than about 80 x 80 pixels)";
+
+constexpr long progress_every = 50;  // frames read between two progress lines
+
+struct Settings {
+  std::filesystem::path video;
+  std::filesystem::path out;
+  std::filesystem::path predictor = NETSKETCH_DLIB_PREDICTOR;
+  long every = 1;
+  long max_frames = std::numeric_limits<long>::max();
+  unsigned upsample = 1;
+};
+
+/// A bad command line: the message, then the usage.
+struct usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+long parse_count(const std::string& option, const std::string& text, long min) {
+  std::size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || v < min)
+    throw usage_error(option + ": expected an integer >= " + std::to_string(min) + ", got '" +
+                      text + "'");
+  return v;
+}
+
+Settings parse_arguments(int argc, char** argv) {
+  Settings s;
+  bool have_out = false, have_video = false;
+  std::vector<std::string> seen;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::printf("usage: %s\n", usage);
+      std::exit(0);
+    }
+    if (arg.rfind("--", 0) != 0) {
+      if (have_video)
+        throw usage_error("unexpected argument '" + arg + "' (the video is '" + s.video.string() +
+                          "')");
+      s.video = arg;
+      have_video = true;
+      continue;
+    }
+    if (arg != "--out" && arg != "--predictor" && arg != "--every" && arg != "--max-frames" &&
+        arg != "--upsample")
+      throw usage_error("unknown option " + arg);
+    for (const auto& o : seen)
+      if (o == arg) throw usage_error(arg + ": given twice, expected once");
+    seen.push_back(arg);
+    if (i + 1 >= argc) throw usage_error(arg + ": missing value");
+    const std::string value = argv[++i];
+    if (arg == "--out") {
+      if (value.empty()) throw usage_error("--out: expected a file name, got ''");
+      s.out = value;
+      have_out = true;
+    } else if (arg == "--predictor") {
+      s.predictor = value;
+    } else if (arg == "--every") {
+      s.every = parse_count(arg, value, 1);
+    } else if (arg == "--max-frames") {
+      s.max_frames = parse_count(arg, value, 1);
+    } else {  // --upsample: each level doubles both sides; 3 (64x the pixels) is plenty
+      const long n = parse_count(arg, value, 0);
+      if (n > 3)
+        throw usage_error("--upsample: expected an integer in [0, 3], got '" + value + "'");
+      s.upsample = static_cast<unsigned>(n);
+    }
+  }
+  if (!have_video) throw usage_error("missing the VIDEO argument");
+  if (!have_out) throw usage_error("--out: required");
+  return s;
+}
+
+int run(const Settings& s) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+
+  // The cheap checks first, then the 100 MB predictor.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(s.predictor, ec))
+    throw std::runtime_error(
+        "shape predictor not found: " + s.predictor.string() +
+        (s.predictor == NETSKETCH_DLIB_PREDICTOR
+             ? std::string(" (the Debian package libdlib-data installs it: apt-get install "
+                           "libdlib-data; or pass --predictor PATH)")
+             : std::string(" (given with --predictor; the default, " NETSKETCH_DLIB_PREDICTOR
+                           ", is installed by the Debian package libdlib-data)")));
+  if (!std::filesystem::is_regular_file(s.video, ec))
+    throw std::runtime_error("cannot open the video " + s.video.string() + ": no such file");
+  // OpenCV and FFmpeg log their own lines for an unreadable file ("moov atom not found"); our
+  // message says it once. OPENCV_FFMPEG_LOGLEVEL set by the user still wins (debugging).
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+#ifdef _WIN32
+  if (!std::getenv("OPENCV_FFMPEG_LOGLEVEL")) _putenv_s("OPENCV_FFMPEG_LOGLEVEL", "-8");
+#else
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
+#endif
+  // FFmpeg only, never the other backends: the shipped tracks were decoded by it, and a
+  // GStreamer fallback would decode differently (or fill stderr with its own errors).
+  cv::VideoCapture video(s.video.string(), cv::CAP_FFMPEG);
+  if (!video.isOpened())
+    throw std::runtime_error("cannot open the video " + s.video.string() +
+                             " (OpenCV's FFmpeg backend cannot read it)");
+  const double fps = video.get(cv::CAP_PROP_FPS);
+  const auto reported = static_cast<long>(video.get(cv::CAP_PROP_FRAME_COUNT));  // an estimate
+  const long expected = reported > 0 ? std::min(reported, s.max_frames) : 0;
+
+  // Opened now, written at the end: a bad --out fails before minutes of tracking.
+  std::ofstream out(s.out);
+  if (!out) throw std::runtime_error(s.out.string() + ": cannot open the file for writing");
+
+  track::FaceTracker tracker(s.predictor, s.upsample);
+
+  std::fprintf(stderr, "netsketch-track: %s: %dx%d, %.3g fps, %s frames; upsample %u%s\n",
+               s.video.string().c_str(), static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)),
+               static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT)), fps,
+               reported > 0 ? std::to_string(reported).c_str() : "an unknown number of", s.upsample,
+               s.every > 1 ? (", one frame in " + std::to_string(s.every)).c_str() : "");
+
+  std::vector<netsketch::Track<double>::FrameIndex> frames;
+  std::vector<double> xy;
+  cv::Mat frame;
+  track::Landmarks landmarks{};
+  long read = 0, tracked = 0, several = 0;
+  const auto seconds_since = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
+  const auto per_second = [](long n, double seconds) {
+    return seconds > 0 ? static_cast<double>(n) / seconds : 0.0;
+  };
+  const auto track_start = clock::now();
+  while (read < s.max_frames) {
+    const long index = read;
+    const bool wanted = index % s.every == 0;
+    // A skipped frame is demuxed and decoded (the next one needs it) but not converted to BGR.
+    if (!(wanted ? video.read(frame) && !frame.empty() : video.grab())) break;
+    ++read;
+    if (wanted) {
+      ++tracked;
+      if (frame.type() != CV_8UC3)
+        throw std::runtime_error(s.video.string() + ": frame " + std::to_string(index) +
+                                 " is not 8-bit BGR (OpenCV type " + std::to_string(frame.type()) +
+                                 ")");
+      const std::size_t faces = tracker.track(frame, landmarks);
+      if (faces > 0) {
+        if (faces > 1) ++several;
+        frames.push_back(index);
+        for (const long v : landmarks) xy.push_back(static_cast<double>(v));
+      }
+    }
+    if (read % progress_every == 0)
+      std::fprintf(stderr,
+                   "netsketch-track: frame %ld%s%s, %zu with a face, %.1f tracked frames/s\n", read,
+                   expected > 0 ? " of " : "", expected > 0 ? std::to_string(expected).c_str() : "",
+                   frames.size(), per_second(tracked, seconds_since(track_start)));
+  }
+  if (read == 0)
+    throw std::runtime_error("cannot read the video " + s.video.string() +
+                             ": it opened but no frame could be decoded");
+
+  const auto count = static_cast<Eigen::Index>(frames.size());
+  netsketch::Track<double>::Coordinates coordinates =
+      Eigen::Map<const netsketch::Track<double>::Coordinates>(xy.data(), 2 * track::landmark_count,
+                                                              count);
+  const netsketch::Track<double> result(std::move(frames), std::move(coordinates));
+  netsketch::write_track(out, result);
+  out.close();
+  if (!out) throw std::runtime_error(s.out.string() + ": writing failed");
+
+  const double t = seconds_since(start);
+  const double t_track = seconds_since(track_start);
+  std::fprintf(
+      stderr,
+      "netsketch-track: read %ld frames, tracked %ld, a face in %ld (%.0f%%)%s; "
+      "%.2f s (%.1f tracked frames/s); wrote %s\n",
+      read, tracked, static_cast<long>(result.size()),
+      tracked > 0 ? 100.0 * static_cast<double>(result.size()) / static_cast<double>(tracked) : 0.0,
+      several > 0
+          ? (", several faces in " + std::to_string(several) + " (kept the largest)").c_str()
+          : "",
+      t, per_second(tracked, t_track), s.out.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parse_arguments(argc, argv));
+  } catch (const usage_error& e) {
+    std::fprintf(stderr, "netsketch-track: error: %s\nusage: %s\n", e.what(), usage);
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "netsketch-track: error: %s\n", e.what());
+    return 1;
+  }
+}
