@@ -19,10 +19,16 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. netsketch EXCLUDE_FROM_ALL)
 # asserts stay on and count as crashes.
 set(NETSKETCH_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
                          -fno-omit-frame-pointer)
-foreach(target pts track tem ict database_spec)
+foreach(target pts track tem ict database_spec sketch_svg)
   add_executable(fuzz_${target} ${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE netsketch::netsketch)
   target_compile_options(fuzz_${target} PRIVATE ${NETSKETCH_FUZZ_FLAGS} -g -O1)
   target_link_options(fuzz_${target} PRIVATE ${NETSKETCH_FUZZ_FLAGS})
   netsketch_warnings(fuzz_${target})
 endforeach()
+
+# Not a fuzz target: writes fuzz_sketch_svg's seeds from a real London sketch with the library's
+# own writer (scripts/fuzz.sh runs it), so the seeds are exactly what write_sketch_svg produces.
+add_executable(sketch_svg_seed sketch_svg_seed.cpp)
+target_link_libraries(sketch_svg_seed PRIVATE netsketch::netsketch)
+netsketch_warnings(sketch_svg_seed)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Fuzzes every reader (pts, track, tem, ict, the --database spec) with libFuzzer under
-# AddressSanitizer + UndefinedBehaviorSanitizer, each for SECONDS (default 20).
+# Fuzzes every reader (pts, track, tem, ict, the --database spec, the SVG sketch reader) with
+# libFuzzer under AddressSanitizer + UndefinedBehaviorSanitizer, each for SECONDS (default 20).
 #   scripts/fuzz.sh              20 s per target (CI)
 #   scripts/fuzz.sh 3600         an hour per target; the corpora in build-fuzz/corpus/ grow
 #                                across runs, so a long run starts where the last one stopped
 # Seeds come from the real data ($NETSKETCH_DATA, else ../shared/data): real files, truncated
-# copies, a few track lines and the first rows of the ICT model. Fails (non-zero exit) on any
-# crash, leak, timeout, sanitizer report or broken invariant; the input that caused it is kept in
-# build-fuzz/artifacts/ (see docs/data.md for how to replay it).
+# copies, a few track lines, the first rows of the ICT model, SVGs written from a London sketch.
+# Fails (non-zero exit) on any crash, leak, timeout, sanitizer report or broken invariant; the
+# input that caused it is kept in build-fuzz/artifacts/ (see docs/data.md for how to replay it).
 # Environment: NETSKETCH_FUZZ_BUILD (build directory, default build-fuzz), NETSKETCH_JOBS
 # (parallel compile jobs, default nproc).
 set -euo pipefail
@@ -20,7 +20,7 @@ fi
 data=${NETSKETCH_DATA:-$root/../shared/data}
 build=${NETSKETCH_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${NETSKETCH_JOBS:-$(nproc 2>/dev/null || echo 2)}
-targets=(pts track tem ict database_spec)
+targets=(pts track tem ict database_spec sketch_svg)
 
 "$root/scripts/install-deps.sh"
 cxx=$(command -v clang++-14 || command -v clang++ || true)
@@ -70,6 +70,29 @@ grep -E '^(generic_neutral_mesh|identity000|identity001|jawOpen|browDown_L|browD
 grep -E '^(identity000|generic_neutral_mesh|mouthSmile_L) ' "$ict" > "$seeds/ict/reordered.txt"
 head -n 2 "$ict" > "$seeds/ict/first_rows.txt"  # no neutral row: a whole-file error
 head -c 3000 "$seeds/ict/small_model.txt" > "$seeds/ict/truncated.txt"
+
+# The SVG sketch reader: a London sketch as write_sketch_svg writes it (with landmark dots and a
+# background), the same drawn as cubic curves on three layers, truncated copies, and a small
+# hand-written file with every path command, transforms, styles and skipped elements.
+"$build/sketch_svg_seed" "$data/london/sketch/001.tem" "$data/london/neutral/001.pts" \
+  "$seeds/sketch_svg/london_001"
+head -c 2000 "$seeds/sketch_svg/london_001.svg" > "$seeds/sketch_svg/truncated_bytes.svg"
+head -n 30 "$seeds/sketch_svg/london_001_curves.svg" > "$seeds/sketch_svg/truncated_lines.svg"
+cat > "$seeds/sketch_svg/small.svg" <<'SVG'
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- every construct the reader takes -->
+<svg xmlns="http://www.w3.org/2000/svg" width="100" height="80" viewBox="-5 -5 100 80">
+  <title>face &amp; lines</title><desc>test</desc><defs><circle r="1"/></defs>
+  <g id="brows" transform="translate(2,3) scale(1.5) rotate(10 5 5)" stroke="#333" data-layer="1">
+    <path id="brow" d="M 1 2 L 3 4 H 5 V 6 C 7 8 9 10 11 12 S 13 14 15 16 Q 17 18 19 20 T 21 22 Z
+      m 1 1 l 2 2 h 1 v 1 c 1 1 2 2 3 3 s 1 1 2 2 q 1 1 2 2 t 1 1 z"/>
+  </g>
+  <polyline points="1,2 3,4 5,6" style="stroke: red; stroke-width: 2px"/>
+  <polygon points="10 10 20 10 20 20" transform="matrix(1 0 0.5 1 0 0) skewX(5) skewY(-5)"/>
+  <line x1="0" y1="0" x2="10" y2="10" stroke-width="0.5"/>
+  <rect data-netsketch="overlay" width="100%" height="100%" fill="white"/>
+</svg>
+SVG
 
 printf '%s' "$data/london" > "$seeds/database_spec/directory.txt"
 printf '%s' "$ict,identities=3,seed=7" > "$seeds/database_spec/ict.txt"

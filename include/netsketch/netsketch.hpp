@@ -31,3 +31,13 @@
 #include <netsketch/model/net.hpp>
 #include <netsketch/model/parameter_selection.hpp>
 #include <netsketch/model/simplex_reconstruction.hpp>
+
+#include <netsketch/pipeline/component_level.hpp>
+#include <netsketch/pipeline/correspondence_spline.hpp>
+#include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/render_level.hpp>
+#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/pipeline/source_alignment.hpp>
+#include <netsketch/pipeline/structure_level.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>

@@ -1,0 +1,716 @@
+/// @file
+/// Reading sketches (WebMorph .tem templates, a strict subset of SVG) with their neutral feature
+/// points, and writing them as SVG.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <netsketch/detail/svg_path.hpp>
+#include <netsketch/detail/text_io.hpp>
+#include <netsketch/detail/xml.hpp>
+#include <netsketch/errors.hpp>
+#include <netsketch/io/pts.hpp>
+#include <netsketch/io/tem.hpp>
+#include <netsketch/pipeline/sketch.hpp>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace netsketch {
+
+// ---------------------------------------------------------------------------------------------
+// WebMorph / Psychomorph templates
+
+/// How a .tem template becomes a sketch. The format stores neither the photo's size nor a line
+/// weight; the defaults are the London set's.
+struct TemSketchOptions {
+  /// The canvas: the photo's pixels (the London photos are 1350 x 1350). 0: the smallest canvas
+  /// from the origin holding every point and landmark (each side rounded up to a whole pixel).
+  double width = 1350, height = 1350;
+  /// Every stroke's width. 3 px at 1350 px is about 1% of the London faces' outer-eye-corner
+  /// distance (median 281 px) and a sixth of an iris loop's radius (18 px), so the irises read as
+  /// rings; on the 450 px copies of the photos it is a 1 px pen line.
+  double stroke_width = 3.0;
+};
+
+/// The sketch a template draws, with `landmarks` (the face's neutral points, same frame). Each
+/// template line becomes one polyline stroke named "line L" (its index) on layer 0, in template
+/// order, whose points are the template's points at the line's indices, except that a line which
+/// ends on its first index (the London irises, lines 2 and 3) becomes a closed stroke without the
+/// repeated last point; a line flagged closed is closed as it is. A line of a single distinct
+/// point (the London pupils, lines 0 and 1, written "0 0" and "1 1") becomes a one-point stroke:
+/// a dot, kept so that no part of the drawing is lost, and drawn by write_sketch_svg as a round
+/// dot of the stroke width. Throws netsketch::invalid_argument when check_template refuses `t`,
+/// for a template without lines, for bad options, and when check_sketch refuses the result (a
+/// non-finite landmark). Allocates the result.
+template <typename Scalar, typename D>
+Sketch<Scalar> sketch_from_template(const Template<Scalar>& t,
+                                    const Eigen::MatrixBase<D>& landmarks,
+                                    const TemSketchOptions& options = {}) {
+  static_assert(D::RowsAtCompileTime == 2 || D::RowsAtCompileTime == Eigen::Dynamic,
+                "sketch_from_template: the landmarks must be 2 x N");
+  check_template(t);
+  if (landmarks.rows() != 2)
+    detail::raise_invalid_argument(
+        "landmarks: expected 2 rows (x, y), got " + std::to_string(landmarks.rows()),
+        Status::size_mismatch);
+  if (t.lines.empty())
+    detail::raise_invalid_argument(
+        "template: expected at least 1 line (the sketch's strokes), got 0",
+        Status::degenerate_input);
+  const auto bad_option = [](const char* name, double value) {
+    std::string text = std::string("TemSketchOptions::") + name + ": expected a finite number ";
+    text += std::string(name) == "stroke_width" ? "> 0" : ">= 0 (0: from the points)";
+    text += ", got ";
+    detail::append_number(text, value);
+    detail::raise_invalid_argument(text, Status::invalid_parameter);
+  };
+  if (!std::isfinite(options.width) || options.width < 0) bad_option("width", options.width);
+  if (!std::isfinite(options.height) || options.height < 0) bad_option("height", options.height);
+  if (!std::isfinite(options.stroke_width) || options.stroke_width <= 0)
+    bad_option("stroke_width", options.stroke_width);
+
+  Sketch<Scalar> sketch;
+  sketch.landmarks = landmarks.template cast<Scalar>();
+  sketch.strokes.reserve(t.lines.size());
+  for (std::size_t l = 0; l < t.lines.size(); ++l) {
+    const TemplateLine& line = t.lines[l];
+    std::size_t n = line.indices.size();
+    bool closed = line.closed;
+    if (n >= 2 && line.indices.front() == line.indices.back()) {
+      --n;
+      closed = true;
+    }
+    Stroke<Scalar> s;
+    s.points.resize(2, static_cast<Eigen::Index>(n));
+    for (std::size_t k = 0; k < n; ++k)
+      s.points.col(static_cast<Eigen::Index>(k)) = t.points.col(line.indices[k]);
+    s.closed = closed && n >= 2;
+    s.width = options.stroke_width;
+    s.name = "line " + std::to_string(l);
+    sketch.strokes.push_back(std::move(s));
+  }
+  sketch.width = options.width;
+  sketch.height = options.height;
+  if (sketch.width == 0 || sketch.height == 0) {
+    double far_x = 0, far_y = 0;
+    const auto extend = [&](const auto& m) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) {
+        far_x = std::max(far_x, static_cast<double>(m(0, j)));
+        far_y = std::max(far_y, static_cast<double>(m(1, j)));
+      }
+    };
+    for (const auto& s : sketch.strokes) extend(s.points);
+    extend(sketch.landmarks);
+    if (sketch.width == 0) sketch.width = std::max(1.0, std::ceil(far_x));
+    if (sketch.height == 0) sketch.height = std::max(1.0, std::ceil(far_y));
+  }
+  check_sketch(sketch);
+  return sketch;
+}
+
+/// Reads a template (`tem`, see read_tem) and the face's landmarks (`pts`, see read_pts) into a
+/// sketch (see sketch_from_template). Throws netsketch::parse_error for a malformed file, one
+/// that cannot be opened, and a template without lines (at line 0 of the .tem);
+/// netsketch::invalid_argument for bad options. Allocates.
+template <typename Scalar = double>
+Sketch<Scalar> read_sketch_tem(const std::filesystem::path& tem, const std::filesystem::path& pts,
+                               const TemSketchOptions& options = {}) {
+  const Template<Scalar> t = read_tem<Scalar>(tem);
+  if (t.lines.empty())
+    detail::raise_parse_error(tem.string(), 0,
+                              "expected at least one line (the sketch's strokes), found none");
+  const auto landmarks = read_pts<Scalar>(pts);
+  return sketch_from_template(t, landmarks, options);
+}
+
+// ---------------------------------------------------------------------------------------------
+// SVG
+
+/// What write_sketch_svg adds around the strokes. Both extras are marked
+/// data-netsketch="overlay", which read_sketch_svg skips, so they never come back as strokes.
+struct SketchSvgOptions {
+  std::string background;      ///< a fill behind the strokes ("white"); empty: none (transparent)
+  bool landmarks = false;      ///< draw the sketch's landmarks as dots over the strokes
+  double landmark_radius = 0;  ///< 0: the larger canvas side / 300 (4.5 px at 1350 px)
+  std::string landmark_color = "#d62728";
+};
+
+namespace detail {
+
+inline std::string svg_element_label_(const XmlEvent& e) {
+  std::string label = "<" + e.name;
+  if (const XmlAttribute* id = e.attribute("id")) {
+    constexpr std::size_t max_len = 40;
+    label +=
+        " id=\"" + id->value.substr(0, max_len) + (id->value.size() > max_len ? "..." : "") + "\"";
+  }
+  return label + ">";
+}
+
+inline std::string_view trim_svg_(std::string_view s) noexcept {
+  std::size_t a = 0, b = s.size();
+  while (a < b && svg_space(s[a])) ++a;
+  while (b > a && svg_space(s[b - 1])) --b;
+  return s.substr(a, b - a);
+}
+
+// The style a drawing element sees: its own attributes over what its groups set.
+struct SvgStyleState_ {
+  SvgAffine ctm;
+  std::string color = "#222222";
+  double width = 1.0;  // in the element's own user units (before the transform)
+  int layer = 0;
+};
+
+// Applies one presentation value (from an attribute or a style declaration) to `st`.
+inline void apply_svg_property_(std::string_view name, const SvgValue& value, SvgStyleState_& st) {
+  const std::string_view text = trim_svg_(value.text);
+  if (text == "inherit" || text.empty()) return;
+  if (name == "stroke") {
+    st.color = std::string(text);
+  } else if (name == "stroke-width") {
+    st.width = parse_svg_length(value, "stroke-width");
+  }
+}
+
+// Reads an element's transform, stroke, stroke-width, style and data-layer into `st`.
+inline void read_svg_style_(const XmlEvent& e, const std::string& file, const std::string& label,
+                            SvgStyleState_& st) {
+  const auto value_of = [&](const XmlAttribute& a) {
+    return SvgValue{file, label, a.value, a.line};
+  };
+  if (const XmlAttribute* a = e.attribute("transform"))
+    st.ctm = st.ctm * parse_svg_transform(value_of(*a));
+  for (const char* key : {"stroke", "stroke-width"})
+    if (const XmlAttribute* a = e.attribute(key)) apply_svg_property_(key, value_of(*a), st);
+  if (const XmlAttribute* a = e.attribute("style")) {
+    // CSS declarations "name: value; ...", which override the attributes.
+    const SvgValue style = value_of(*a);
+    const std::string_view s = style.text;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      std::size_t end = s.find(';', start);
+      if (end == std::string_view::npos) end = s.size();
+      const std::string_view decl = s.substr(start, end - start);
+      if (!trim_svg_(decl).empty()) {
+        const std::size_t colon = decl.find(':');
+        if (colon == std::string_view::npos)
+          style.fail(start, "style: expected 'name: value', found " + shown(trim_svg_(decl)));
+        const std::string_view name = trim_svg_(decl.substr(0, colon));
+        if (name == "stroke" || name == "stroke-width")
+          apply_svg_property_(name, style.sub(start + colon + 1, end - start - colon - 1), st);
+      }
+      start = end + 1;
+    }
+  }
+  if (const XmlAttribute* a = e.attribute("data-layer")) {
+    const std::string_view v = trim_svg_(a->value);
+    if (!parse_number(v, st.layer))
+      SvgValue{file, label, a->value, a->line}.fail(
+          0, "data-layer: expected an integer, found " + shown(a->value));
+  }
+}
+
+// One drawing element as strokes: its subpaths (path) or its point list, mapped through the
+// element's CTM, with its style.
+template <typename Scalar>
+void add_svg_strokes_(const XmlEvent& e, const std::string& file, const std::string& label,
+                      const SvgStyleState_& st, std::vector<Stroke<Scalar>>& strokes) {
+  const auto required = [&](const char* key) -> const XmlAttribute& {
+    const XmlAttribute* a = e.attribute(key);
+    if (!a) raise_parse_error(file, e.line, label + ": expected a '" + key + "' attribute");
+    return *a;
+  };
+  std::vector<SvgSubpath> subpaths;
+  if (e.name == "path") {
+    const XmlAttribute& d = required("d");
+    subpaths = parse_svg_path<Scalar>(SvgValue{file, label, d.value, d.line});
+  } else if (e.name == "line") {
+    SvgSubpath sp;
+    for (const char* key : {"x1", "y1", "x2", "y2"}) {
+      const XmlAttribute* a = e.attribute(key);
+      // SVG's default for a missing coordinate is 0.
+      const double x = a ? parse_svg_length(SvgValue{file, label, a->value, a->line}, key) : 0.0;
+      sp.vertices.push_back(static_cast<double>(static_cast<Scalar>(x)));
+    }
+    subpaths.push_back(std::move(sp));
+  } else {  // polyline, polygon
+    const XmlAttribute& p = required("points");
+    const SvgValue v{file, label, p.value, p.line};
+    SvgSubpath sp;
+    std::size_t i = 0;
+    read_svg_numbers<Scalar>(v, i, sp.vertices, "points", "the end of the points");
+    skip_svg_space(v.text, i);
+    if (i < v.text.size()) v.fail(i, "points: expected a number, found " + v.found(i, "the end"));
+    if (sp.vertices.empty()) v.fail(0, "points: expected at least one point 'x,y', found none");
+    if (sp.vertices.size() % 2 != 0)
+      v.fail(0, "points: expected pairs of numbers 'x,y', found an odd count (" +
+                    std::to_string(sp.vertices.size()) + ")");
+    sp.closed = e.name == "polygon" && sp.vertices.size() > 2;
+    subpaths.push_back(std::move(sp));
+  }
+
+  const double width = st.width * st.ctm.width_scale();
+  if (!(st.width > 0))
+    raise_parse_error(
+        file, e.line, label + ": stroke-width: expected a number > 0, got " + [&] {
+          std::string t;
+          append_number(t, st.width);
+          return t;
+        }());
+  if (!std::isfinite(width) || width <= 0)
+    raise_parse_error(file, e.line,
+                      label + ": the transform makes the stroke width " +
+                          (std::isfinite(width) ? "0 (a singular matrix)" : "infinite"));
+  std::string lower = st.color;
+  for (char& c : lower) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (lower == "none")
+    raise_parse_error(file, e.line,
+                      label +
+                          ": stroke 'none': a line sketch's elements are "
+                          "stroked (expected a colour)");
+  const std::string base = e.attribute("id") ? e.attribute("id")->value
+                                             : "<" + e.name + "> at line " + std::to_string(e.line);
+  const bool identity = st.ctm.is_identity();
+  for (std::size_t k = 0; k < subpaths.size(); ++k) {
+    const SvgSubpath& sp = subpaths[k];
+    const std::vector<double>& xy = sp.curved ? sp.cubic : sp.vertices;
+    Stroke<Scalar> s;
+    s.kind = sp.curved ? StrokeKind::cubic_bezier : StrokeKind::polyline;
+    const auto n = static_cast<Eigen::Index>(xy.size() / 2);
+    s.points.resize(2, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double x = xy[std::size_t(2 * j)], y = xy[std::size_t(2 * j + 1)];
+      const SvgAffine& m = st.ctm;
+      const double tx = identity ? x : m.a * x + m.c * y + m.e;
+      const double ty = identity ? y : m.b * x + m.d * y + m.f;
+      s.points(0, j) = static_cast<Scalar>(tx);
+      s.points(1, j) = static_cast<Scalar>(ty);
+      if (!std::isfinite(s.points(0, j)) || !std::isfinite(s.points(1, j)))
+        raise_parse_error(file, e.line,
+                          label + ": point " + std::to_string(j) +
+                              " is outside the floating-point range (after relative "
+                              "coordinates and transforms)");
+    }
+    s.closed = sp.closed && n >= 2;
+    s.width = width;
+    s.layer = st.layer;
+    s.color = st.color;
+    s.name = k == 0 ? base : base + " (subpath " + std::to_string(k + 1) + ")";
+    strokes.push_back(std::move(s));
+  }
+}
+
+}  // namespace detail
+
+// The reader is strict like the other readers: a sketch is the drawing that gets animated, and
+// an element read halfway or a construct skipped without a word would animate a different
+// drawing. What it reads and refuses is listed in docs/data.md ("Sketches").
+
+/// Reads an SVG line sketch from `in`; `name` is the file name used in messages. The landmarks
+/// are left empty (see the file form). Read: the root <svg> with a viewBox (the canvas is its
+/// size and points are shifted so that its corner is the origin) or, without one, width and
+/// height in user units or px; <g>; <path d> (M L H V C S Q T Z, absolute and relative; every
+/// subpath one stroke; quadratics as their exact cubics; a subpath with a curve is a
+/// cubic_bezier, its lines as exact cubics; without, a polyline); <polyline points>; <polygon
+/// points> (closed); <line x1 y1 x2 y2>. Each element's transform (matrix, translate, scale,
+/// rotate, skewX, skewY, composed through its groups) is applied to the points and scales the
+/// stroke width by sqrt|det|. stroke and stroke-width come from attributes or style="..." and
+/// are inherited from groups (defaults "#222222" and 1); data-layer="N" sets the layer
+/// (default 0); an id names the stroke. Skipped with their content: <title>, <desc>, <metadata>,
+/// <defs>, sodipodi:/inkscape: editor elements, and elements marked data-netsketch="overlay"
+/// (the writer's background and landmark dots); comments, processing instructions and a DOCTYPE
+/// without internal subset. Anything else throws netsketch::parse_error with the file, the line,
+/// the element and what was expected (`face.svg:12: <path id="brow">: expected a number after
+/// 'C', found 'x'`): other elements (<rect>, <circle>, <text>, <style>, <use>, nested <svg>...),
+/// arcs, malformed numbers, points or transforms, stroke="none", a stroke width that is not > 0,
+/// text outside the skipped elements, malformed or truncated XML, a file without strokes.
+/// Allocates the result.
+template <typename Scalar = double>
+Sketch<Scalar> read_sketch_svg(std::istream& in, const std::string& name) {
+  static_assert(std::is_floating_point_v<Scalar>, "read_sketch_svg: Scalar must be floating point");
+  std::string text;
+  {
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    text = buffer.str();
+  }
+  using detail::XmlAttribute;
+  using detail::XmlEvent;
+  detail::XmlTokenizer tokens(text, name);
+  XmlEvent e;
+
+  struct Open {
+    std::string element;  // the name, for the end tag
+    std::string label;    // "<g id=...>", for messages
+    long line;
+    detail::SvgStyleState_ style;
+    int kind;  // 0 container (svg, g), 1 drawing element, 2 skipped
+  };
+  std::vector<Open> open;
+  Sketch<Scalar> sketch;
+  // The line where a text's first non-space character is.
+  const auto text_line = [](const XmlEvent& ev) {
+    const std::size_t first = ev.text.find_first_not_of(" \t\r\n");
+    return ev.line +
+           static_cast<long>(std::count(
+               ev.text.begin(),
+               ev.text.begin() + static_cast<std::ptrdiff_t>(std::min(first, ev.text.size())),
+               '\n'));
+  };
+
+  // Before the root: only whitespace, comments, the XML declaration, a DOCTYPE.
+  for (;;) {
+    tokens.next(e);
+    if (e.kind == XmlEvent::Kind::text) {
+      if (!detail::trim_svg_(e.text).empty())
+        tokens.fail(text_line(e), "expected the root element <svg>, found text " +
+                                      detail::shown(detail::trim_svg_(e.text)));
+      continue;
+    }
+    if (e.kind == XmlEvent::Kind::end_of_input)
+      tokens.fail(e.line, "expected the root element <svg>, found end of file" +
+                              std::string(text.empty() ? " (empty file)" : ""));
+    if (e.kind == XmlEvent::Kind::end_tag)
+      tokens.fail(e.line, "expected the root element <svg>, found </" + e.name + ">");
+    break;
+  }
+  if (e.name != "svg")
+    tokens.fail(e.line, "expected the root element <svg>, found <" + e.name + ">");
+  {
+    const std::string label = detail::svg_element_label_(e);
+    const auto value_of = [&](const XmlAttribute& a) {
+      return detail::SvgValue{name, label, a.value, a.line};
+    };
+    if (const XmlAttribute* t = e.attribute("transform"))
+      value_of(*t).fail(0, "transform on <svg> is not supported (put it on a <g>)");
+    detail::SvgStyleState_ root;
+    if (const XmlAttribute* vb = e.attribute("viewBox")) {
+      const detail::SvgValue v = value_of(*vb);
+      std::vector<double> box;
+      std::size_t i = 0;
+      detail::read_svg_numbers<double>(v, i, box, "viewBox", "the end of the viewBox");
+      detail::skip_svg_space(v.text, i);
+      if (box.size() != 4 || i != v.text.size())
+        v.fail(i,
+               "viewBox: expected 4 numbers 'min-x min-y width height', found " +
+                   (i != v.text.size() ? v.found(i, "") : std::to_string(box.size()) + " numbers"));
+      if (!(box[2] > 0) || !(box[3] > 0))
+        v.fail(0, "viewBox: expected a width and height > 0, found " +
+                      detail::shown(detail::trim_svg_(v.text)));
+      sketch.width = box[2];
+      sketch.height = box[3];
+      root.ctm.e = -box[0];
+      root.ctm.f = -box[1];
+    } else {
+      const XmlAttribute* w = e.attribute("width");
+      const XmlAttribute* h = e.attribute("height");
+      if (!w || !h)
+        tokens.fail(e.line, label + ": expected a viewBox, or width and height (the canvas)");
+      sketch.width = detail::parse_svg_length(value_of(*w), "width");
+      sketch.height = detail::parse_svg_length(value_of(*h), "height");
+      if (!(sketch.width > 0)) value_of(*w).fail(0, "width: expected a number > 0");
+      if (!(sketch.height > 0)) value_of(*h).fail(0, "height: expected a number > 0");
+    }
+    detail::read_svg_style_(e, name, label, root);
+    if (e.self_closing)
+      tokens.fail(e.line,
+                  "expected at least one <path>, <polyline>, <polygon> or <line>, found "
+                  "an empty <svg/>");
+    open.push_back({e.name, label, e.line, root, 0});
+  }
+
+  const auto skipped = [](const XmlEvent& ev) {
+    if (ev.name == "title" || ev.name == "desc" || ev.name == "metadata" || ev.name == "defs")
+      return true;
+    if (ev.name.rfind("sodipodi:", 0) == 0 || ev.name.rfind("inkscape:", 0) == 0) return true;
+    return false;
+  };
+  long root_end = 0;
+  while (!open.empty()) {
+    tokens.next(e);
+    Open& top = open.back();
+    switch (e.kind) {
+      case XmlEvent::Kind::end_of_input:
+        tokens.fail(e.line, "expected </" + top.element + "> (closing " + top.label +
+                                " from line " + std::to_string(top.line) +
+                                "), found end of file (truncated file?)");
+      case XmlEvent::Kind::text:
+        if (top.kind != 2 && !detail::trim_svg_(e.text).empty())
+          tokens.fail(text_line(e), top.label + ": unexpected text " +
+                                        detail::shown(detail::trim_svg_(e.text)) +
+                                        " (a sketch draws no text; notes belong in <desc>)");
+        break;
+      case XmlEvent::Kind::end_tag:
+        if (e.name != top.element)
+          tokens.fail(e.line, "expected </" + top.element + "> (closing " + top.label +
+                                  " from line " + std::to_string(top.line) + "), found </" +
+                                  e.name + ">");
+        root_end = e.line;
+        open.pop_back();
+        break;
+      case XmlEvent::Kind::start_tag: {
+        const std::string label = detail::svg_element_label_(e);
+        int kind = 2;
+        detail::SvgStyleState_ style = top.style;
+        if (top.kind == 2) {
+          kind = 2;
+        } else if (const XmlAttribute* overlay = e.attribute("data-netsketch")) {
+          if (overlay->value != "overlay")
+            detail::SvgValue{name, label, overlay->value, overlay->line}.fail(
+                0, "data-netsketch: expected 'overlay', found " + detail::shown(overlay->value));
+          kind = 2;
+        } else if (skipped(e)) {
+          kind = 2;
+        } else if (top.kind == 1) {
+          tokens.fail(e.line, top.label + ": unexpected child " + label +
+                                  " (a drawing element holds at most <title> or <desc>)");
+        } else if (e.name == "g") {
+          kind = 0;
+          detail::read_svg_style_(e, name, label, style);
+        } else if (e.name == "path" || e.name == "polyline" || e.name == "polygon" ||
+                   e.name == "line") {
+          kind = 1;
+          detail::read_svg_style_(e, name, label, style);
+          detail::add_svg_strokes_<Scalar>(e, name, label, style, sketch.strokes);
+        } else if (e.name == "svg") {
+          tokens.fail(e.line, label + ": a nested <svg> is not supported");
+        } else {
+          tokens.fail(e.line, label +
+                                  ": unsupported element (a line sketch is drawn with "
+                                  "<path>, <polyline>, <polygon> and <line>, grouped by "
+                                  "<g>)");
+        }
+        if (!e.self_closing) open.push_back({e.name, label, e.line, std::move(style), kind});
+        break;
+      }
+    }
+  }
+  // After the root: only whitespace, comments and processing instructions.
+  for (;;) {
+    tokens.next(e);
+    if (e.kind == XmlEvent::Kind::end_of_input) break;
+    if (e.kind != XmlEvent::Kind::text || !detail::trim_svg_(e.text).empty())
+      tokens.fail(
+          e.kind == XmlEvent::Kind::text ? text_line(e) : e.line,
+          "expected end of file after </svg>, found " +
+              (e.kind == XmlEvent::Kind::text ? "text " + detail::shown(detail::trim_svg_(e.text))
+               : e.kind == XmlEvent::Kind::start_tag ? "<" + e.name + ">"
+                                                     : "</" + e.name + ">"));
+  }
+  if (sketch.strokes.empty())
+    tokens.fail(root_end,
+                "expected at least one <path>, <polyline>, <polygon> or <line> (the "
+                "sketch's strokes), found none");
+  return sketch;
+}
+
+/// Reads an SVG sketch (see the stream form) and the face's landmarks (`pts`, see read_pts).
+/// A file that cannot be opened is a parse_error at line 0. Allocates; throws
+/// netsketch::parse_error.
+template <typename Scalar = double>
+Sketch<Scalar> read_sketch_svg(const std::filesystem::path& svg, const std::filesystem::path& pts) {
+  std::ifstream in(svg, std::ios::binary);
+  if (!in) detail::raise_parse_error(svg.string(), 0, "cannot open the file for reading");
+  Sketch<Scalar> sketch = read_sketch_svg<Scalar>(in, svg.string());
+  sketch.landmarks = read_pts<Scalar>(pts);
+  return sketch;
+}
+
+namespace detail {
+
+inline void append_svg_escaped_(std::string& out, std::string_view s) {
+  for (const char c : s) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;
+      case '\r':
+        out += "&#13;";
+        break;
+      case '\t':
+        out += "&#9;";
+        break;
+      default:
+        out += c;
+    }
+  }
+}
+
+template <typename Scalar>
+void append_svg_point_(std::string& out, const Eigen::Matrix<Scalar, 2, Eigen::Dynamic>& p,
+                       Eigen::Index j, char separator) {
+  append_number(out, p(0, j));
+  out += separator;
+  append_number(out, p(1, j));
+}
+
+}  // namespace detail
+
+/// The SVG text of `sketch` (see write_sketch_svg). Throws netsketch::invalid_argument when
+/// check_sketch refuses the sketch, for an unknown canvas (width or height 0) and for bad
+/// options. Allocates.
+template <typename Scalar>
+std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& options = {}) {
+  check_sketch(sketch);
+  if (!(sketch.width > 0) || !(sketch.height > 0))
+    detail::raise_invalid_argument(
+        "sketch: width, height: expected the canvas size (> 0) for the SVG, got " +
+            detail::number_text_(sketch.width) + " x " + detail::number_text_(sketch.height),
+        Status::invalid_parameter);
+  if (!std::isfinite(options.landmark_radius) || options.landmark_radius < 0)
+    detail::raise_invalid_argument(
+        "SketchSvgOptions::landmark_radius: expected a finite number >= 0 (0: automatic), got " +
+            detail::number_text_(options.landmark_radius),
+        Status::invalid_parameter);
+
+  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
+  detail::append_number(out, sketch.width);
+  out += "\" height=\"";
+  detail::append_number(out, sketch.height);
+  out += "\" viewBox=\"0 0 ";
+  detail::append_number(out, sketch.width);
+  out += ' ';
+  detail::append_number(out, sketch.height);
+  out += "\">\n";
+  if (!options.background.empty()) {
+    out += "<rect data-netsketch=\"overlay\" width=\"100%\" height=\"100%\" fill=\"";
+    detail::append_svg_escaped_(out, options.background);
+    out += "\"/>\n";
+  }
+
+  // Stable: equal layers keep their order.
+  std::vector<std::size_t> order(sketch.strokes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return sketch.strokes[a].layer < sketch.strokes[b].layer;
+  });
+  // Names become ids only when unique, so the document stays valid XML.
+  const auto unique_name = [&](const std::string& n) {
+    if (n.empty()) return false;
+    std::size_t count = 0;
+    for (const auto& s : sketch.strokes) count += s.name == n;
+    return count == 1;
+  };
+
+  out += "<g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
+  for (const std::size_t i : order) {
+    const Stroke<Scalar>& s = sketch.strokes[i];
+    const Eigen::Index n = s.points.cols();
+    const bool as_path = s.kind == StrokeKind::cubic_bezier || n == 1;
+    out += as_path ? "<path" : s.closed ? "<polygon" : "<polyline";
+    if (unique_name(s.name)) {
+      out += " id=\"";
+      detail::append_svg_escaped_(out, s.name);
+      out += '"';
+    }
+    if (s.layer != 0) out += " data-layer=\"" + std::to_string(s.layer) + "\"";
+    if (!s.color.empty()) {
+      out += " stroke=\"";
+      detail::append_svg_escaped_(out, s.color);
+      out += '"';
+    }
+    out += " stroke-width=\"";
+    detail::append_number(out, s.width);
+    out += '"';
+    if (!as_path) {
+      out += " points=\"";
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j > 0) out += ' ';
+        detail::append_svg_point_(out, s.points, j, ',');
+      }
+    } else if (n == 1) {
+      // A dot: a zero-length closed subpath, which SVG draws as the round cap.
+      out += " d=\"M ";
+      detail::append_svg_point_(out, s.points, 0, ' ');
+      out += " Z";
+    } else {
+      out += " d=\"M ";
+      detail::append_svg_point_(out, s.points, 0, ' ');
+      for (Eigen::Index j = 1; j + 2 < n; j += 3) {
+        out += " C ";
+        for (Eigen::Index k = 0; k < 3; ++k) {
+          if (k > 0) out += ' ';
+          detail::append_svg_point_(out, s.points, j + k, ' ');
+        }
+      }
+      if (s.closed) out += " Z";
+    }
+    out += "\"/>\n";
+  }
+  out += "</g>\n";
+
+  if (options.landmarks && sketch.landmarks.cols() > 0) {
+    const double r = options.landmark_radius > 0 ? options.landmark_radius
+                                                 : std::max(sketch.width, sketch.height) / 300.0;
+    out += "<g data-netsketch=\"overlay\" fill=\"";
+    detail::append_svg_escaped_(out, options.landmark_color);
+    out += "\">\n";
+    for (Eigen::Index j = 0; j < sketch.landmarks.cols(); ++j) {
+      out += "<circle cx=\"";
+      detail::append_number(out, sketch.landmarks(0, j));
+      out += "\" cy=\"";
+      detail::append_number(out, sketch.landmarks(1, j));
+      out += "\" r=\"";
+      detail::append_number(out, r);
+      out += "\"/>\n";
+    }
+    out += "</g>\n";
+  }
+  out += "</svg>\n";
+  return out;
+}
+
+/// Writes `sketch` as SVG: the canvas as width, height and viewBox "0 0 width height"; an
+/// optional background; the strokes in layer order (stable), each with its stroke colour,
+/// stroke-width, data-layer (when not 0) and id (its name, when non-empty and unique): a
+/// polyline as <polyline> (closed: <polygon>), a cubic Bezier as <path d="M .. C .. [Z]">, a
+/// one-point stroke as the dot <path d="M x y Z"/>; optional landmark dots. Coordinates are
+/// written in the shortest text that reads back exactly, so read_sketch_svg gives back the same
+/// points, kinds, closed flags, widths, colours and layers, in layer order. Throws like
+/// sketch_svg (nothing is written then) and std::runtime_error when the stream fails.
+template <typename Scalar>
+void write_sketch_svg(std::ostream& out, const Sketch<Scalar>& sketch,
+                      const SketchSvgOptions& options = {}) {
+  const std::string text = sketch_svg(sketch, options);
+  out << text;
+  if (!out) detail::raise_io_error("write_sketch_svg: the stream failed while writing");
+}
+
+/// Writes `sketch` to `file` (replacing it). Throws like sketch_svg before the file is touched,
+/// and, like SvgDocument::save, std::runtime_error naming the file when it cannot be opened or
+/// written.
+template <typename Scalar>
+void write_sketch_svg(const std::filesystem::path& file, const Sketch<Scalar>& sketch,
+                      const SketchSvgOptions& options = {}) {
+  const std::string text = sketch_svg(sketch, options);
+  std::ofstream out(file, std::ios::binary);
+  if (!out) detail::raise_io_error(file.string() + ": cannot open for writing");
+  out << text;
+  out.close();
+  if (!out) detail::raise_io_error(file.string() + ": write failed");
+}
+
+}  // namespace netsketch
