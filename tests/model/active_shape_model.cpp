@@ -425,3 +425,25 @@ TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the
   CHECK(out == Points<S>::Constant(2, 10, 9));
   CHECK(model.coefficients() == coefficients);
 }
+
+TEST_CASE_TEMPLATE("model/active_shape_model: identical real faces keep no mode (review)", S, float,
+                   double) {
+  // A real face at ~150 px, five times: the centred examples are rounding (~1e-14), not 0, and
+  // the rule relative to lambda_max alone kept that noise as a mode (mode_count() == 1, variance
+  // ~1e-28), against the documented "rounding noise is never kept". The morphable model already
+  // scaled its threshold by the mean.
+  const auto& smiles = netsketch_test::london_smiles();
+  for (const Index i : {Index(0), Index(7), Index(40)}) {
+    const MatrixXd E = netsketch::as_flat(smiles.expression(i)).replicate(1, 5);
+    ActiveShapeModel<S> model(E, Settings{1.0, 3.0});
+    CAPTURE(i);
+    CHECK(model.mode_count() == 0);
+    Points<S> out(2, 68);
+    REQUIRE(model.reconstruct(smiles.expression(i + 1).template cast<S>(), out) == Status::ok);
+    CHECK((out.template cast<double>() - smiles.expression(i)).cwiseAbs().maxCoeff() <= pixel_tol<S>());
+  }
+  // A real, tiny variance (0.01 px on one coordinate of one example) is still a mode.
+  MatrixXd E = netsketch::as_flat(smiles.expression(0)).replicate(1, 5);
+  E(10, 2) += 0.01;
+  CHECK(ActiveShapeModel<double>(E, Settings{1.0, 3.0}).mode_count() == 1);
+}

@@ -132,3 +132,43 @@ TEST_CASE("model/example_database: stable-point alignment removes the head motio
                                                      netsketch::ExpressionAlignment::stable_points, {3}),
                   netsketch::invalid_argument);
 }
+
+TEST_CASE("model/example_database: faces with the wrong row count throw and are named (review)") {
+  // check_shape counts landmarks only: a Dynamic 3 x 68 face used to reach the copy into a
+  // 2-row Face and trip Eigen's size assertion (abort) instead of throwing.
+  const auto& db = london_database();
+  Eigen::MatrixXd three = Eigen::MatrixXd::Zero(3, 68);
+  three.topRows(2) = london("neutral", "001");
+  CHECK(message_of([&] { (void)db.normalize(three, "target"); }, Status::size_mismatch)
+            .find("target: expected 2 rows (x, y), got 3") != std::string::npos);
+  CHECK(message_of([&] { (void)db.component_frame(three, 0); }, Status::size_mismatch)
+            .find("face: expected 2 rows (x, y), got 3") != std::string::npos);
+  const auto frame = db.component_frame(db.examples().neutral(0), 0);
+  CHECK(message_of([&] { (void)db.component_of(three, 0, frame.transform); }, Status::size_mismatch)
+            .find("expected 2 rows") != std::string::npos);
+  // Dynamic-row matrices of the right shape are fine.
+  const Eigen::MatrixXd two = london("neutral", "001");
+  CHECK((db.normalize(two).face - db.normalize(london("neutral", "001")).face).norm() == 0);
+}
+
+TEST_CASE("model/example_database: stable points must be at least two distinct points (review)") {
+  // {36, 36} has two entries but is one point: it used to be accepted, and then every add()
+  // failed with "cannot fit the stable points".
+  const auto stable = netsketch::ExpressionAlignment::stable_points;
+  CHECK(message_of([&] { ExampleDatabase<double>(netsketch::ibug68(), {}, stable, {36, 36}); },
+                   Status::invalid_parameter)
+            .find("stable_points: expected at least 2 distinct points, got 1") != std::string::npos);
+  // Two distinct points suffice for a 2D similarity, collinear or not (the nose bridge is).
+  ExampleDatabase<double> bridge(netsketch::ibug68(), {}, stable, {27, 28, 29, 30, 30});
+  bridge.add("001", "smiling", london("neutral", "001"), london("smiling", "001"));
+  CHECK(bridge.size() == 1);
+  // A layout without the default (iBUG 68) stable points is rejected when they are used...
+  netsketch::Layout small;
+  small.name = "small";
+  small.point_count = 20;
+  small.eye_corners = {0, 1};
+  CHECK(message_of([&] { ExampleDatabase<double>(small, {}, stable); }, Status::invalid_parameter)
+            .find("stable_points: point 27 outside [0, 20)") != std::string::npos);
+  // ...and ignored when they are not.
+  CHECK(ExampleDatabase<double>(small).size() == 0);
+}

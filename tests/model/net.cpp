@@ -296,3 +296,116 @@ TEST_CASE("model/blendshapes: special case 1 recovers a blend of the face's own 
   CHECK(message_of([&] { netsketch::Blendshapes<double>{mixed}; }, Status::size_mismatch)
             .find("example 1: expected 68 landmarks, got 60") != std::string::npos);
 }
+
+TEST_CASE("model/net: a target with the wrong row count throws before it is copied (review)") {
+  // target_ has 2 rows at compile time: a Dynamic 3 x 68 or transposed 68 x 2 target used to be
+  // copied into it before any check, tripping Eigen's resize assertion (abort) instead of the
+  // documented netsketch::invalid_argument.
+  const LeaveOneOut loo = leave_out(2);
+  Eigen::MatrixXd three = Eigen::MatrixXd::Zero(3, 68);
+  three.topRows(2) = loo.neutral;
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, three, NETParameters{5, 1.0}); },
+                   Status::size_mismatch)
+            .find("NET: target neutral: expected 2 rows, got 3") != std::string::npos);
+  const Eigen::MatrixXd transposed = loo.neutral.transpose();
+  CHECK(message_of([&] { NET<Offset<double>>(loo.rest, transposed, NETParameters{5, 1.0}); },
+                   Status::size_mismatch)
+            .find("expected 2 rows, got 68") != std::string::npos);
+  // A Dynamic-row matrix of the right shape still works.
+  const Eigen::MatrixXd dynamic = loo.neutral;
+  NET<Offset<double>> net(loo.rest, dynamic, NETParameters{5, 1.0});
+  CHECK(net.target_neutral() == loo.neutral);
+}
+
+TEST_CASE("model/net: synthesized(j) checks j (review)") {
+  const LeaveOneOut loo = leave_out(2);
+  const NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{4, 1.0});
+  CHECK(net.synthesized(3).cols() == 68);
+  CHECK(message_of([&] { (void)net.synthesized(4); }, Status::invalid_parameter)
+            .find("j: expected a value in [0, 4), got 4") != std::string::npos);
+  CHECK(message_of([&] { (void)net.synthesized(-1); }, Status::invalid_parameter)
+            .find("got -1") != std::string::npos);
+}
+
+TEST_CASE("model/net: a lambda beyond the Scalar and an empty set with a fixed N are named (review)") {
+  const LeaveOneOut loo = leave_out(2);
+  ExampleSet<float> rest_f;
+  for (Index i = 0; i < loo.rest.size(); ++i)
+    rest_f.add(loo.rest.identity(i), loo.rest.label(i), loo.rest.neutral(i).cast<float>(),
+               loo.rest.expression(i).cast<float>());
+  const Eigen::Matrix2Xf neutral_f = loo.neutral.cast<float>();
+  // 1e39 is finite as a double but beyond float: it used to pass the check and fail in the QP
+  // as "no valid QP: invalid_parameter", which does not name lambda.
+  CHECK(message_of([&] { NET<Offset<float>>(rest_f, neutral_f, NETParameters{5, 1e39}); },
+                   Status::invalid_parameter)
+            .find("NET: lambda: expected a finite value >= 0") != std::string::npos);
+  NET<Offset<float>> big(rest_f, neutral_f, NETParameters{5, 1e30});  // representable: fine
+  Eigen::Matrix2Xf out(2, 68);
+  CHECK(big.reconstruct(loo.smile.cast<float>(), out) == Status::ok);
+  // No example at all, with N fixed: the empty set is the problem, not "0 landmarks".
+  CHECK(message_of([&] {
+          NET<Offset<double>, Eigen::Dynamic, 68>(ExampleSet<double>{}, loo.neutral,
+                                                  NETParameters{5, 1.0});
+        },
+                   Status::degenerate_input)
+            .find("expected at least 1 example pair, got 0") != std::string::npos);
+}
+
+TEST_CASE("model/net: identical examples or one example or duplicated neighbours give valid faces (review)") {
+  const ExampleSet<double>& all = london_database().examples();
+  const auto on_simplex = [](const Eigen::VectorXd& a) {
+    return a.minCoeff() >= 0 && std::abs(a.sum() - 1) < 1e-12;
+  };
+  // Every example the same pair: E and N are rank 0 after centring (H = 0, for lambda 0 too);
+  // any weights are optimal and the face is that one synthesised example.
+  ExampleSet<double> same;
+  for (int i = 0; i < 5; ++i) same.add(std::to_string(i), "s", all.neutral(0), all.expression(0));
+  const Face expected = all.neutral(1) + (all.expression(0) - all.neutral(0));  // its Offset
+  for (const double lambda : {0.0, 1.0, 1e8}) {
+    NET<Offset<double>> net(same, all.neutral(1), NETParameters{5, lambda});
+    Face out(2, 68);
+    REQUIRE(net.reconstruct(all.expression(1), out) == Status::ok);
+    CHECK((out - expected).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(on_simplex(net.weights()));
+    CHECK((net.synthesize() - expected).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  // One example, k = 1: the weight is 1 and the face is its F applied to the target.
+  NET<Offset<double>, 1> one(same.subset({0}), all.neutral(1), NETParameters{1, 1.0});
+  Face out(2, 68);
+  REQUIRE(one.reconstruct(all.expression(1), out) == Status::ok);
+  CHECK(one.weights()(0) == doctest::Approx(1.0));
+  CHECK((out - expected).cwiseAbs().maxCoeff() < 1e-9);
+  // Each pair three times: the nearest neighbours come in tied triples (lower index first) and
+  // the reconstruction equals the one without duplicates (same hull).
+  ExampleSet<double> triple, single;
+  for (int r = 0; r < 3; ++r)
+    for (Index i = 1; i < 6; ++i) triple.add(all.identity(i), "s", all.neutral(i), all.expression(i));
+  for (Index i = 1; i < 6; ++i) single.add(all.identity(i), "s", all.neutral(i), all.expression(i));
+  NET<Offset<double>> dup(triple, all.neutral(0), NETParameters{15, 0.5});
+  NET<Offset<double>> plain(single, all.neutral(0), NETParameters{5, 0.5});
+  for (std::size_t j = 0; j < 15; j += 3) {
+    const Index first = dup.neighbours().index[j];
+    CHECK(dup.neighbours().index[j + 1] == first + 5);
+    CHECK(dup.neighbours().index[j + 2] == first + 10);
+  }
+  Face a(2, 68), b(2, 68);
+  REQUIRE(dup.reconstruct(all.expression(0), a) == Status::ok);
+  REQUIRE(plain.reconstruct(all.expression(0), b) == Status::ok);
+  CHECK(on_simplex(dup.weights()));
+  CHECK((a - b).cwiseAbs().maxCoeff() < 1e-6);
+}
+
+TEST_CASE("model/blendshapes: a count that differs from K or N is named (review)") {
+  // These used to surface the solver's messages, naming neither Blendshapes nor the examples and
+  // counting N in flat coordinates ("SimplexLeastSquares: d: expected 120, got 136").
+  const ExampleSet<double>& set = london_database().examples();
+  const std::vector<Face> three{set.neutral(0), set.expression(0), set.neutral(1)};
+  CHECK(message_of([&] { netsketch::Blendshapes<double, 4>{three}; }, Status::size_mismatch)
+            .find("Blendshapes: examples: expected 4 faces (the compile-time K), got 3") !=
+        std::string::npos);
+  CHECK(message_of([&] { netsketch::Blendshapes<double, 3, 60>{three}; }, Status::size_mismatch)
+            .find("Blendshapes: example 0: expected 60 landmarks (the compile-time N), got 68") !=
+        std::string::npos);
+  netsketch::Blendshapes<double, 3, 68> fixed(three);
+  CHECK(fixed.examples() == 3);
+}

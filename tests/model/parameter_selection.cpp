@@ -86,3 +86,81 @@ TEST_CASE("model/parameter_selection: invalid settings are named") {
   CHECK(message_of([&] { netsketch::select_parameters<Offset<double>>(set.subset({3}), s); },
                    Status::degenerate_input).find("at least 2 identities") != std::string::npos);
 }
+
+TEST_CASE("model/parameter_selection: a lambda beyond the Scalar is named (review)") {
+  // 1e39 passes the double checks but is beyond float: it used to reach the QP as +inf and fail
+  // as "fold '...': invalid_parameter", naming neither lambda nor its value.
+  const ExampleSet<double> set = netsketch_test::london_database().examples().subset({0, 1, 2, 3});
+  ExampleSet<float> set_f;
+  for (Eigen::Index i = 0; i < set.size(); ++i)
+    set_f.add(set.identity(i), set.label(i), set.neutral(i).cast<float>(),
+              set.expression(i).cast<float>());
+  SelectionSettings s;
+  s.k = {1, 2};
+  s.lambda = {0.1, 1e39};
+  s.variance = 0.0;
+  s.trials = 1;
+  CHECK(netsketch_test::message_of(
+            [&] { netsketch::select_parameters<Offset<float>>(set_f, s); }, Status::invalid_parameter)
+            .find("lambda: expected values representable in the Scalar") !=
+        std::string::npos);
+  s.lambda = {0.1, 1e30};
+  CHECK(netsketch::select_parameters<Offset<float>>(set_f, s).table.allFinite());
+  // The same grid is fine in double.
+  s.lambda = {0.1, 1e39};
+  CHECK(netsketch::select_parameters<Offset<double>>(set, s).table.allFinite());
+}
+
+TEST_CASE("model/parameter_selection: several pairs per identity with labels and more folds than identities (review)") {
+  // Four identities, each with a smile and a "neutral -> neutral" pair: a fold holds out both
+  // pairs of its identity, so every fold has 6 pairs left and K = 50 is clipped to 6.
+  const ExampleSet<double>& all = netsketch_test::london_database().examples();
+  ExampleSet<double> set;
+  for (Eigen::Index i = 0; i < 4; ++i) {
+    set.add(all.identity(i), "smiling", all.neutral(i), all.expression(i));
+    set.add(all.identity(i), "neutral", all.neutral(i), all.neutral(i));
+  }
+  SelectionSettings s;
+  s.k = {50, 1, 6, 3};
+  s.lambda = {0.0, 1.0};
+  s.variance = 0.0;
+  s.trials = 1;
+  s.folds = 100;  // more than the identities: every identity once
+  const netsketch::Selection choice = netsketch::select_parameters<Offset<double>>(set, s);
+  CHECK(choice.folds == 4);
+  CHECK(choice.pairs == 8);
+  CHECK(choice.k_grid == std::vector<Eigen::Index>{6, 1, 3});  // 50 -> 6, then the duplicate 6 dropped
+  CHECK(choice.table.allFinite());
+  // Entry (K = 1, lambda = 0) by hand: NET for every held-out pair from the other identities.
+  double sum = 0;
+  for (Eigen::Index p = 0; p < set.size(); ++p) {
+    const ExampleSet<double> rest = set.without_identity(set.identity(p));
+    REQUIRE(rest.size() == 6);
+    netsketch::NET<Offset<double>> net(rest, set.neutral(p), {1, 0.0});
+    Eigen::Matrix2Xd out(2, 68);
+    REQUIRE(net.reconstruct(set.expression(p), out) == Status::ok);
+    sum += netsketch::mean_squared_error(out, set.expression(p));
+  }
+  CHECK(choice.table(1, 0) == doctest::Approx(sum / 8).epsilon(1e-9));
+}
+
+TEST_CASE("model/parameter_selection: ties go to the earlier grid entry row by row (review)") {
+  // Identical pairs with integer coordinates: every mean and centring is exact, so every
+  // (K, lambda) reconstructs the held-out face exactly and the whole table ties at 0. The first
+  // K, then the first lambda, must win.
+  const ExampleSet<double>& all = netsketch_test::london_database().examples();
+  const Eigen::Matrix2Xd neutral = all.neutral(0).array().round(),
+                        smile = all.expression(0).array().round();
+  ExampleSet<double> set;
+  for (int i = 0; i < 4; ++i) set.add(std::to_string(i), "s", neutral, smile);
+  SelectionSettings s;
+  s.k = {3, 1, 2};
+  s.lambda = {1.0, 0.0};
+  s.variance = 0.0;
+  s.trials = 1;
+  const netsketch::Selection choice = netsketch::select_parameters<Offset<double>>(set, s);
+  REQUIRE(choice.table.rows() == 3);
+  CHECK(choice.table.maxCoeff() == 0.0);
+  CHECK(choice.k == 3);
+  CHECK(choice.lambda == 1.0);
+}

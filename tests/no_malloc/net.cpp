@@ -91,3 +91,33 @@ TEST_CASE_TEMPLATE("no_malloc: NET::reconstruct and Blendshapes::reconstruct", S
     reconstruct_without_allocating<decltype(blend), S>(blend, all.expression(0));
   }
 }
+
+TEST_CASE_TEMPLATE("no_malloc: NET reads casts and sums and strided Maps without allocating (review)", S,
+                   float, double) {
+  // What SimplexReconstruction's comment promises: any input read coefficient by coefficient
+  // (a matrix product is not: Eigen evaluates it into a heap temporary at every read).
+  const auto& all = netsketch_test::london_database().examples();
+  const netsketch::ExampleSet<S> rest = cast_set<S>(all.without_identity(all.identity(0)));
+  const Eigen::Matrix<S, 2, Eigen::Dynamic> neutral = all.neutral(0).cast<S>();
+  netsketch::NET<netsketch::Offset<S>, 10, 68> net(rest, neutral, {10, 0.5});
+  const Eigen::Matrix2Xd& smile = all.expression(0);
+  const Eigen::Matrix<S, 2, Eigen::Dynamic> smile_s = smile.cast<S>();
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> storage =
+      Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>::Zero(5, 3 * 68);
+  using Strided = Eigen::Map<Eigen::Matrix<S, 2, Eigen::Dynamic>, 0, Eigen::Stride<Eigen::Dynamic, 2>>;
+  Strided strided(storage.data(), 2, 68, Eigen::Stride<Eigen::Dynamic, 2>(15, 2));
+  Eigen::Matrix<S, 2, Eigen::Dynamic> out(2, 68);
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    failures += net.reconstruct(smile, out) != netsketch::Status::ok;  // double into a float model
+    failures += net.reconstruct(smile.cast<S>(), out) != netsketch::Status::ok;
+    failures += net.reconstruct(S(2) * smile_s - smile_s, out) != netsketch::Status::ok;
+    failures += net.reconstruct(smile_s, strided) != netsketch::Status::ok;
+    failures += net.reconstruct(strided, strided) != netsketch::Status::ok;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}

@@ -44,8 +44,10 @@ struct ActiveShapeModelSettings {
 /// dropped small-variance modes are where squaring the data loses digits. From the Gram matrix,
 /// a mode is u_j = Ec v_j / sqrt((K - 1) lambda_j); those are re-orthonormalised (modified
 /// Gram-Schmidt, twice, in decreasing variance), since near the rank threshold Ec v_j / sigma_j
-/// is only approximately orthogonal. Eigenvalues at or below max(d, K) * epsilon * lambda_max
-/// (in the offline precision) are zero: their eigenvectors are rounding noise and never kept.
+/// is only approximately orthogonal. Eigenvalues at or below max(d, K) * epsilon * lambda_max,
+/// or below (max(d, K) * epsilon * ||mu||)^2 / (K - 1) (the rounding that centring faces of
+/// ~150 px leaves; epsilon of the offline precision), are zero: their eigenvectors are rounding
+/// noise and never kept.
 ///
 /// Offline: the constructors validate, centre and decompose (in double for float), allocate and
 /// may throw netsketch::invalid_argument. Per frame: reconstruct() is noexcept, allocates
@@ -99,7 +101,9 @@ class ActiveShapeModel {
   /// b = Phi'(noisy - mu) clamped to the box, and mu + Phi b. Keeps b in coefficients(). `out`
   /// may be a Map or a block and may alias `noisy`. Returns `not_initialized`,
   /// `size_mismatch`, `non_finite_input` or `overflow`; `out` and coefficients() stay untouched
-  /// unless ok. Never allocates, never throws. Cost: two products, 2 d k multiply-adds.
+  /// unless ok. Never allocates (for `noisy` a matrix, Map, block or coefficient-wise
+  /// expression; Eigen evaluates a matrix-product expression into a heap temporary at every
+  /// coefficient read), never throws. Cost: two products, 2 d k multiply-adds.
   template <typename DS, typename DO>
   [[nodiscard]] Status reconstruct(const Eigen::MatrixBase<DS>& noisy,
                                    const Eigen::MatrixBase<DO>& out_) noexcept {
@@ -198,8 +202,14 @@ class ActiveShapeModel {
     auto lambda = [&](Eigen::Index j) { return std::max(Real(0), eigen.eigenvalues()(m - 1 - j)); };
     Real total = 0;
     for (Eigen::Index j = 0; j < m; ++j) total += lambda(j);
-    const Real zero = static_cast<Real>(std::max(d, k)) * std::numeric_limits<Real>::epsilon() *
-                      (m > 0 ? lambda(0) : Real(0));
+    // Relative to lambda_max, and also absolute, from the mean's size (as MorphableModel does):
+    // the centred entries carry the rounding of the uncentred ones, so identical examples at
+    // 150 px centre to ~1e-14, not 0; when all of the spectrum is that noise, lambda_max is
+    // noise too and the relative rule alone kept it as a mode. The floor is the singular value
+    // max(d, K) eps ||mu|| expressed as a variance.
+    const Real rounding = static_cast<Real>(std::max(d, k)) * std::numeric_limits<Real>::epsilon();
+    const Real zero = std::max(rounding * (m > 0 ? lambda(0) : Real(0)),
+                               rounding * mean.norm() * rounding * mean.norm() / denominator);
     Eigen::Index nonzero = 0;
     while (nonzero < m && lambda(nonzero) > zero) ++nonzero;
     // The fewest modes reaching variance_kept of the total; all non-zero ones when rounding keeps

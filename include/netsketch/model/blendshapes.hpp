@@ -64,6 +64,18 @@ class Blendshapes {
     if (examples.front().cols() == 0)
       detail::raise_invalid_argument("Blendshapes: example 0: expected at least 1 landmark, got 0",
                                      Status::degenerate_input);
+    // Here rather than in the solver, whose messages name neither Blendshapes nor the examples
+    // and count N in flat coordinates ("SimplexLeastSquares: d: expected 120, got 136").
+    if (K != Eigen::Dynamic && static_cast<Eigen::Index>(examples.size()) != K)
+      detail::raise_invalid_argument("Blendshapes: examples: expected " + std::to_string(K) +
+                                         " faces (the compile-time K), got " +
+                                         std::to_string(examples.size()),
+                                     Status::size_mismatch);
+    if (N != Eigen::Dynamic && examples.front().cols() != N)
+      detail::raise_invalid_argument("Blendshapes: example 0: expected " + std::to_string(N) +
+                                         " landmarks (the compile-time N), got " +
+                                         std::to_string(examples.front().cols()),
+                                     Status::size_mismatch);
     return examples.front().cols();
   }
 

@@ -55,7 +55,9 @@ class DisplacementTransfer {
   /// Per frame: out = target_neutral + (source_expression - source_neutral), 2 x n each. `out`
   /// may be a Map or a block and may alias `source_expression`. Returns `not_initialized`,
   /// `size_mismatch`, `non_finite_input` or `overflow`; `out` is untouched unless ok. Never
-  /// allocates, never throws.
+  /// allocates (for `source_expression` a matrix, Map, block or coefficient-wise expression;
+  /// Eigen evaluates a matrix-product expression into a heap temporary at every coefficient
+  /// read), never throws.
   template <typename DS, typename DO>
   [[nodiscard]] Status reconstruct(const Eigen::MatrixBase<DS>& source_expression,
                                    const Eigen::MatrixBase<DO>& out_) const noexcept {

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,9 +64,14 @@ class ExampleDatabase {
         stable_(std::move(stable_points)) {
     check_layout(layout_);
     if (alignment_ == ExpressionAlignment::stable_points) {
-      if (stable_.size() < 2)
-        detail::raise_invalid_argument("stable_points: expected at least 2 points, got " +
-                                           std::to_string(stable_.size()),
+      // Distinct points: {36, 36} is one point, which fixes no rotation or scale, and every
+      // add() would then fail.
+      std::vector<int> distinct = stable_;
+      std::sort(distinct.begin(), distinct.end());
+      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+      if (distinct.size() < 2)
+        detail::raise_invalid_argument("stable_points: expected at least 2 distinct points, got " +
+                                           std::to_string(distinct.size()),
                                        Status::invalid_parameter);
       for (int p : stable_)
         if (p < 0 || p >= layout_.point_count)
@@ -128,6 +134,7 @@ class ExampleDatabase {
   template <typename D>
   FramedFace<Scalar> normalize(const Eigen::MatrixBase<D>& neutral_pixels,
                                const std::string& name = "target neutral") const {
+    check_rows(name, neutral_pixels);
     check_shape(name.c_str(), neutral_pixels, layout_.point_count);
     FramedFace<Scalar> out;
     const Face pixels = neutral_pixels.template cast<Scalar>();
@@ -196,12 +203,23 @@ class ExampleDatabase {
                                          std::to_string(layout_.components.size()) + "), got " +
                                          std::to_string(c),
                                      Status::invalid_parameter);
+    check_rows("face", face);
     check_shape("face", face, layout_.point_count);
     const std::vector<int>& points = layout_.components[static_cast<std::size_t>(c)].points;
     Face out(2, static_cast<Eigen::Index>(points.size()));
     for (std::size_t j = 0; j < points.size(); ++j)
       out.col(static_cast<Eigen::Index>(j)) = face.col(points[j]).template cast<Scalar>();
     return out;
+  }
+
+  // check_shape counts landmarks only; a Dynamic-row face of 3 rows would then trip Eigen's
+  // size assertion when copied into a 2-row Face, instead of throwing.
+  template <typename D>
+  static void check_rows(const std::string& name, const Eigen::MatrixBase<D>& face) {
+    if (face.rows() != 2)
+      detail::raise_invalid_argument(name + ": expected 2 rows (x, y), got " +
+                                         std::to_string(face.rows()),
+                                     Status::size_mismatch);
   }
 
   Layout layout_;

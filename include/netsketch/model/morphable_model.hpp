@@ -86,8 +86,10 @@ class MorphableModel {
   /// the minimum-norm weights (sum 1) in weights(). `out` may be a Map or a block, and may alias
   /// `noisy`. Returns `not_initialized` (default-constructed), `size_mismatch`,
   /// `non_finite_input`, or `overflow` (finite input so large the result is not finite); `out`
-  /// and weights() stay untouched unless ok. Never allocates, never throws. Cost: three
-  /// products, 2 d r + K r multiply-adds for rank r.
+  /// and weights() stay untouched unless ok. Never allocates (for `noisy` a matrix, Map, block
+  /// or coefficient-wise expression; Eigen evaluates a matrix-product expression into a heap
+  /// temporary at every coefficient read), never throws. Cost: three products, 2 d r + K r
+  /// multiply-adds for rank r.
   template <typename DS, typename DO>
   [[nodiscard]] Status reconstruct(const Eigen::MatrixBase<DS>& noisy,
                                    const Eigen::MatrixBase<DO>& out_) noexcept {

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,10 @@ class NET {
   NET(const ExampleSet<Scalar>& examples, const Eigen::MatrixBase<DT>& target_neutral,
       const NETParameters& parameters, const Factory& make = Factory{})
       : parameters_(checked(parameters, examples)),
-        target_(target_neutral.template cast<Scalar>()),
+        // Checked before the copy: target_ has 2 rows at compile time, so copying a 3 x n (or a
+        // transposed n x 2) Dynamic matrix into it would trip Eigen's resize assertion instead of
+        // throwing.
+        target_(checked_target(target_neutral).template cast<Scalar>()),
         neighbours_(synthesize_neighbour_examples<Deformation>(examples, target_neutral,
                                                                parameters.k, make)),
         reconstruction_(parameters.k, examples.points()) {
@@ -62,7 +66,8 @@ class NET {
         neighbours_.synthesized, neighbours_.neutral, as_flat(target_),
         static_cast<Scalar>(parameters_.lambda));
     if (status != Status::ok)
-      detail::raise_invalid_argument("NET: the synthesised examples give no valid QP: " +
+      detail::raise_invalid_argument("NET: the synthesised examples give no valid QP (lambda " +
+                                         std::to_string(parameters_.lambda) + "): " +
                                          std::string(to_string(status)),
                                      status);
   }
@@ -70,7 +75,9 @@ class NET {
   /// Per frame (Eq. 3-4): reconstructs the noisy expression face `noisy` (2 x n, the target's
   /// frame) into `out` (2 x n; may alias `noisy`; a Map of an engine buffer works). Warm-starts
   /// from the previous frame. Returns size_mismatch, non_finite_input or the solver's status;
-  /// `out`, weights() and residual() are unchanged unless ok. Never allocates, never throws.
+  /// `out`, weights() and residual() are unchanged unless ok. Never allocates (for `noisy` a
+  /// matrix, Map, block or coefficient-wise expression, not a matrix product: see
+  /// SimplexReconstruction), never throws.
   template <typename DS, typename DO>
   [[nodiscard]] Status reconstruct(const Eigen::MatrixBase<DS>& noisy,
                                    const Eigen::MatrixBase<DO>& out) noexcept {
@@ -102,8 +109,14 @@ class NET {
   Scalar residual() const noexcept { return reconstruction_.residual(); }
   /// The neighbours (indices into the ExampleSet given to the constructor), nearest first.
   const Neighbours& neighbours() const noexcept { return neighbours_.neighbours; }
-  /// F_j(S_tar^neu) for neighbour j (in neighbours() order).
+  /// F_j(S_tar^neu) for neighbour j (in neighbours() order). Allocates; throws
+  /// netsketch::invalid_argument for j outside [0, k).
   Face synthesized(Eigen::Index j) const {
+    if (j < 0 || j >= neighbours_.synthesized.cols())
+      detail::raise_invalid_argument("NET::synthesized: j: expected a value in [0, " +
+                                         std::to_string(neighbours_.synthesized.cols()) +
+                                         "), got " + std::to_string(j),
+                                     Status::invalid_parameter);
     return Eigen::Map<const Face>(neighbours_.synthesized.col(j).data(), 2, target_.cols());
   }
   const NeighbourExamples<Scalar>& examples() const noexcept { return neighbours_; }
@@ -113,20 +126,35 @@ class NET {
 
  private:
   static const NETParameters& checked(const NETParameters& p, const ExampleSet<Scalar>& examples) {
-    if (!std::isfinite(p.lambda) || p.lambda < 0)
-      detail::raise_invalid_argument("NET: lambda: expected a finite value >= 0, got " +
-                                         std::to_string(p.lambda),
+    // Representable in the Scalar too: 1e39 is a finite double but beyond float (the cast
+    // would be undefined, in practice +inf, which the QP rejects as an anonymous
+    // invalid_parameter).
+    if (!std::isfinite(p.lambda) || p.lambda < 0 ||
+        p.lambda > static_cast<double>(std::numeric_limits<Scalar>::max()))
+      detail::raise_invalid_argument("NET: lambda: expected a finite value >= 0 (in the model's "
+                                         "Scalar), got " + std::to_string(p.lambda),
                                      Status::invalid_parameter);
     if (K != Eigen::Dynamic && p.k != K)
       detail::raise_invalid_argument("NET: k: expected " + std::to_string(K) +
                                          " (the compile-time K), got " + std::to_string(p.k),
                                      Status::size_mismatch);
-    if (N != Eigen::Dynamic && examples.points() != N)
+    // An empty set is reported by synthesize_neighbour_examples ("expected at least 1 example
+    // pair"), not as a set of 0 landmarks.
+    if (N != Eigen::Dynamic && !examples.empty() && examples.points() != N)
       detail::raise_invalid_argument("NET: examples: expected " + std::to_string(N) +
                                          " landmarks (the compile-time N), got " +
                                          std::to_string(examples.points()),
                                      Status::size_mismatch);
     return p;
+  }
+
+  template <typename DT>
+  static const Eigen::MatrixBase<DT>& checked_target(const Eigen::MatrixBase<DT>& target) {
+    if (target.rows() != 2)
+      detail::raise_invalid_argument("NET: target neutral: expected 2 rows, got " +
+                                         std::to_string(target.rows()),
+                                     Status::size_mismatch);
+    return target;
   }
 
   NETParameters parameters_;

@@ -105,6 +105,14 @@ Selection select_parameters(const ExampleSet<typename Deformation::Scalar>& exam
   using Scalar = typename Deformation::Scalar;
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   detail::check_selection_settings(settings);
+  // Each lambda goes to the QP as a Scalar: one beyond it (1e39 for float) would cast to +inf
+  // (undefined behaviour) and fail as an anonymous "fold: invalid_parameter".
+  for (double l : settings.lambda)
+    if (l > static_cast<double>(std::numeric_limits<Scalar>::max()))
+      detail::raise_invalid_argument(
+          "select_parameters: lambda: expected values representable in the Scalar, got " +
+              std::to_string(l),
+          Status::invalid_parameter);
   const std::vector<std::string> identities = examples.identities();
   if (identities.size() < 2)
     detail::raise_invalid_argument(

@@ -13,8 +13,11 @@ namespace netsketch {
 /// Reconstructs a 2 x n face as a convex combination of k example faces: solves Eq. 3 with
 /// SimplexLeastSquares and writes Eq. 4, keeping the weights and the residual ||E a - s||^2.
 /// K and N (landmarks) may be fixed at compile time, which removes every heap allocation; with
-/// Eigen::Dynamic the constructor allocates once. The per-frame call accepts any 2 x n Eigen
-/// expression (a Map of an engine's interleaved float xy[2n], a block) and never allocates.
+/// Eigen::Dynamic the constructor allocates once. The per-frame call reads the signal one
+/// coefficient at a time, so it takes any 2 x n matrix, Map (an engine's interleaved float
+/// xy[2n]), block or coefficient-wise expression (a cast, a sum) and never allocates; not a
+/// matrix product (`R * points`, Similarity::apply(points)), which Eigen evaluates whole into a
+/// heap temporary at every coefficient read: evaluate it into storage first.
 template <typename Scalar_, int K = Eigen::Dynamic, int N = Eigen::Dynamic>
 class SimplexReconstruction {
  public:
