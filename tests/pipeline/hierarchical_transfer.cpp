@@ -181,7 +181,7 @@ TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::invalid_parameter)
             .find("no example of 'joy'") != std::string::npos);
   in = pipeline_inputs();
-  in.target_neutral = in.target_neutral.leftCols(60);
+  in.target_neutral = Face(in.target_neutral.leftCols(60));  // evaluated first: no aliasing
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::size_mismatch)
             .find("target neutral: expected 68 landmarks, got 60") != std::string::npos);
   in = pipeline_inputs();
