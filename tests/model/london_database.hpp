@@ -19,4 +19,17 @@ inline const netsketch::ExampleDatabase<double>& london_database() {
   return db;
 }
 
+/// The same pairs with the head motion between the two photos removed on the stable points
+/// (ExpressionAlignment::stable_points): what is left is expression.
+inline const netsketch::ExampleDatabase<double>& london_stable_database() {
+  static const netsketch::ExampleDatabase<double> db = [] {
+    netsketch::ExampleDatabase<double> out(netsketch::ibug68(), {},
+                                           netsketch::ExpressionAlignment::stable_points);
+    for (const std::string& id : london_ids())
+      out.add(id, "smiling", london("neutral", id), london("smiling", id));
+    return out;
+  }();
+  return db;
+}
+
 }  // namespace netsketch_test

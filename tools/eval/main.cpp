@@ -3,11 +3,15 @@
 //   netsketch-eval noise      MSE against landmark noise: NET, morphable model, ASM (Fig. 5)
 //   netsketch-eval synthesis  special case 2, a known expression from the neutral face (Fig. 9)
 //   netsketch-eval detail     a personal detail no example has, small database (6.1.2)
+//   netsketch-eval sdr        eyebrow square difference rate of animated targets (Table 2, Fig. 12)
+//   netsketch-eval recognition  rank-1 identification of animated targets (Table 1)
 //
 // Every experiment's targets are left out of their own database. `netsketch-eval CMD --help`
 // shows the options.
 #include "detail.hpp"
 #include "noise.hpp"
+#include "recognition.hpp"
+#include "sdr.hpp"
 #include "synthesis.hpp"
 
 #include <cstdio>
@@ -17,7 +21,7 @@
 
 namespace {
 const char* usage =
-    "netsketch-eval noise|synthesis|detail [options]   (netsketch-eval CMD --help for options)";
+    "netsketch-eval noise|synthesis|detail|sdr|recognition [options]   (netsketch-eval CMD --help for options)";
 }
 
 int main(int argc, char** argv) {
@@ -38,6 +42,14 @@ int main(int argc, char** argv) {
     if (command == "detail") {
       examples::Options options(argc - 1, argv + 1, eval::detail_usage);
       return eval::detail_command(options);
+    }
+    if (command == "sdr") {
+      examples::Options options(argc - 1, argv + 1, eval::sdr_usage);
+      return eval::sdr_command(options);
+    }
+    if (command == "recognition") {
+      examples::Options options(argc - 1, argv + 1, eval::recognition_usage);
+      return eval::recognition_command(options);
     }
     std::fprintf(stderr, "netsketch-eval: unknown command '%s'\nusage: %s\n", command.c_str(), usage);
     return 2;

@@ -1,0 +1,344 @@
+/// @file
+/// The paper's animation experiments (section 6.2), shared by netsketch-eval sdr and recognition:
+/// every target is left out of the database and given one other person's pair of the same
+/// expression as the source; each method animates the target from the (noisy) source expression,
+/// and each result is scored by the brow square difference rate (Eq. 14), rank-1 identification
+/// against the neutral gallery, and the MSE to the target's real expression.
+#pragma once
+
+#include "common.hpp"
+
+#include <netsketch/io/csv.hpp>
+#include <netsketch/model/active_shape_model.hpp>
+#include <netsketch/model/displacement_transfer.hpp>
+#include <netsketch/model/evaluation.hpp>
+#include <netsketch/model/face_matching.hpp>
+#include <netsketch/model/net.hpp>
+#include <netsketch/pipeline/hierarchical_transfer.hpp>
+
+#include <cstdio>
+#include <map>
+#include <random>
+
+namespace eval {
+
+/// The methods compared: the hierarchy (levels 1-2, the library's main job), Blanz's displacement
+/// transfer, Blanz refined by the ASM (the paper's third row) and by NET, and the target's real
+/// expression as the reference ("truth": no method, no noise).
+inline const std::vector<std::string> transfer_methods = {"proposed", "blanz", "blanz_asm",
+                                                          "blanz_net", "truth"};
+
+inline std::string transfer_title(const std::string& m) {
+  if (m == "proposed") return "proposed (hierarchy, levels 1-2)";
+  if (m == "blanz") return "Blanz";
+  if (m == "blanz_asm") return "Blanz + ASM";
+  if (m == "blanz_net") return "Blanz + NET";
+  return "real expression";
+}
+
+inline const char* transfer_color(const std::string& m) {
+  if (m == "proposed") return "#d62728";
+  if (m == "blanz") return "#1f77b4";
+  if (m == "blanz_asm") return "#2ca02c";
+  if (m == "blanz_net") return "#ff7f0e";
+  return "#7f7f7f";
+}
+
+/// One animation: `target` (pair index in the database) animated by `source`'s pair, both
+/// showing `label`. Pairs are canonical, head motion removed (stable alignment).
+struct TransferCase {
+  std::string label;
+  Eigen::Index target = 0, source = 0;
+  Eigen::Index gallery_index = 0;  // the target's neutral face in its label's gallery
+};
+
+/// Per label: the targets (every identity with a pair of that label, or `limit` evenly spaced
+/// ones), each with one random pair of another identity as the source.
+inline std::vector<TransferCase> make_transfer_cases(const Set& all,
+                                                     const std::vector<std::string>& labels,
+                                                     long limit, std::uint64_t seed) {
+  std::vector<TransferCase> out;
+  std::mt19937_64 rng(seed);
+  for (const std::string& label : labels) {
+    std::vector<Eigen::Index> pairs;
+    for (Eigen::Index i = 0; i < all.size(); ++i)
+      if (all.label(i) == label) pairs.push_back(i);
+    if (pairs.size() < 2)
+      throw std::invalid_argument("expression '" + label + "': expected pairs of at least 2 people, got " +
+                                  std::to_string(pairs.size()));
+    const std::size_t n = pairs.size();
+    const std::size_t count = limit > 0 && static_cast<std::size_t>(limit) < n ? static_cast<std::size_t>(limit) : n;
+    for (std::size_t t = 0; t < count; ++t) {  // evenly spaced, as evenly_spaced() picks them
+      const Eigen::Index target = pairs[t * n / count];
+      Eigen::Index source = target;
+      std::uniform_int_distribution<std::size_t> pick(0, pairs.size() - 1);
+      while (all.identity(source) == all.identity(target)) source = pairs[pick(rng)];
+      const auto at = std::find(pairs.begin(), pairs.end(), target) - pairs.begin();
+      out.push_back({label, target, source, static_cast<Eigen::Index>(at)});
+    }
+  }
+  return out;
+}
+
+/// The database without one identity, as an ExampleDatabase (the pipeline needs its components).
+/// Canonical pairs re-added are unchanged up to rounding: their eye corners already sit where
+/// the frame puts them and their stable points already fit.
+inline netsketch::ExampleDatabase<double> database_without(const netsketch::ExampleDatabase<double>& db,
+                                                           const std::string& identity) {
+  netsketch::ExampleDatabase<double> out(db.layout(), db.frame(), db.alignment());
+  const Set& all = db.examples();
+  for (Eigen::Index i = 0; i < all.size(); ++i)
+    if (all.identity(i) != identity)
+      out.add(all.identity(i), all.label(i), all.neutral(i), all.expression(i));
+  return out;
+}
+
+struct TransferOptions {
+  std::vector<std::string> methods;
+  std::vector<double> variances;
+  int trials = 3;
+  std::uint64_t seed = 1;
+  ParameterChoice net;  // blanz_net's K and lambda
+  netsketch::TransferSettings pipeline;
+};
+
+/// One case's scores, [method][variance], each the mean over trials.
+struct CaseScores {
+  std::vector<std::vector<double>> sdr, rank1, mse;
+};
+
+/// The scorer: brow SDR (both brows, mean of |rate|), rank-1 identification, MSE to the truth.
+struct TransferScorer {
+  const netsketch::ProcrustesMatcher<double>* matcher;
+  std::vector<int> right_brow, left_brow;
+
+  void score(const Face& neutral, const Face& animated, const Face& truth, Eigen::Index own,
+             double weight, CaseScores& s, std::size_t m, std::size_t v) const {
+    const double sdr = 0.5 * (std::abs(netsketch::square_difference_rate(neutral, animated, right_brow)) +
+                              std::abs(netsketch::square_difference_rate(neutral, animated, left_brow)));
+    s.sdr[m][v] += weight * sdr;
+    s.rank1[m][v] += weight * (matcher->rank(animated, own) == 1 ? 1.0 : 0.0);
+    s.mse[m][v] += weight * netsketch::mean_squared_error(animated, truth);
+  }
+};
+
+/// Every method of one case, over the variances and trials. Throws on a failed step (a method
+/// that cannot animate a real face is a result to report, not to skip).
+inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const TransferCase& c,
+                           const TransferOptions& o, const TransferScorer& scorer, std::size_t index) {
+  const Set& all = full.examples();
+  const std::string who = "target '" + all.identity(c.target) + "' (" + c.label + ")";
+  const netsketch::ExampleDatabase<double> db = database_without(full, all.identity(c.target));
+  const Face& target_neutral = all.neutral(c.target);
+  const Face& truth = all.expression(c.target);
+  const Face& source_neutral = all.neutral(c.source);
+  const Face& source_expression = all.expression(c.source);
+
+  using Transfer = netsketch::HierarchicalTransfer<netsketch::StructureLevel<double>,
+                                                   netsketch::ComponentLevel<netsketch::Offset<double>>>;
+  std::optional<Transfer> proposed;
+  netsketch::TransferOutput<double> proposed_out;
+  const auto uses = [&](const char* m) { return std::find(o.methods.begin(), o.methods.end(), m) != o.methods.end(); };
+  if (uses("proposed")) {
+    netsketch::TransferInputs<double> in;
+    in.database = &db;
+    in.source_neutral = source_neutral;
+    in.expression_labels = {c.label};
+    in.source_expressions = {source_expression};
+    in.target_neutral = target_neutral;
+    proposed.emplace();
+    proposed->prepare(in, o.pipeline);
+    proposed_out = proposed->make_output();
+  }
+  const Set label_set = db.examples().with_label(c.label);
+  const netsketch::DisplacementTransfer<double> blanz(target_neutral, source_neutral);
+  std::optional<netsketch::ActiveShapeModel<double>> asm_model;
+  if (uses("blanz_asm")) asm_model.emplace(label_set);
+  std::optional<netsketch::NET<netsketch::Offset<double>>> net;
+  if (uses("blanz_net"))
+    net.emplace(label_set, target_neutral,
+                choose_parameters<netsketch::Offset<double>>(o.net, label_set,
+                                                             netsketch::ConstructFrom<netsketch::Offset<double>>{}));
+
+  CaseScores s;
+  const std::size_t m_count = o.methods.size(), v_count = o.variances.size();
+  for (auto* table : {&s.sdr, &s.rank1, &s.mse}) table->assign(m_count, std::vector<double>(v_count, 0.0));
+  std::mt19937_64 rng(o.seed * 1000003u + index);
+  Face noisy(2, truth.cols()), blanz_face(2, truth.cols()), out(2, truth.cols());
+  const double weight = 1.0 / o.trials;
+  for (std::size_t v = 0; v < v_count; ++v)
+    for (int trial = 0; trial < o.trials; ++trial) {
+      noisy = source_expression;
+      netsketch::add_gaussian_noise(noisy, o.variances[v], rng);
+      netsketch::Status st = blanz.reconstruct(noisy, blanz_face);
+      for (std::size_t m = 0; m < m_count && st == netsketch::Status::ok; ++m) {
+        const std::string& method = o.methods[m];
+        if (method == "proposed") {
+          st = proposed->step(noisy, proposed_out);
+          out = proposed_out.landmarks;
+        } else if (method == "blanz") {
+          out = blanz_face;
+        } else if (method == "blanz_asm") {
+          st = asm_model->reconstruct(blanz_face, out);
+        } else if (method == "blanz_net") {
+          st = net->reconstruct(blanz_face, out);
+        } else {
+          out = truth;
+        }
+        if (st != netsketch::Status::ok)
+          throw std::runtime_error(who + ": " + method + ": " + netsketch::to_string(st));
+        scorer.score(target_neutral, out, truth, c.gallery_index, weight, s, m, v);
+      }
+      if (st != netsketch::Status::ok)
+        throw std::runtime_error(who + ": Blanz: " + netsketch::to_string(st));
+    }
+  return s;
+}
+
+/// Means over the cases of each label: [label][method][variance].
+struct TransferResult {
+  std::vector<std::string> labels;
+  std::map<std::string, std::size_t> case_count;
+  std::map<std::string, CaseScores> mean;
+  std::vector<int> match_points;
+};
+
+/// Runs every case on all cores; the matcher of each label has that label's targets' neutral
+/// faces as its gallery and compares the `match_points` least-moving landmarks.
+inline TransferResult run_transfer(const netsketch::ExampleDatabase<double>& db,
+                                   const std::vector<std::string>& labels, long limit,
+                                   Eigen::Index match_points, const TransferOptions& o) {
+  const Set& all = db.examples();
+  const std::vector<TransferCase> cases = make_transfer_cases(all, labels, limit, o.seed);
+  TransferResult r;
+  r.labels = labels;
+  r.match_points = netsketch::least_moving_points(all, match_points);
+  std::map<std::string, netsketch::ProcrustesMatcher<double>> matchers;
+  for (const std::string& label : labels) {
+    std::vector<Face> gallery;
+    for (Eigen::Index i = 0; i < all.size(); ++i)
+      if (all.label(i) == label) gallery.push_back(all.neutral(i));
+    matchers.emplace(label, netsketch::ProcrustesMatcher<double>(gallery, r.match_points));
+  }
+  const netsketch::Layout& layout = db.layout();
+  const auto component = [&](const char* name) { return layout.components.at(static_cast<std::size_t>(db.component_index(name))).points; };
+  std::vector<CaseScores> scores(cases.size());
+  std::atomic<std::size_t> done{0};
+  parallel_for(cases.size(), [&](std::size_t i) {
+    const TransferScorer scorer{&matchers.at(cases[i].label), component("right_brow"), component("left_brow")};
+    scores[i] = run_case(db, cases[i], o, scorer, i);
+    const std::size_t finished = ++done;
+    if (cases.size() >= 10 && finished % (cases.size() / 10) == 0)
+      std::fprintf(stderr, "  %zu / %zu targets\n", finished, cases.size());
+  });
+  for (const std::string& label : labels) {
+    CaseScores mean;
+    for (auto* table : {&mean.sdr, &mean.rank1, &mean.mse})
+      table->assign(o.methods.size(), std::vector<double>(o.variances.size(), 0.0));
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (cases[i].label == label) ++n;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      if (cases[i].label != label) continue;
+      for (std::size_t m = 0; m < o.methods.size(); ++m)
+        for (std::size_t v = 0; v < o.variances.size(); ++v) {
+          mean.sdr[m][v] += scores[i].sdr[m][v] / double(n);
+          mean.rank1[m][v] += scores[i].rank1[m][v] / double(n);
+          mean.mse[m][v] += scores[i].mse[m][v] / double(n);
+        }
+    }
+    r.case_count[label] = n;
+    r.mean[label] = mean;
+  }
+  return r;
+}
+
+/// The options both commands share, parsed; the rest (defaults differ) by the caller.
+struct TransferRun {
+  Database database{netsketch::ExpressionAlignment::stable_points};
+  std::vector<std::string> labels;
+  long limit = 0;
+  Eigen::Index match_points = 20;
+  TransferOptions options;
+  std::string csv_path, plot_path;
+};
+
+inline const char* transfer_usage_common =
+    "    [--database SRC ...] [--expressions LABEL,...] [--methods proposed,blanz,blanz_asm,blanz_net,truth]\n"
+    "    [--trials 3] [--seed S] [--limit N] [--match-points 20] [--k auto|N] [--lambda auto|L]\n"
+    "    [--data DIR] [--out results.csv] [--plot FILE.svg]\n"
+    "  SRC: a pair directory or an ICT model file with options; default the London pairs plus 40\n"
+    "  ICT identities x the six basic expressions. Pairs are aligned with the head motion removed\n"
+    "  (--align stable). Every target of each expression is left out of the database and animated\n"
+    "  by one random other person's pair of that expression (the source), whose expression gets the\n"
+    "  noise. --limit N: N evenly spaced targets per expression. --k/--lambda: blanz_net's NET.";
+
+inline TransferRun parse_transfer(examples::Options& options, const std::string& default_variances) {
+  TransferRun run;
+  std::vector<std::string> specs = options.get_all("--database");
+  if (specs.empty())
+    specs = {(options.data_dir() / "london").string(),
+             (options.data_dir() / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
+  for (const std::string& spec : specs) add_source(run.database, spec);
+  const std::vector<std::string> known = run.database.db.examples().labels();
+  const std::string wanted = options.get("--expressions", "");
+  run.labels = wanted.empty() ? known : split(wanted);
+  for (const std::string& l : run.labels) (void)choose_label(run.database.db.examples(), l);
+  run.options.methods = split(options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth"));
+  for (const std::string& m : run.options.methods)
+    if (std::find(transfer_methods.begin(), transfer_methods.end(), m) == transfer_methods.end())
+      throw std::invalid_argument("--methods: expected proposed, blanz, blanz_asm, blanz_net or truth, got '" + m + "'");
+  run.options.variances = parse_list("--variances", options.get("--variances", default_variances));
+  for (double v : run.options.variances)
+    if (v < 0) throw std::invalid_argument("--variances: expected values >= 0, got " + examples::short_number(v));
+  run.options.trials = static_cast<int>(options.get_int("--trials", 3));
+  if (run.options.trials < 1) throw std::invalid_argument("--trials: expected >= 1, got " + std::to_string(run.options.trials));
+  run.options.seed = static_cast<std::uint64_t>(options.get_int("--seed", 1));
+  run.options.net = parse_parameters(options);
+  run.limit = options.get_int("--limit", 0);
+  run.match_points = options.get_int("--match-points", 20);
+  run.csv_path = options.get("--out", "");
+  run.plot_path = options.get("--plot", "");
+  options.finish();
+  return run;
+}
+
+inline void print_transfer_header(const char* command, const TransferRun& run, const TransferResult& r) {
+  std::printf("netsketch-eval %s: %lld pairs; per expression, targets left out:", command,
+              static_cast<long long>(run.database.db.size()));
+  for (const std::string& l : r.labels) std::printf(" %s %zu", l.c_str(), r.case_count.at(l));
+  std::printf("\n  %d trials per variance, seed %llu; identification on the %zu least-moving points:",
+              run.options.trials, static_cast<unsigned long long>(run.options.seed), r.match_points.size());
+  for (int p : r.match_points) std::printf(" %d", p);
+  std::printf("\n");
+}
+
+/// The CSV of both commands: every label, method and variance with all three scores.
+inline void save_transfer_csv(const std::string& path, const char* command, const TransferRun& run,
+                              const TransferResult& r) {
+  netsketch::CsvTable csv({"expression", "method", "variance", "sdr_percent", "rank1_percent", "mse"});
+  csv.add_comment("netsketch-eval", std::string(command) +
+                                        "; sdr: mean |Eq. 14| over both brows; rank1: identification "
+                                        "against the label's neutral gallery; mse: to the target's real "
+                                        "expression (px^2, 300 x 300 canonical frame)");
+  for (const auto& s : run.database.sources) csv.add_comment("database", s);
+  csv.add_comment("alignment", "stable (head motion removed on points 27-30, 36, 39, 42, 45)");
+  std::string pts;
+  for (int p : r.match_points) pts += (pts.empty() ? "" : " ") + std::to_string(p);
+  csv.add_comment("match points", pts);
+  csv.add_comment("trials", std::to_string(run.options.trials));
+  csv.add_comment("seed", std::to_string(run.options.seed));
+  csv.add_comment("blanz_net", run.options.net.describe());
+  for (const std::string& l : r.labels) {
+    csv.add_comment("targets " + l, std::to_string(r.case_count.at(l)));
+    const CaseScores& s = r.mean.at(l);
+    for (std::size_t m = 0; m < run.options.methods.size(); ++m)
+      for (std::size_t v = 0; v < run.options.variances.size(); ++v)
+        csv.add_row({l, run.options.methods[m], run.options.variances[v], 100 * s.sdr[m][v],
+                     100 * s.rank1[m][v], s.mse[m][v]});
+  }
+  csv.save(path);
+  std::printf("\nwrote %s\n", path.c_str());
+}
+
+}  // namespace eval
