@@ -17,10 +17,20 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-eval>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/eval_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_noise.cmake)
+  # The animation experiments (Tables 1-2) on subsets: proposed above both baselines.
+  add_test(NAME tool_eval_transfer
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-eval>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/eval_transfer_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_transfer.cmake)
   add_test(NAME tool_animate
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate.cmake)
+  # Batch mode: 2 tracks x 2 London sketches, 40 frames each, on all cores (checked in the script).
+  add_test(NAME tool_animate_batch
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_batch_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_batch.cmake)
 endif()
 
 # netsketch-track (tools/track): the video front end, built only when dlib and OpenCV are

@@ -1,11 +1,13 @@
 // netsketch-animate: the main job. A target sketch (a London .tem template or an SVG, with its
 // neutral feature points) animated by a real performance track through the three levels of the
-// hierarchy (METHOD.md, section 5), written as SVG frames a person can look at.
+// hierarchy (METHOD.md, section 5), written as SVG frames a person can look at. Several tracks
+// or sketches make a batch: every track x sketch is a job, and the jobs run on all cores.
 #include "../../examples/options.hpp"
 #include "../eval/common.hpp"
 #include "measures.hpp"
 #include "outputs.hpp"
 
+#include <netsketch/io/csv.hpp>
 #include <netsketch/io/example_pairs.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/sketch_io.hpp>
@@ -13,208 +15,469 @@
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
-#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
 using Face = netsketch::Shape<double>;
+using Clock = std::chrono::steady_clock;
+using Database = netsketch::ExampleDatabase<double>;
+using Sketch = netsketch::Sketch<double>;
 using netsketch::ComponentLevel;
+using netsketch::HierarchicalTransfer;
 using netsketch::RenderLevel;
 using netsketch::StructureLevel;
 
 const char* usage =
     "netsketch-animate --track FILE --sketch FILE(.tem|.svg) --landmarks FILE.pts --out DIR\n"
     "    [--database SRC ...] [--neutral-frame auto|N] [--expression-frames LABEL=F,...]\n"
-    "    [--levels 1,2,3] [--k auto|N] [--lambda auto|L] [--reapply-head-motion 0|1]\n"
-    "    [--max-frames N] [--data DIR]\n"
+    "    [--levels 1,2,3] [--deformation offset|tps] [--k auto|N] [--lambda auto|L]\n"
+    "    [--reapply-head-motion 0|1] [--max-frames N] [--data DIR]\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval); default the\n"
     "  London pairs plus 40 ICT identities x the six basic expressions. Frame numbers are the\n"
     "  track's (video) frame indices. --expression-frames smiling=300,surprise=220 fixes level 1's\n"
     "  known expressions; by default every label of the database gets the frame that best matches\n"
-    "  its mean expression change. --levels: 1, 1,2, 1,3 or 1,2,3.";
+    "  its mean expression change. --levels: 1, 1,2, 1,3 or 1,2,3. --deformation: level 2's F_i,\n"
+    "  offset (the default: a TPS cannot open dlib's coincident closed lips) or tps (the paper's).\n"
+    "  Batch: repeat --track, and --sketch with its --landmarks (paired in order). Every track x\n"
+    "  sketch is a job; the jobs run in parallel on all cores, each into\n"
+    "  DIR/<track stem>__<sketch stem>/ (the files of a single job), with one row per job in\n"
+    "  DIR/batch.csv. Every track gets its own automatic neutral and expression frames\n"
+    "  (--neutral-frame and --expression-frames are frame numbers of a single track).";
 
-struct Job {
-  std::vector<Face> frames;                 // the track, pixels
-  std::vector<long> frame_numbers;
-  netsketch::TransferInputs<double> inputs;
-  netsketch::TransferSettings settings;
-  netsketch::Sketch<double> sketch;
-  fs::path out;
-  long neutral_line = 0;
-  std::vector<std::pair<std::string, long>> known;  // label, track line
+/// printf into a std::string.
+[[gnu::format(printf, 1, 2)]] std::string formatted(const char* format, ...) {
+  std::va_list args, copy;
+  va_start(args, format);
+  va_copy(copy, args);
+  const int n = std::vsnprintf(nullptr, 0, format, copy);
+  va_end(copy);
+  std::string text(static_cast<std::size_t>(std::max(n, 0)) + 1, '\0');
+  std::vsnprintf(text.data(), text.size(), format, args);
+  va_end(args);
+  text.pop_back();
+  return text;
+}
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// A job's report, line by line. A single job prints each line at once. A job of a batch keeps
+/// its lines until flush() and prints them in one piece, each prefixed by the job's name, so
+/// jobs running in parallel do not interleave.
+class Report {
+ public:
+  explicit Report(std::string job = "") : prefix_(job.empty() ? job : job + ": ") {}
+  bool buffered() const { return !prefix_.empty(); }
+  void out(const std::string& line) { add(stdout, line); }
+  void err(const std::string& line) { add(stderr, line); }
+  /// Prints the kept lines under a lock every report shares.
+  void flush() {
+    static std::mutex mutex;
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [stream, line] : lines_) std::fputs(line.c_str(), stream);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    lines_.clear();
+  }
+
+ private:
+  void add(std::FILE* stream, const std::string& line) {
+    if (buffered())
+      lines_.emplace_back(stream, prefix_ + line + "\n");
+    else
+      std::fprintf(stream, "%s\n", line.c_str());
+  }
+  std::string prefix_;
+  std::vector<std::pair<std::FILE*, std::string>> lines_;
 };
 
-/// Runs the prepared transfer over every frame, writing the outputs; returns the frame count.
+/// What the options ask for.
+struct Request {
+  std::vector<fs::path> tracks;
+  std::vector<std::pair<fs::path, fs::path>> sketches;  // a sketch and its landmarks
+  fs::path out;
+  std::vector<std::string> sources;  // --database
+  std::string neutral, known, levels, deformation;
+  netsketch::TransferSettings settings;
+  long max_frames = 0;
+};
+
+/// One performance: the track's frames (up to --max-frames) and level 1's source examples (the
+/// neutral and the known-expression frames, as lines of `frames`), with the report lines that
+/// say which they are.
+struct Performance {
+  fs::path path;
+  std::vector<Face> frames;
+  std::vector<long> numbers;  // the track's (video) frame numbers
+  long neutral_line = 0;
+  std::vector<std::pair<std::string, long>> known;  // label, line
+  std::vector<std::string> choice;
+};
+
+/// One job: a performance animating one sketch into one directory.
+struct Job {
+  std::string name;  // <track stem>__<sketch stem> in a batch, else empty
+  fs::path sketch_path, out;
+  const Performance* performance = nullptr;
+  Sketch sketch;
+  netsketch::TransferInputs<double> inputs;
+};
+
+/// What a job measured: its report's numbers and its row of batch.csv.
+struct Outcome {
+  std::size_t frames = 0;
+  long failed = 0;
+  double us_per_step = 0, prepare_s = 0, correlation = 0, drift_ours = 0, drift_blanz = 0;
+  double largest_source_mouth = 0, largest_target_mouth = 0;
+};
+
+/// The per-frame measures: performer's and target's mouth opening, and the identity drift on
+/// the stable points of ours and of Blanz's displacement transfer.
+struct Measures {
+  std::vector<double> source_mouth, target_mouth, ours, blanz;
+
+  /// One frame; a frame the source alignment rejects is left out.
+  void add(const netsketch::TransferContext<double>& ctx, const Face& frame, const Face& target,
+           const Face& target_neutral) {
+    Face aligned(2, frame.cols());
+    netsketch::Similarity<double, 2> head;
+    if (ctx.source.align(frame, aligned, head) != netsketch::Status::ok) return;
+    source_mouth.push_back(animate::mouth_opening(aligned));
+    target_mouth.push_back(animate::mouth_opening(target));
+    const Face transferred = ctx.target_neutral + (aligned - ctx.source.neutral_canonical());
+    blanz.push_back(animate::stable_distance(transferred, ctx.target_neutral));
+    ours.push_back(animate::stable_distance(target, target_neutral));
+  }
+
+  void summarize(Outcome& o) const {
+    for (std::size_t i = 0; i < ours.size(); ++i)
+      o.drift_ours += ours[i] / double(ours.size()), o.drift_blanz += blanz[i] / double(ours.size());
+    o.correlation = animate::correlation(source_mouth, target_mouth);
+    for (double m : source_mouth) o.largest_source_mouth = std::max(o.largest_source_mouth, m);
+    for (double m : target_mouth) o.largest_target_mouth = std::max(o.largest_target_mouth, m);
+  }
+};
+
+/// Runs the prepared transfer over every frame of the job, writing its files.
 template <typename Transfer>
-void animate_all(Job& job) {
-  const auto start = std::chrono::steady_clock::now();
+Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings, Report& report) {
+  const Performance& p = *job.performance;
+  const auto start = Clock::now();
   Transfer transfer;
-  transfer.prepare(job.inputs, job.settings);
-  const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("prepared in %.2f s\n", prepare_s);
+  transfer.prepare(job.inputs, settings);
+  Outcome outcome;
+  outcome.prepare_s = seconds_since(start);
+  report.out(formatted("prepared in %.2f s", outcome.prepare_s));
   animate::Writer writer(job.out, job.sketch, job.inputs.target_neutral, Transfer::renders);
   auto out = transfer.make_output();
   // Before the first good frame there is nothing to repeat: start from the target's neutral.
   out.landmarks = job.inputs.target_neutral;
   if constexpr (Transfer::renders) out.sketch_points = job.inputs.sketch_points;
-  std::vector<double> source_mouth, target_mouth, identity_ours, identity_blanz;
-  long failed = 0;
+  Measures measures;
   double step_seconds = 0;
-  const netsketch::SourceAlignment<double>& source = transfer.context().source;
-  for (std::size_t f = 0; f < job.frames.size(); ++f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const netsketch::Status s = transfer.step(job.frames[f], out);
-    step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (std::size_t f = 0; f < p.frames.size(); ++f) {
+    const auto t0 = Clock::now();
+    const netsketch::Status s = transfer.step(p.frames[f], out);
+    step_seconds += seconds_since(t0);
     if (s != netsketch::Status::ok) {
-      ++failed;
-      std::fprintf(stderr, "frame %ld: %s (the last good frame is repeated)\n", job.frame_numbers[f],
-                   netsketch::to_string(s));
+      ++outcome.failed;
+      report.err(formatted("frame %ld: %s (the last good frame is repeated)", p.numbers[f],
+                           netsketch::to_string(s)));
     }
-    writer.frame(job.frame_numbers[f], job.frames[f], out.landmarks, out.sketch_points);
-    // Measures: mouth opening, and identity on the stable points against Blanz's transfer.
-    Face aligned(2, 68);
-    netsketch::Similarity<double, 2> head;
-    if (source.align(job.frames[f], aligned, head) == netsketch::Status::ok) {
-      source_mouth.push_back(animate::mouth_opening(aligned));
-      target_mouth.push_back(animate::mouth_opening(out.landmarks));
-      const Face blanz = transfer.context().target_neutral + (aligned - source.neutral_canonical());
-      identity_blanz.push_back(animate::stable_distance(blanz, transfer.context().target_neutral));
-      identity_ours.push_back(animate::stable_distance(out.landmarks, job.inputs.target_neutral));
-    }
-    if ((f + 1) % 50 == 0 || f + 1 == job.frames.size())
-      std::fprintf(stderr, "\r  frame %zu / %zu", f + 1, job.frames.size()), std::fflush(stderr);
+    writer.frame(p.numbers[f], p.frames[f], out.landmarks, out.sketch_points);
+    measures.add(transfer.context(), p.frames[f], out.landmarks, job.inputs.target_neutral);
+    if (!report.buffered() && ((f + 1) % 50 == 0 || f + 1 == p.frames.size()))
+      std::fprintf(stderr, "\r  frame %zu / %zu", f + 1, p.frames.size()), std::fflush(stderr);
   }
-  std::fprintf(stderr, "\n");
-  writer.finish(job.known, job.neutral_line, job.frame_numbers);
-  double ours = 0, blanz = 0;
-  for (std::size_t i = 0; i < identity_ours.size(); ++i)
-    ours += identity_ours[i] / double(identity_ours.size()), blanz += identity_blanz[i] / double(identity_ours.size());
-  std::printf("%zu frames, %ld repeated after a failed step; %.1f us per step (the transfer alone)\n",
-              job.frames.size(), failed, 1e6 * step_seconds / double(job.frames.size()));
-  std::printf("mouth opening (inner lips / eye distance), target vs source: correlation %.3f\n",
-              animate::correlation(source_mouth, target_mouth));
-  std::printf("identity drift on the stable points (RMS / eye distance): ours %.4f, Blanz %.4f\n",
-              ours, blanz);
-  std::printf("wrote %s/frames/*.svg, landmarks.csv, animation.html, contact_sheet.svg\n",
-              job.out.string().c_str());
+  if (!report.buffered()) std::fprintf(stderr, "\n");
+  writer.finish(p.known, p.neutral_line, p.numbers);
+  outcome.frames = p.frames.size();
+  outcome.us_per_step = 1e6 * step_seconds / double(p.frames.size());
+  measures.summarize(outcome);
+  return outcome;
 }
 
-long line_of(const netsketch::Track<double>& track, const std::string& name, long frame_number) {
-  const Eigen::Index line = track.find(frame_number);
-  if (line < 0)
-    throw std::invalid_argument(name + ": the track has no frame " + std::to_string(frame_number) +
-                                " (frames without a face are absent)");
-  return static_cast<long>(line);
+template <typename Deformation>
+Outcome animate_levels(const Job& job, const Request& r, Report& report) {
+  using L1 = StructureLevel<double>;
+  using L2 = ComponentLevel<Deformation>;
+  using L3 = RenderLevel<double>;
+  const netsketch::TransferSettings& s = r.settings;
+  if (r.levels == "1") return animate_all<HierarchicalTransfer<L1>>(job, s, report);
+  if (r.levels == "1,2") return animate_all<HierarchicalTransfer<L1, L2>>(job, s, report);
+  if (r.levels == "1,3") return animate_all<HierarchicalTransfer<L1, L3>>(job, s, report);
+  return animate_all<HierarchicalTransfer<L1, L2, L3>>(job, s, report);
 }
 
-int run(int argc, char** argv) {
+/// One job from start to end: the performance's choice, the animation, the measures.
+Outcome run_job(const Job& job, const Request& r, Report& report) {
+  for (const std::string& line : job.performance->choice) report.out(line);
+  fs::create_directories(job.out / "frames");
+  const Outcome o = r.deformation == "tps"
+                        ? animate_levels<netsketch::ThinPlateSpline<double>>(job, r, report)
+                        : animate_levels<netsketch::Offset<double>>(job, r, report);
+  report.out(formatted("%zu frames, %ld repeated after a failed step; %.1f us per step (the transfer "
+                       "alone)", o.frames, o.failed, o.us_per_step));
+  report.out(formatted("mouth opening (inner lips / eye distance), target vs source: correlation %.3f",
+                       o.correlation));
+  report.out(formatted("largest mouth opening: target %.3f, source %.3f", o.largest_target_mouth,
+                       o.largest_source_mouth));
+  report.out(formatted("identity drift on the stable points (RMS / eye distance): ours %.4f, "
+                       "Blanz %.4f", o.drift_ours, o.drift_blanz));
+  report.out(formatted("wrote %s/frames/*.svg, landmarks.csv, animation.html, contact_sheet.svg",
+                       job.out.string().c_str()));
+  return o;
+}
+
+long to_long(const std::string& name, const std::string& text) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0')
+    throw std::invalid_argument(name + ": expected an integer, got '" + text + "'");
+  return v;
+}
+
+/// --levels, --deformation, --k and --lambda, and what a batch refuses.
+void check_request(Request& r, const examples::Options& options, const std::string& k,
+                   const std::string& lambda) {
+  if (r.levels != "1" && r.levels != "1,2" && r.levels != "1,3" && r.levels != "1,2,3")
+    throw std::invalid_argument("--levels: expected 1, 1,2, 1,3 or 1,2,3, got '" + r.levels + "'");
+  if (r.deformation != "offset" && r.deformation != "tps")
+    throw std::invalid_argument("--deformation: expected offset or tps, got '" + r.deformation + "'");
+  if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
+    throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
+                                " has no level 2");
+  if (r.tracks.size() > 1 && (r.neutral != "auto" || !r.known.empty()))
+    throw std::invalid_argument(
+        std::string(r.neutral != "auto" ? "--neutral-frame" : "--expression-frames") +
+        ": frame numbers of one track, but " + std::to_string(r.tracks.size()) +
+        " --track files are given (each track chooses its own frames)");
+  if (k != "auto" || lambda != "auto") {
+    if (k == "auto" || lambda == "auto")
+      throw std::invalid_argument("--k and --lambda: give both or neither (auto selects both)");
+    r.settings.select_component_parameters = false;
+    r.settings.component.k = to_long("--k", k);
+    r.settings.component.lambda = eval::parse_list("--lambda", lambda).front();
+  }
+}
+
+Request parse(int argc, char** argv) {
   examples::Options options(argc, argv, usage);
-  const fs::path track_path = options.required("--track");
-  const fs::path sketch_path = options.required("--sketch");
-  const fs::path landmarks_path = options.required("--landmarks");
-  Job job;
-  job.out = options.required("--out");
-  const std::string neutral_text = options.get("--neutral-frame", "auto");
-  const std::string known_text = options.get("--expression-frames", "");
-  const std::string levels = options.get("--levels", "1,2,3");
-  const std::string k_text = options.get("--k", "auto"), lambda_text = options.get("--lambda", "auto");
-  job.settings.reapply_head_motion = options.get_int("--reapply-head-motion", 0) != 0;
-  const long max_frames = options.get_int("--max-frames", 0);
+  Request r;
+  const std::vector<std::string> tracks = options.get_all("--track");
+  const std::vector<std::string> sketches = options.get_all("--sketch");
+  const std::vector<std::string> landmarks = options.get_all("--landmarks");
+  for (const char* name : {"--track", "--sketch", "--landmarks"})
+    if (!options.has(name)) (void)options.required(name);
+  if (sketches.size() != landmarks.size())
+    throw std::invalid_argument("--sketch and --landmarks pair in order: got " +
+                                std::to_string(sketches.size()) + " --sketch and " +
+                                std::to_string(landmarks.size()) + " --landmarks");
+  r.tracks.assign(tracks.begin(), tracks.end());
+  for (std::size_t i = 0; i < sketches.size(); ++i) r.sketches.emplace_back(sketches[i], landmarks[i]);
+  r.out = options.required("--out");
+  r.neutral = options.get("--neutral-frame", "auto");
+  r.known = options.get("--expression-frames", "");
+  r.levels = options.get("--levels", "1,2,3");
+  r.deformation = options.get("--deformation", "offset");
+  const std::string k = options.get("--k", "auto"), lambda = options.get("--lambda", "auto");
+  r.settings.reapply_head_motion = options.get_int("--reapply-head-motion", 0) != 0;
+  r.max_frames = options.get_int("--max-frames", 0);
   (void)options.get("--data", "");  // read by data_dir() below when no --database is given
-  std::vector<std::string> specs = options.get_all("--database");
-  if (specs.empty()) {
+  r.sources = options.get_all("--database");
+  if (r.sources.empty()) {
     const fs::path data = options.data_dir();
-    specs = {(data / "london").string(), (data / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
+    r.sources = {(data / "london").string(),
+                  (data / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
   }
   options.finish();
-  if (levels != "1" && levels != "1,2" && levels != "1,3" && levels != "1,2,3")
-    throw std::invalid_argument("--levels: expected 1, 1,2, 1,3 or 1,2,3, got '" + levels + "'");
-  if (k_text != "auto" || lambda_text != "auto") {
-    job.settings.select_component_parameters = false;
-    if (k_text != "auto") job.settings.component.k = std::stol(k_text);
-    if (lambda_text != "auto") job.settings.component.lambda = std::stod(lambda_text);
-    if (k_text == "auto" || lambda_text == "auto")
-      throw std::invalid_argument("--k and --lambda: give both or neither (auto selects both)");
-  }
+  check_request(r, options, k, lambda);
+  return r;
+}
 
-  // The database, aligned like the performance: head motion removed on the stable points.
-  netsketch::ExampleDatabase<double> db(netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points);
+/// The database, aligned like the performance: head motion removed on the stable points.
+Database load_database(const std::vector<std::string>& specs) {
+  Database db(netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points);
   for (const std::string& spec : specs)
     for (const auto& pair : netsketch::read_database_source<double>(spec))
       db.add(pair.identity, pair.label, pair.neutral, pair.expression);
-  std::printf("database: %lld pairs (%s)\n", static_cast<long long>(db.size()),
-              [&] { std::string s; for (const auto& l : db.examples().labels()) s += (s.empty() ? "" : ", ") + l; return s; }().c_str());
+  if (db.size() == 0) throw std::invalid_argument("--database: no example pair in the sources given");
+  std::string labels;
+  for (const auto& l : db.examples().labels()) labels += (labels.empty() ? "" : ", ") + l;
+  std::printf("database: %lld pairs (%s)\n", static_cast<long long>(db.size()), labels.c_str());
+  return db;
+}
 
-  const netsketch::Track<double> track = netsketch::read_track(track_path);
-  if (track.empty()) throw std::invalid_argument("--track: " + track_path.string() + " has no frame");
-  const Eigen::Index count = max_frames > 0 ? std::min<Eigen::Index>(max_frames, track.size()) : track.size();
+/// The line of video frame `number` among the frames read; throws naming the option.
+long line_of(const netsketch::Track<double>& track, const Performance& p, const std::string& name,
+             const std::string& number) {
+  const long n = to_long(name, number);
+  const Eigen::Index line = track.find(n);
+  if (line < 0)
+    throw std::invalid_argument(name + ": the track has no frame " + number +
+                                " (frames without a face are absent)");
+  if (static_cast<std::size_t>(line) >= p.frames.size())
+    throw std::invalid_argument(name + ": frame " + number + " is beyond --max-frames (the first " +
+                                std::to_string(p.frames.size()) + " track lines)");
+  return static_cast<long>(line);
+}
+
+/// Level 1's source examples: the neutral frame and the known-expression frames, given or chosen.
+void choose_frames(Performance& p, const netsketch::Track<double>& track, const Request& r,
+                   const netsketch::ExampleSet<double>& examples) {
+  const bool auto_neutral = r.neutral == "auto";
+  p.neutral_line = auto_neutral ? static_cast<long>(netsketch::choose_neutral_frame(p.frames, examples))
+                                : line_of(track, p, "--neutral-frame", r.neutral);
+  for (const std::string& item : eval::split(r.known)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument("--expression-frames: expected LABEL=FRAME, got '" + item + "'");
+    const std::string label = item.substr(0, eq);
+    p.known.emplace_back(label, line_of(track, p, "--expression-frames", item.substr(eq + 1)));
+  }
+  const auto number = [&](long line) { return p.numbers[static_cast<std::size_t>(line)]; };
+  if (r.known.empty()) {
+    const netsketch::SourceAlignment<double> source(p.frames[static_cast<std::size_t>(p.neutral_line)]);
+    const std::vector<std::string> labels = examples.labels();
+    for (const auto& c : netsketch::choose_expression_frames(source, p.frames, examples, labels)) {
+      if (c.frame >= 0)
+        p.known.emplace_back(c.label, static_cast<long>(c.frame));
+      else
+        p.choice.push_back(formatted("  %-10s no frame matches (best score %.2f): not used",
+                                     c.label.c_str(), c.score));
+    }
+  }
+  const char* how = auto_neutral ? " (chosen: nearest the database's mean neutral face)" : "";
+  p.choice.push_back(formatted("neutral frame %ld%s", number(p.neutral_line), how));
+  for (const auto& [label, line] : p.known)
+    p.choice.push_back(formatted("  %-10s frame %ld%s", label.c_str(), number(line),
+                                 r.known.empty() ? " (chosen)" : ""));
+}
+
+Performance read_performance(const fs::path& path, const Request& r,
+                             const netsketch::ExampleSet<double>& examples) {
+  const netsketch::Track<double> track = netsketch::read_track(path);
+  if (track.empty()) throw std::invalid_argument("--track: " + path.string() + " has no frame");
+  Performance p;
+  p.path = path;
+  const Eigen::Index count =
+      r.max_frames > 0 ? std::min<Eigen::Index>(r.max_frames, track.size()) : track.size();
   for (Eigen::Index i = 0; i < count; ++i) {
-    job.frames.push_back(track.shape(i));
-    job.frame_numbers.push_back(static_cast<long>(track.frame(i)));
+    p.frames.push_back(track.shape(i));
+    p.numbers.push_back(static_cast<long>(track.frame(i)));
   }
+  choose_frames(p, track, r, examples);
+  return p;
+}
 
-  job.sketch = sketch_path.extension() == ".tem" ? netsketch::read_sketch_tem<double>(sketch_path, landmarks_path)
-                                                 : netsketch::read_sketch_svg<double>(sketch_path, landmarks_path);
+Sketch read_sketch(const fs::path& sketch, const fs::path& landmarks) {
+  return sketch.extension() == ".tem" ? netsketch::read_sketch_tem<double>(sketch, landmarks)
+                                      : netsketch::read_sketch_svg<double>(sketch, landmarks);
+}
 
-  // Level 1's source examples: the neutral frame and the known-expression frames.
-  job.neutral_line = neutral_text == "auto"
-                         ? static_cast<long>(netsketch::choose_neutral_frame(job.frames, db.examples()))
-                         : line_of(track, "--neutral-frame", std::stol(neutral_text));
-  const netsketch::SourceAlignment<double> source(job.frames[static_cast<std::size_t>(job.neutral_line)]);
-  std::vector<std::string> labels;
-  std::vector<long> lines;
-  if (!known_text.empty()) {
-    for (const std::string& item : eval::split(known_text)) {
-      const auto eq = item.find('=');
-      if (eq == std::string::npos)
-        throw std::invalid_argument("--expression-frames: expected LABEL=FRAME, got '" + item + "'");
-      labels.push_back(item.substr(0, eq));
-      lines.push_back(line_of(track, "--expression-frames", std::stol(item.substr(eq + 1))));
-    }
-  } else {
-    labels = db.examples().labels();
-    std::vector<Face> candidates = job.frames;
-    for (const auto& choice : netsketch::choose_expression_frames(source, candidates, db.examples(), labels)) {
-      if (choice.frame < 0) {
-        std::printf("  %-10s no frame matches (best score %.2f): not used\n", choice.label.c_str(), choice.score);
-        continue;
-      }
-      job.known.emplace_back(choice.label, static_cast<long>(choice.frame));
-    }
-    labels.clear();
-    for (const auto& [l, f] : job.known) labels.push_back(l), lines.push_back(f);
-  }
-  job.known.clear();
-  for (std::size_t i = 0; i < labels.size(); ++i) job.known.emplace_back(labels[i], lines[i]);
-  std::printf("neutral frame %ld%s\n", job.frame_numbers[static_cast<std::size_t>(job.neutral_line)],
-              neutral_text == "auto" ? " (chosen: nearest the database's mean neutral face)" : "");
-  for (const auto& [label, line] : job.known)
-    std::printf("  %-10s frame %ld%s\n", label.c_str(), job.frame_numbers[static_cast<std::size_t>(line)],
-                known_text.empty() ? " (chosen)" : "");
-
+Job make_job(const Performance& p, const Sketch& sketch, const Database& db) {
+  Job job;
+  job.performance = &p;
+  job.sketch = sketch;
   job.inputs.database = &db;
-  job.inputs.source_neutral = job.frames[static_cast<std::size_t>(job.neutral_line)];
-  for (const auto& [label, line] : job.known) {
+  job.inputs.source_neutral = p.frames[static_cast<std::size_t>(p.neutral_line)];
+  for (const auto& [label, line] : p.known) {
     job.inputs.expression_labels.push_back(label);
-    job.inputs.source_expressions.push_back(job.frames[static_cast<std::size_t>(line)]);
+    job.inputs.source_expressions.push_back(p.frames[static_cast<std::size_t>(line)]);
   }
-  job.inputs.target_neutral = job.sketch.landmarks;
-  job.inputs.sketch_points = job.sketch.stroke_points();
-  fs::create_directories(job.out / "frames");
+  job.inputs.target_neutral = sketch.landmarks;
+  job.inputs.sketch_points = sketch.stroke_points();
+  return job;
+}
 
-  using L1 = StructureLevel<double>;
-  using L2 = ComponentLevel<netsketch::ThinPlateSpline<double>>;
-  using L3 = RenderLevel<double>;
-  if (levels == "1") animate_all<netsketch::HierarchicalTransfer<L1>>(job);
-  else if (levels == "1,2") animate_all<netsketch::HierarchicalTransfer<L1, L2>>(job);
-  else if (levels == "1,3") animate_all<netsketch::HierarchicalTransfer<L1, L3>>(job);
-  else animate_all<netsketch::HierarchicalTransfer<L1, L2, L3>>(job);
+/// Every track x sketch; in a batch each job writes into OUT/<track stem>__<sketch stem>/.
+std::vector<Job> make_jobs(const std::vector<Performance>& performances,
+                           const std::vector<Sketch>& sketches, const Database& db,
+                           const Request& r) {
+  const bool batch = performances.size() * sketches.size() > 1;
+  std::vector<Job> jobs;
+  std::set<std::string> names;
+  for (const Performance& p : performances)
+    for (std::size_t s = 0; s < sketches.size(); ++s) {
+      Job job = make_job(p, sketches[s], db);
+      job.sketch_path = r.sketches[s].first;
+      const std::string name = p.path.stem().string() + "__" + job.sketch_path.stem().string();
+      if (batch && !names.insert(name).second)
+        throw std::invalid_argument("--track, --sketch: two jobs would write into " +
+                                    (r.out / name).string() + " (the file names' stems must differ)");
+      job.name = batch ? name : "";
+      job.out = batch ? r.out / name : r.out;
+      jobs.push_back(std::move(job));
+    }
+  return jobs;
+}
+
+void write_batch_csv(const std::vector<Job>& jobs, const std::vector<Outcome>& outcomes,
+                     const Request& r) {
+  netsketch::CsvTable csv({"track", "sketch", "frames", "failed_steps", "mouth_correlation",
+                           "drift_ours", "drift_blanz", "us_per_step", "prepare_s"});
+  csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
+  csv.add_comment("levels", r.levels);
+  csv.add_comment("deformation", r.deformation);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const Outcome& o = outcomes[i];
+    csv.add_row({jobs[i].performance->path.string(), jobs[i].sketch_path.string(), o.frames, o.failed,
+                 o.correlation, o.drift_ours, o.drift_blanz, o.us_per_step, o.prepare_s});
+  }
+  csv.save(r.out / "batch.csv");
+}
+
+/// The jobs on all cores, each job's report printed whole when it ends; then batch.csv.
+void run_batch(const std::vector<Job>& jobs, const Request& r) {
+  std::printf("batch: %zu jobs (%zu track%s x %zu sketch%s) in parallel, into %s/<track>__<sketch>/\n",
+              jobs.size(), r.tracks.size(), r.tracks.size() == 1 ? "" : "s", r.sketches.size(),
+              r.sketches.size() == 1 ? "" : "es", r.out.string().c_str());
+  std::fflush(stdout);
+  std::vector<Outcome> outcomes(jobs.size());
+  eval::parallel_for(jobs.size(), [&](std::size_t i) {
+    Report report(jobs[i].name);
+    try {
+      outcomes[i] = run_job(jobs[i], r, report);
+    } catch (const std::exception& e) {
+      report.flush();
+      throw std::runtime_error(jobs[i].name + ": " + e.what());
+    }
+    report.flush();
+  });
+  write_batch_csv(jobs, outcomes, r);
+  std::printf("wrote %s\n", (r.out / "batch.csv").string().c_str());
+}
+
+int run(int argc, char** argv) {
+  const Request r = parse(argc, argv);
+  const Database db = load_database(r.sources);
+  std::vector<Performance> performances(r.tracks.size());
+  eval::parallel_for(r.tracks.size(), [&](std::size_t i) {
+    performances[i] = read_performance(r.tracks[i], r, db.examples());
+  });
+  std::vector<Sketch> sketches;
+  for (const auto& [sketch, landmarks] : r.sketches) sketches.push_back(read_sketch(sketch, landmarks));
+  const std::vector<Job> jobs = make_jobs(performances, sketches, db, r);
+  if (jobs.size() > 1) {
+    run_batch(jobs, r);
+    return 0;
+  }
+  Report report;
+  (void)run_job(jobs.front(), r, report);
   return 0;
 }
 
