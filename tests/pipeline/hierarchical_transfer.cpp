@@ -151,6 +151,52 @@ TEST_CASE("pipeline/hierarchical_transfer: the animated target follows the real 
   CHECK(r > 0.7);
 }
 
+// Level 3 measured through the pipeline itself: every stroke point of the London sketch becomes
+// four points half a pixel away (x +- h, y +- h), which level 3 warps like any stroke point; the
+// warp's Jacobian determinant at the stroke point is then a central difference of the outputs.
+// A determinant <= 0 turns the strokes there inside out.
+namespace {
+long frames_with_a_fold(double sketch_regularization) {
+  auto in = pipeline_inputs();
+  const double h = 0.5;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> stencil(2, 4 * in.sketch_points.cols());
+  for (Eigen::Index j = 0; j < in.sketch_points.cols(); ++j) {
+    stencil.col(4 * j) = in.sketch_points.col(j) + Eigen::Vector2d(h, 0);
+    stencil.col(4 * j + 1) = in.sketch_points.col(j) - Eigen::Vector2d(h, 0);
+    stencil.col(4 * j + 2) = in.sketch_points.col(j) + Eigen::Vector2d(0, h);
+    stencil.col(4 * j + 3) = in.sketch_points.col(j) - Eigen::Vector2d(0, h);
+  }
+  in.sketch_points = stencil;
+  netsketch::TransferSettings s = fast_settings();
+  s.sketch_regularization = sketch_regularization;
+  Full transfer;
+  transfer.prepare(in, s);
+  auto out = transfer.make_output();
+  long folded = 0;
+  for (Eigen::Index f = 0; f < pexels().size(); ++f) {
+    REQUIRE(transfer.step(pexels().shape(f), out) == Status::ok);
+    bool fold = false;
+    for (Eigen::Index j = 0; j < stencil.cols() / 4 && !fold; ++j) {
+      const Eigen::Vector2d dx = out.sketch_points.col(4 * j) - out.sketch_points.col(4 * j + 1);
+      const Eigen::Vector2d dy = out.sketch_points.col(4 * j + 2) - out.sketch_points.col(4 * j + 3);
+      fold = dx(0) * dy(1) - dx(1) * dy(0) <= 0;
+    }
+    folded += fold;
+  }
+  return folded;
+}
+}  // namespace
+
+TEST_CASE("pipeline/hierarchical_transfer: the default sketch smoothing never folds the strokes") {
+  // Exact interpolation (eta 0) folds the strokes around the lips whenever the closed mouth opens
+  // (dlib's inner-lip points nearly coincide); the default eta leaves no fold on the whole track.
+  const long exact = frames_with_a_fold(0.0);
+  const long smoothed = frames_with_a_fold(netsketch::TransferSettings{}.sketch_regularization);
+  MESSAGE("frames with a folded sketch over the Pexels track: eta 0 " << exact << ", default " << smoothed);
+  CHECK(exact > 50);
+  CHECK(smoothed == 0);
+}
+
 TEST_CASE("pipeline/hierarchical_transfer: a lost face or a bad frame repeats the last good output") {
   Full transfer;
   const auto in = pipeline_inputs();
@@ -189,6 +235,10 @@ TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::size_mismatch)
             .find("expression_labels") != std::string::npos);
   in = pipeline_inputs();
+  netsketch::TransferSettings negative = fast_settings();
+  negative.sketch_regularization = -1;
+  CHECK(message_of([&] { a.prepare(in, negative); }, Status::invalid_parameter)
+            .find("sketch_regularization: expected a finite value >= 0") != std::string::npos);
   in.database = nullptr;
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::degenerate_input)
             .find("database") != std::string::npos);

@@ -1,7 +1,8 @@
 # ctest: netsketch-animate on the whole Pexels track with a London sketch. Fails unless every
 # track line gave a frame SVG and a landmarks.csv row with finite numbers, no step failed, the
 # target's mouth opening follows the source's (correlation > 0.7) and the target's stable points
-# stay nearer its own neutral face than Blanz's displacement transfer keeps them.
+# stay nearer its own neutral face than Blanz's displacement transfer keeps them, and level 3's
+# warp folds the strokes in no frame.
 file(REMOVE_RECURSE ${OUT})
 execute_process(
   COMMAND ${EXE} --track ${DATA}/tracks/pexels_woman.lm68.txt --sketch ${DATA}/london/sketch/001.tem
@@ -38,6 +39,9 @@ endif()
 string(REGEX MATCH "correlation ([0-9.-]+)" m "${out}")
 if(NOT CMAKE_MATCH_1 GREATER 0.7)
   message(FATAL_ERROR "mouth opening correlation ${CMAKE_MATCH_1} <= 0.7")
+endif()
+if(NOT out MATCHES "sketch warp \\(level 3, eta [0-9.]+\\): 0 frames fold")
+  message(FATAL_ERROR "the sketch warp folded the strokes in some frame")
 endif()
 string(REGEX MATCH "ours ([0-9.]+), Blanz ([0-9.]+)" m "${out}")
 if(NOT CMAKE_MATCH_1 LESS CMAKE_MATCH_2)

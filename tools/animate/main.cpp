@@ -44,13 +44,15 @@ const char* usage =
     "netsketch-animate --track FILE --sketch FILE(.tem|.svg) --landmarks FILE.pts --out DIR\n"
     "    [--database SRC ...] [--neutral-frame auto|N] [--expression-frames LABEL=F,...]\n"
     "    [--levels 1,2,3] [--deformation offset|tps] [--k auto|N] [--lambda auto|L]\n"
-    "    [--reapply-head-motion 0|1] [--max-frames N] [--data DIR]\n"
+    "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--max-frames N] [--data DIR]\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval); default the\n"
     "  London pairs plus 40 ICT identities x the six basic expressions. Frame numbers are the\n"
     "  track's (video) frame indices. --expression-frames smiling=300,surprise=220 fixes level 1's\n"
     "  known expressions; by default every label of the database gets the frame that best matches\n"
     "  its mean expression change. --levels: 1, 1,2, 1,3 or 1,2,3. --deformation: level 2's F_i,\n"
     "  offset (the default: a TPS cannot open dlib's coincident closed lips) or tps (the paper's).\n"
+    "  --sketch-smoothing: level 3's eta (TransferSettings::sketch_regularization); 0 follows\n"
+    "  the feature points exactly but folds strokes where closed lips open.\n"
     "  Batch: repeat --track, and --sketch with its --landmarks (paired in order). Every track x\n"
     "  sketch is a job; the jobs run in parallel on all cores, each into\n"
     "  DIR/<track stem>__<sketch stem>/ (the files of a single job), with one row per job in\n"
@@ -143,6 +145,8 @@ struct Outcome {
   long failed = 0;
   double us_per_step = 0, prepare_s = 0, correlation = 0, drift_ours = 0, drift_blanz = 0;
   double largest_source_mouth = 0, largest_target_mouth = 0;
+  long folded_frames = 0;  // level 3: frames whose sketch warp folds somewhere (-1: no level 3)
+  double largest_lag = 0;  // level 3: the warp's largest feature-point lag / eye distance
 };
 
 /// The per-frame measures: performer's and target's mouth opening, and the identity drift on
@@ -188,6 +192,9 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   out.landmarks = job.inputs.target_neutral;
   if constexpr (Transfer::renders) out.sketch_points = job.inputs.sketch_points;
   Measures measures;
+  std::optional<animate::WarpCheck> warp;
+  if constexpr (Transfer::renders) warp.emplace(transfer.context());
+  else outcome.folded_frames = -1;
   double step_seconds = 0;
   for (std::size_t f = 0; f < p.frames.size(); ++f) {
     const auto t0 = Clock::now();
@@ -200,6 +207,10 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
     }
     writer.frame(p.numbers[f], p.frames[f], out.landmarks, out.sketch_points);
     measures.add(transfer.context(), p.frames[f], out.landmarks, job.inputs.target_neutral);
+    if (warp && s == netsketch::Status::ok) {
+      outcome.folded_frames += warp->folded_points(transfer.frame().face) > 0;
+      outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.frame().face));
+    }
     if (!report.buffered() && ((f + 1) % 50 == 0 || f + 1 == p.frames.size()))
       std::fprintf(stderr, "\r  frame %zu / %zu", f + 1, p.frames.size()), std::fflush(stderr);
   }
@@ -238,6 +249,10 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
                        o.largest_source_mouth));
   report.out(formatted("identity drift on the stable points (RMS / eye distance): ours %.4f, "
                        "Blanz %.4f", o.drift_ours, o.drift_blanz));
+  if (o.folded_frames >= 0)
+    report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
+                         "lag by at most %.4f eye distances", r.settings.sketch_regularization,
+                         o.folded_frames, o.largest_lag));
   report.out(formatted("wrote %s/frames/*.svg, landmarks.csv, animation.html, contact_sheet.svg",
                        job.out.string().c_str()));
   return o;
@@ -296,6 +311,8 @@ Request parse(int argc, char** argv) {
   r.deformation = options.get("--deformation", "offset");
   const std::string k = options.get("--k", "auto"), lambda = options.get("--lambda", "auto");
   r.settings.reapply_head_motion = options.get_int("--reapply-head-motion", 0) != 0;
+  r.settings.sketch_regularization =
+      options.get_double("--sketch-smoothing", r.settings.sketch_regularization);
   r.max_frames = options.get_int("--max-frames", 0);
   (void)options.get("--data", "");  // read by data_dir() below when no --database is given
   r.sources = options.get_all("--database");
@@ -429,14 +446,15 @@ std::vector<Job> make_jobs(const std::vector<Performance>& performances,
 void write_batch_csv(const std::vector<Job>& jobs, const std::vector<Outcome>& outcomes,
                      const Request& r) {
   netsketch::CsvTable csv({"track", "sketch", "frames", "failed_steps", "mouth_correlation",
-                           "drift_ours", "drift_blanz", "us_per_step", "prepare_s"});
+                           "drift_ours", "drift_blanz", "folded_frames", "us_per_step", "prepare_s"});
   csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
   csv.add_comment("levels", r.levels);
   csv.add_comment("deformation", r.deformation);
+  csv.add_comment("sketch smoothing", examples::short_number(r.settings.sketch_regularization));
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const Outcome& o = outcomes[i];
     csv.add_row({jobs[i].performance->path.string(), jobs[i].sketch_path.string(), o.frames, o.failed,
-                 o.correlation, o.drift_ours, o.drift_blanz, o.us_per_step, o.prepare_s});
+                 o.correlation, o.drift_ours, o.drift_blanz, o.folded_frames, o.us_per_step, o.prepare_s});
   }
   csv.save(r.out / "batch.csv");
 }

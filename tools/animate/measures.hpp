@@ -5,7 +5,9 @@
 
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/shape.hpp>
+#include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/model/example_database.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>
 
 #include <cmath>
 #include <vector>
@@ -48,5 +50,59 @@ inline double stable_distance(const Face& face, const Face& reference) {
   return std::sqrt(sum / static_cast<double>(stable.size())) /
          (reference.col(45) - reference.col(36)).norm();
 }
+
+/// Does level 3's warp fold the sketch? The warp's Jacobian determinant at every stroke point, by
+/// central differences through a spline built like RenderLevel's (the target's neutral feature
+/// points, TransferSettings::sketch_regularization, canonical units): a determinant <= 0 means
+/// the strokes around that point are turned inside out. Also how far the warp carries the feature
+/// points from where they should be (the lag regularisation costs), relative to the eye distance.
+class WarpCheck {
+ public:
+  using Points = Eigen::Matrix<double, 2, Eigen::Dynamic>;
+
+  explicit WarpCheck(const netsketch::TransferContext<double>& ctx)
+      : spline_(ctx.target_neutral, ctx.settings.sketch_regularization),
+        strokes_(spline_.make_evaluator(stencil(ctx.sketch_canonical))),
+        landmarks_(spline_.make_evaluator(ctx.target_neutral)),
+        moved_(2, 4 * ctx.sketch_canonical.cols()),
+        warped_landmarks_(2, ctx.target_neutral.cols()),
+        eye_distance_((ctx.target_neutral.col(45) - ctx.target_neutral.col(36)).norm()) {}
+
+  /// The stroke points where the warp to `face` (canonical) folds.
+  long folded_points(const Face& face) {
+    if (strokes_.apply(face, moved_) != netsketch::Status::ok) return static_cast<long>(moved_.cols() / 4);
+    long folded = 0;
+    for (Eigen::Index j = 0; j < moved_.cols() / 4; ++j) {
+      const Eigen::Vector2d dx = moved_.col(4 * j) - moved_.col(4 * j + 1);
+      const Eigen::Vector2d dy = moved_.col(4 * j + 2) - moved_.col(4 * j + 3);
+      if (dx(0) * dy(1) - dx(1) * dy(0) <= 0) ++folded;
+    }
+    return folded;
+  }
+
+  /// RMS distance between the warped neutral feature points and `face`, over the eye distance.
+  double lag(const Face& face) {
+    if (landmarks_.apply(face, warped_landmarks_) != netsketch::Status::ok) return INFINITY;
+    return std::sqrt((warped_landmarks_ - face).squaredNorm() / double(face.cols())) / eye_distance_;
+  }
+
+ private:
+  static constexpr double step = 0.25;  // canonical units (the 300 x 300 frame): well under a stroke's detail
+  static Points stencil(const Points& p) {
+    Points out(2, 4 * p.cols());
+    for (Eigen::Index j = 0; j < p.cols(); ++j) {
+      out.col(4 * j) = p.col(j) + Eigen::Vector2d(step, 0);
+      out.col(4 * j + 1) = p.col(j) - Eigen::Vector2d(step, 0);
+      out.col(4 * j + 2) = p.col(j) + Eigen::Vector2d(0, step);
+      out.col(4 * j + 3) = p.col(j) - Eigen::Vector2d(0, step);
+    }
+    return out;
+  }
+
+  netsketch::ThinPlateSpline<double> spline_;
+  netsketch::ThinPlateSpline<double>::Evaluator strokes_, landmarks_;
+  Points moved_, warped_landmarks_;
+  double eye_distance_;
+};
 
 }  // namespace animate

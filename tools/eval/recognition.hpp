@@ -28,6 +28,8 @@ inline int recognition_command(examples::Options& options) {
     print_label_table(run, r, &CaseScores::mse, v, 1);
   }
   if (!run.csv_path.empty()) save_transfer_csv(run.csv_path, "recognition", run, r);
+  if (!run.figure_path.empty())
+    save_transfer_figure(run.figure_path, run.database.db, r, run.options.methods, run.sketch_dir);
   if (!run.plot_path.empty())
     throw std::invalid_argument("--plot: recognition writes no plot (use netsketch-eval sdr)");
   return 0;

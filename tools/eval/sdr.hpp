@@ -5,7 +5,7 @@
 #pragma once
 
 #include "../plot.hpp"
-#include "transfer.hpp"
+#include "transfer_figure.hpp"
 
 namespace eval {
 
@@ -55,13 +55,15 @@ inline int sdr_command(examples::Options& options) {
     std::printf("\n");
   }
   if (!run.csv_path.empty()) save_transfer_csv(run.csv_path, "sdr", run, r);
+  if (!run.figure_path.empty())
+    save_transfer_figure(run.figure_path, run.database.db, r, run.options.methods, run.sketch_dir);
   if (!run.plot_path.empty()) {
     std::vector<tools::Series> series;
     for (std::size_t m = 0; m < run.options.methods.size(); ++m) {
       std::vector<double> y;
       for (std::size_t v = 0; v < variances.size(); ++v) y.push_back(100 * label_mean(r, &CaseScores::sdr, m, v));
       const std::string& method = run.options.methods[m];
-      series.push_back({transfer_title(method), transfer_color(method), variances, y, method == "truth"});
+      series.push_back({transfer_title(method), transfer_color(method), variances, y, method == "truth" || method == "neutral"});
     }
     tools::save_line_plot(run.plot_path, "Eyebrow square difference rate against source noise",
                           "noise variance on the source (px^2)", "SDR (%)", series);

@@ -24,15 +24,17 @@ namespace eval {
 
 /// The methods compared: the hierarchy (levels 1-2, the library's main job), Blanz's displacement
 /// transfer, Blanz refined by the ASM (the paper's third row) and by NET, and the target's real
-/// expression as the reference ("truth": no method, no noise).
+/// expression and its neutral face as references ("truth" and "neutral": no method, no noise;
+/// "neutral" is what doing nothing scores).
 inline const std::vector<std::string> transfer_methods = {"proposed", "blanz", "blanz_asm",
-                                                          "blanz_net", "truth"};
+                                                          "blanz_net", "truth", "neutral"};
 
 inline std::string transfer_title(const std::string& m) {
   if (m == "proposed") return "proposed (hierarchy, levels 1-2)";
   if (m == "blanz") return "Blanz";
   if (m == "blanz_asm") return "Blanz + ASM";
   if (m == "blanz_net") return "Blanz + NET";
+  if (m == "neutral") return "neutral face (no animation)";
   return "real expression";
 }
 
@@ -41,6 +43,7 @@ inline const char* transfer_color(const std::string& m) {
   if (m == "blanz") return "#1f77b4";
   if (m == "blanz_asm") return "#2ca02c";
   if (m == "blanz_net") return "#ff7f0e";
+  if (m == "neutral") return "#bcbd22";
   return "#7f7f7f";
 }
 
@@ -102,9 +105,11 @@ struct TransferOptions {
   netsketch::TransferSettings pipeline;
 };
 
-/// One case's scores, [method][variance], each the mean over trials.
+/// One case's scores, [method][variance], each the mean over trials, and each method's face at
+/// the first variance and trial (for the figure).
 struct CaseScores {
   std::vector<std::vector<double>> sdr, rank1, mse;
+  std::vector<Face> shown;
 };
 
 /// The scorer: brow SDR (both brows, mean of |rate|), rank-1 identification, MSE to the truth.
@@ -182,12 +187,15 @@ inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const
           st = asm_model->reconstruct(blanz_face, out);
         } else if (method == "blanz_net") {
           st = net->reconstruct(blanz_face, out);
-        } else {
+        } else if (method == "truth") {
           out = truth;
+        } else {
+          out = target_neutral;
         }
         if (st != netsketch::Status::ok)
           throw std::runtime_error(who + ": " + method + ": " + netsketch::to_string(st));
         scorer.score(target_neutral, out, truth, c.gallery_index, weight, s, m, v);
+        if (v == 0 && trial == 0) s.shown.push_back(out);
       }
       if (st != netsketch::Status::ok)
         throw std::runtime_error(who + ": Blanz: " + netsketch::to_string(st));
@@ -197,6 +205,8 @@ inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const
 
 /// Means over the cases of each label: [label][method][variance].
 struct TransferResult {
+  std::vector<TransferCase> cases;
+  std::vector<CaseScores> per_case;
   std::vector<std::string> labels;
   std::map<std::string, std::size_t> case_count;
   std::map<std::string, CaseScores> mean;
@@ -250,6 +260,8 @@ inline TransferResult run_transfer(const netsketch::ExampleDatabase<double>& db,
     r.case_count[label] = n;
     r.mean[label] = mean;
   }
+  r.cases = cases;
+  r.per_case = std::move(scores);
   return r;
 }
 
@@ -260,18 +272,21 @@ struct TransferRun {
   long limit = 0;
   Eigen::Index match_points = 20;
   TransferOptions options;
-  std::string csv_path, plot_path;
+  std::string csv_path, plot_path, figure_path;
+  fs::path sketch_dir;
 };
 
 inline const char* transfer_usage_common =
-    "    [--database SRC ...] [--expressions LABEL,...] [--methods proposed,blanz,blanz_asm,blanz_net,truth]\n"
+    "    [--database SRC ...] [--expressions LABEL,...] [--methods proposed,blanz,blanz_asm,blanz_net,truth,neutral]\n"
     "    [--trials 3] [--seed S] [--limit N] [--match-points 20] [--k auto|N] [--lambda auto|L]\n"
-    "    [--data DIR] [--out results.csv] [--plot FILE.svg]\n"
+    "    [--data DIR] [--out results.csv] [--plot FILE.svg] [--figure FILE.svg] [--sketches DIR]\n"
     "  SRC: a pair directory or an ICT model file with options; default the London pairs plus 40\n"
     "  ICT identities x the six basic expressions. Pairs are aligned with the head motion removed\n"
     "  (--align stable). Every target of each expression is left out of the database and animated\n"
     "  by one random other person's pair of that expression (the source), whose expression gets the\n"
-    "  noise. --limit N: N evenly spaced targets per expression. --k/--lambda: blanz_net's NET.";
+    "  noise. --limit N: N evenly spaced targets per expression. --k/--lambda: blanz_net's NET.\n"
+    "  --figure: four targets' sketches as each method animates them (sketches from --sketches,\n"
+    "  default DATA/london/sketch: ID.tem with ../neutral/ID.pts).";
 
 inline TransferRun parse_transfer(examples::Options& options, const std::string& default_variances) {
   TransferRun run;
@@ -284,10 +299,10 @@ inline TransferRun parse_transfer(examples::Options& options, const std::string&
   const std::string wanted = options.get("--expressions", "");
   run.labels = wanted.empty() ? known : split(wanted);
   for (const std::string& l : run.labels) (void)choose_label(run.database.db.examples(), l);
-  run.options.methods = split(options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth"));
+  run.options.methods = split(options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth,neutral"));
   for (const std::string& m : run.options.methods)
     if (std::find(transfer_methods.begin(), transfer_methods.end(), m) == transfer_methods.end())
-      throw std::invalid_argument("--methods: expected proposed, blanz, blanz_asm, blanz_net or truth, got '" + m + "'");
+      throw std::invalid_argument("--methods: expected proposed, blanz, blanz_asm, blanz_net, truth or neutral, got '" + m + "'");
   run.options.variances = parse_list("--variances", options.get("--variances", default_variances));
   for (double v : run.options.variances)
     if (v < 0) throw std::invalid_argument("--variances: expected values >= 0, got " + examples::short_number(v));
@@ -299,6 +314,11 @@ inline TransferRun parse_transfer(examples::Options& options, const std::string&
   run.match_points = options.get_int("--match-points", 20);
   run.csv_path = options.get("--out", "");
   run.plot_path = options.get("--plot", "");
+  run.figure_path = options.get("--figure", "");
+  const std::string sketches = options.get("--sketches", "");
+  if (!run.figure_path.empty())
+    run.sketch_dir = sketches.empty() ? options.data_dir() / "london" / "sketch" : fs::path(sketches);
+  (void)options.get("--data", "");  // read by data_dir() when needed
   options.finish();
   return run;
 }

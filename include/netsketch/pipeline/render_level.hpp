@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -17,8 +18,8 @@ namespace netsketch {
 /// Offline: a thin-plate spline on the target's neutral feature points (canonical) and its
 /// evaluator for the sketch's stroke points, which never change: a frame's warp is one product.
 /// Per frame: the stroke points moved by the spline taking the neutral feature points to the
-/// current expression (the latest level's face). Widths, colours and layers are the sketch's own
-/// and are not touched here.
+/// current expression (the latest level's face), with TransferSettings::sketch_regularization as
+/// its eta. Widths, colours and layers are the sketch's own and are not touched here.
 template <typename Scalar_>
 class RenderLevel {
  public:
@@ -29,7 +30,12 @@ class RenderLevel {
     if (ctx.sketch_canonical.cols() == 0)
       detail::raise_invalid_argument("level 3: the sketch has no stroke points",
                                      Status::degenerate_input);
-    spline_.emplace(ctx.target_neutral, regularization_);
+    const double eta = ctx.settings.sketch_regularization;
+    if (!std::isfinite(eta) || eta < 0)
+      detail::raise_invalid_argument("sketch_regularization: expected a finite value >= 0, got " +
+                                         std::to_string(eta),
+                                     Status::invalid_parameter);
+    spline_.emplace(ctx.target_neutral, eta);
     evaluator_.emplace(spline_->make_evaluator(ctx.sketch_canonical));
     frame.sketch = ctx.sketch_canonical;
   }
@@ -40,7 +46,6 @@ class RenderLevel {
   }
 
  private:
-  double regularization_ = 0;  // interpolate: the feature points are level 2's result
   std::optional<ThinPlateSpline<Scalar>> spline_;
   std::optional<typename ThinPlateSpline<Scalar>::Evaluator> evaluator_;
 };

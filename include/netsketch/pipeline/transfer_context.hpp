@@ -54,6 +54,14 @@ struct TransferSettings {
     return s;
   }();
   bool reapply_head_motion = false;    ///< put the performer's head motion back on the target
+  /// Level 3: eta of the sketch warp's thin-plate spline (Eq. 10, canonical units). 0 interpolates
+  /// the feature points exactly, but where nearly coincident points move apart (dlib's closed
+  /// inner lips when the mouth opens) the interpolant's gradient is huge and folds the strokes
+  /// around them; a little bending penalty trades a sub-pixel lag of the strokes behind their
+  /// points for no fold. 30 is the smallest of 0, 0.3, 1, 3, 10, 30 with no folded frame over
+  /// the three shipped tracks x two London sketches; the points then lag by at most 2.4% of the
+  /// eye distance (RMS; netsketch-animate reports both, docs/results.md section 4).
+  double sketch_regularization = 30;
 };
 
 /// Everything prepare() derives once and every level reads: the canonical frames of source and
