@@ -46,4 +46,25 @@ run synthesis --database "$london" --align stable --ks 1,10,40 --out "$out/synth
 run detail --database "$london" --align stable --out "$out/detail_london_stable.csv" \
     --figure "$fig/detail_london_stable.svg"
 run detail --database "$london" --out "$out/detail_london.csv" --figure "$fig/detail_london.svg"
+# The animation experiments (section 6.2): brow SDR against source noise (Table 2, Fig. 12) and
+# rank-1 identification (Table 1), on London + ICT and on the real London people alone.
+run sdr --database "$london" --database "$ict" --out "$out/sdr.csv" --plot "$fig/sdr.svg"
+run recognition --database "$london" --database "$ict" --out "$out/recognition.csv"
+run recognition --database "$london" --out "$out/recognition_london.csv"
+run sdr --database "$london" --out "$out/sdr_london.csv" --plot "$fig/sdr_london.svg" \
+    --figure "$fig/transfer_sketches.svg" --sketches "$london/sketch"
+# The main job (section 4): the demo's contact sheet and two of its frames.
+animate_tool="${NETSKETCH_BUILD:-$root/build}/tools/netsketch-animate"
+demo=$(mktemp -d)
+echo "+ netsketch-animate (the demo) into $demo" >&2
+"$animate_tool" --track "$data/tracks/pexels_woman.lm68.txt" --sketch "$london/sketch/001.tem" \
+    --landmarks "$london/neutral/001.pts" --data "$data" --out "$demo" | grep -v '^prepared'
+cp "$demo/contact_sheet.svg" "$fig/animate_contact_sheet.svg"
+cp "$demo/frames/frame_00285.svg" "$fig/animate_frame_00285.svg"
+cp "$demo/frames/frame_00459.svg" "$fig/animate_frame_00459.svg"
+"$animate_tool" --track "$data/tracks/pexels_woman.lm68.txt" --sketch "$london/sketch/001.tem" \
+    --landmarks "$london/neutral/001.pts" --data "$data" --out "$demo/eta0" --sketch-smoothing 0 \
+    | grep 'sketch warp'
+cp "$demo/eta0/frames/frame_00285.svg" "$fig/animate_frame_00285_eta0.svg"
+rm -r "$demo"
 echo "results: wrote $out/*.csv and $fig/*.svg" >&2

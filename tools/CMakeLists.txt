@@ -31,6 +31,11 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_batch_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_batch.cmake)
+  # An SVG sketch animates exactly like the .tem it was written from.
+  add_test(NAME tool_animate_svg
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_svg_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_svg.cmake)
 endif()
 
 # netsketch-track (tools/track): the video front end, built only when dlib and OpenCV are

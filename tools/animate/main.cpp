@@ -253,7 +253,7 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
     report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
                          "lag by at most %.4f eye distances", r.settings.sketch_regularization,
                          o.folded_frames, o.largest_lag));
-  report.out(formatted("wrote %s/frames/*.svg, landmarks.csv, animation.html, contact_sheet.svg",
+  report.out(formatted("wrote %s/frames/*.svg, landmarks.csv, animation.html, contact_sheet.svg, sketch.svg",
                        job.out.string().c_str()));
   return o;
 }

@@ -7,6 +7,7 @@
 #include "../sketch_drawing.hpp"
 
 #include <netsketch/io/csv.hpp>
+#include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/svg.hpp>
 #include <netsketch/pipeline/sketch.hpp>
 
@@ -33,7 +34,11 @@ class Writer {
  public:
   Writer(fs::path out, netsketch::Sketch<double> sketch, Face target_neutral, bool renders)
       : out_(std::move(out)), sketch_(std::move(sketch)), neutral_(std::move(target_neutral)),
-        renders_(renders), target_view_(fit_view(renders_ ? combined(sketch_) : neutral_, panel_)) {}
+        renders_(renders), target_view_(fit_view(renders_ ? combined(sketch_) : neutral_, panel_)) {
+    // The neutral sketch as an editable SVG, before any frame moves its points: read back (with
+    // the same .pts) it animates exactly like the input it came from (a .tem template, say).
+    netsketch::write_sketch_svg(out_ / "sketch.svg", sketch_);
+  }
 
   /// One frame: frames/frame_NNNNN.svg and its row of landmarks.csv.
   void frame(long number, const Face& source, const Face& landmarks, const Points& sketch_points) {
@@ -58,7 +63,7 @@ class Writer {
     if (renders_) sketches_.push_back(sketch_points);
   }
 
-  /// landmarks.csv, animation.html and contact_sheet.svg.
+  /// landmarks.csv, animation.html, contact_sheet.svg and sketch.svg (the input sketch as SVG).
   void finish(const std::vector<std::pair<std::string, long>>& known, long neutral_line,
               const std::vector<long>& numbers) {
     std::vector<std::string> columns{"frame"};

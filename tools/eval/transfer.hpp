@@ -30,11 +30,11 @@ inline const std::vector<std::string> transfer_methods = {"proposed", "blanz", "
                                                           "blanz_net", "truth", "neutral"};
 
 inline std::string transfer_title(const std::string& m) {
-  if (m == "proposed") return "proposed (hierarchy, levels 1-2)";
+  if (m == "proposed") return "proposed";
   if (m == "blanz") return "Blanz";
   if (m == "blanz_asm") return "Blanz + ASM";
   if (m == "blanz_net") return "Blanz + NET";
-  if (m == "neutral") return "neutral face (no animation)";
+  if (m == "neutral") return "neutral face";
   return "real expression";
 }
 
