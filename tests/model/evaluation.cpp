@@ -105,7 +105,10 @@ TEST_CASE("model/evaluation: square_difference_rate rejects what has no rate") {
   nan(0, 2) = std::numeric_limits<double>::quiet_NaN();
   const std::string finite = message_of(
       [&] { (void)netsketch::square_difference_rate(sq, nan, {0, 1, 2}); }, Status::non_finite_input);
-  CHECK(finite.find("not finite") != std::string::npos);
+  CHECK(finite.find("square_difference_rate: expression: a coordinate is not finite") != std::string::npos);
+  CHECK(message_of([&] { (void)netsketch::square_difference_rate(nan, sq, {0, 1, 2}); },
+                   Status::non_finite_input)
+            .find("square_difference_rate: neutral:") != std::string::npos);
   CHECK(message_of([&] { (void)netsketch::polygon_area(Eigen::Matrix3Xd::Zero(3, 3)); },
                    Status::size_mismatch)
             .find("2 x m") != std::string::npos);

@@ -118,6 +118,10 @@ TEST_CASE("model/face_matching: invalid inputs are named") {
   CHECK(message_of([&] { ProcrustesMatcher<double>(same, {3, 4}); }, Status::degenerate_input)
             .find("gallery face 1: the chosen points coincide") != std::string::npos);
   const ProcrustesMatcher<double> matcher(gallery, {27, 30, 36, 45});
-  CHECK(message_of([&] { (void)matcher.distance(Face::Zero(2, 20), 0); }, Status::invalid_parameter)
-            .find("probe: point index 27 out of range [0, 20)") != std::string::npos);
+  CHECK(message_of([&] { (void)matcher.distance(Face::Zero(2, 20), 0); }, Status::size_mismatch)
+            .find("probe: expected 68 landmarks, got 20") != std::string::npos);
+  CHECK(message_of([&] { (void)matcher.distance(gallery[0], matcher.size()); }, Status::invalid_parameter)
+            .find("gallery index 82 out of range [0, 82)") != std::string::npos);
+  CHECK(message_of([&] { (void)matcher.rank(gallery[0], -1); }, Status::invalid_parameter)
+            .find("gallery index -1 out of range") != std::string::npos);
 }

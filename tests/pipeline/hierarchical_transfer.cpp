@@ -156,8 +156,8 @@ TEST_CASE("pipeline/hierarchical_transfer: the animated target follows the real 
 // warp's Jacobian determinant at the stroke point is then a central difference of the outputs.
 // A determinant <= 0 turns the strokes there inside out.
 namespace {
-long frames_with_a_fold(double sketch_regularization) {
-  auto in = pipeline_inputs();
+long frames_with_a_fold(const std::string& target, double sketch_regularization) {
+  auto in = pipeline_inputs(target);
   const double h = 0.5;
   Eigen::Matrix<double, 2, Eigen::Dynamic> stencil(2, 4 * in.sketch_points.cols());
   for (Eigen::Index j = 0; j < in.sketch_points.cols(); ++j) {
@@ -190,11 +190,41 @@ long frames_with_a_fold(double sketch_regularization) {
 TEST_CASE("pipeline/hierarchical_transfer: the default sketch smoothing never folds the strokes") {
   // Exact interpolation (eta 0) folds the strokes around the lips whenever the closed mouth opens
   // (dlib's inner-lip points nearly coincide); the default eta leaves no fold on the whole track.
-  const long exact = frames_with_a_fold(0.0);
-  const long smoothed = frames_with_a_fold(netsketch::TransferSettings{}.sketch_regularization);
-  MESSAGE("frames with a folded sketch over the Pexels track: eta 0 " << exact << ", default " << smoothed);
-  CHECK(exact > 50);
-  CHECK(smoothed == 0);
+  // Sketch 002 needs more smoothing than 001 (at eta 10 it still folds), so both are checked.
+  for (const std::string target : {"001", "002"}) {
+    const long exact = frames_with_a_fold(target, 0.0);
+    const long smoothed = frames_with_a_fold(target, netsketch::TransferSettings{}.sketch_regularization);
+    MESSAGE("sketch " << target << ", frames with a fold over the Pexels track: eta 0 " << exact
+                      << ", default " << smoothed);
+    CHECK(exact > 50);
+    CHECK(smoothed == 0);
+  }
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: level 2's chosen parameters fed back reproduce the transfer") {
+  // The selected K and lambda per component, given back as component_parameters (no selection
+  // then), must give the same frames; a wrong count is named.
+  const auto in = pipeline_inputs();
+  netsketch::TransferSettings selected;  // the default: cross-validation per component
+  Full a;
+  a.prepare(in, selected);
+  netsketch::TransferSettings fixed = selected;
+  fixed.select_component_parameters = false;
+  fixed.component.lambda = 100.0;  // must be ignored in favour of component_parameters
+  for (const auto& comp : a.level<1>().components()) fixed.component_parameters.push_back(comp.parameters);
+  REQUIRE(fixed.component_parameters.size() == 7);
+  Full b;
+  b.prepare(in, fixed);
+  auto oa = a.make_output(), ob = b.make_output();
+  for (Eigen::Index f = 0; f < pexels().size(); f += 47) {
+    REQUIRE(a.step(pexels().shape(f), oa) == Status::ok);
+    REQUIRE(b.step(pexels().shape(f), ob) == Status::ok);
+    CHECK(oa.landmarks == ob.landmarks);
+  }
+  fixed.component_parameters.pop_back();
+  Full c;
+  CHECK(netsketch_test::message_of([&] { c.prepare(in, fixed); }, Status::size_mismatch)
+            .find("component_parameters: expected one per component (7), got 6") != std::string::npos);
 }
 
 TEST_CASE("pipeline/hierarchical_transfer: a lost face or a bad frame repeats the last good output") {

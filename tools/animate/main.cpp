@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -276,6 +277,13 @@ void check_request(Request& r, const examples::Options& options, const std::stri
   if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
     throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
                                 " has no level 2");
+  const double eta = r.settings.sketch_regularization;
+  if (!std::isfinite(eta) || eta < 0)
+    throw std::invalid_argument("--sketch-smoothing: expected a finite value >= 0, got " +
+                                examples::short_number(eta));
+  if (options.has("--sketch-smoothing") && r.levels.find('3') == std::string::npos)
+    throw std::invalid_argument("--sketch-smoothing: level 3's warp, but --levels " + r.levels +
+                                " has no level 3");
   if (r.tracks.size() > 1 && (r.neutral != "auto" || !r.known.empty()))
     throw std::invalid_argument(
         std::string(r.neutral != "auto" ? "--neutral-frame" : "--expression-frames") +
@@ -446,7 +454,8 @@ std::vector<Job> make_jobs(const std::vector<Performance>& performances,
 void write_batch_csv(const std::vector<Job>& jobs, const std::vector<Outcome>& outcomes,
                      const Request& r) {
   netsketch::CsvTable csv({"track", "sketch", "frames", "failed_steps", "mouth_correlation",
-                           "drift_ours", "drift_blanz", "folded_frames", "us_per_step", "prepare_s"});
+                           "drift_ours", "drift_blanz", "folded_frames", "largest_lag", "us_per_step",
+                           "prepare_s"});
   csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
   csv.add_comment("levels", r.levels);
   csv.add_comment("deformation", r.deformation);
@@ -454,7 +463,8 @@ void write_batch_csv(const std::vector<Job>& jobs, const std::vector<Outcome>& o
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const Outcome& o = outcomes[i];
     csv.add_row({jobs[i].performance->path.string(), jobs[i].sketch_path.string(), o.frames, o.failed,
-                 o.correlation, o.drift_ours, o.drift_blanz, o.folded_frames, o.us_per_step, o.prepare_s});
+                 o.correlation, o.drift_ours, o.drift_blanz, o.folded_frames, o.largest_lag,
+                 o.us_per_step, o.prepare_s});
   }
   csv.save(r.out / "batch.csv");
 }

@@ -2,7 +2,7 @@
 # its database, one random other person's pair as the source). Fails unless the CSVs and the plot
 # are written; on 20 London targets with source noise of variance 4 the proposed hierarchy
 # identifies more targets than Blanz and than Blanz + ASM; at variance 16 its brow SDR on the London
-# smiles is below Blanz's; and a bad --methods value is refused, naming the option.
+# smiles is below Blanz's; and bad options are refused, naming the option.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 function(run_eval name)
@@ -51,8 +51,17 @@ if(NOT sdr_proposed_16 LESS sdr_blanz_16)
   message(FATAL_ERROR "the proposed method's brow SDR is not below Blanz's under noise")
 endif()
 
-execute_process(COMMAND ${EXE} sdr --database ${DATA}/london --methods proposed,nonsense
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--methods: expected .* got 'nonsense'")
-  message(FATAL_ERROR "a bad --methods was not refused clearly (rc ${rc}): ${err}")
-endif()
+# Bad inputs are refused before any work, naming the option (or the duplicated person).
+function(expect_refusal pattern)
+  execute_process(COMMAND ${EXE} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR NOT err MATCHES "${pattern}")
+    message(FATAL_ERROR "'${ARGN}' was not refused with '${pattern}' (rc ${rc}): ${err}")
+  endif()
+endfunction()
+expect_refusal("--methods: expected .* got 'nonsense'" sdr --database ${DATA}/london --methods proposed,nonsense)
+expect_refusal("--match-points: expected 2 to 68, got 100" sdr --database ${DATA}/london --match-points 100)
+expect_refusal("--limit: expected 0 \\(all\\) or more, got -1" recognition --database ${DATA}/london --limit -1)
+expect_refusal("--expressions: 'smile' is not in the database" sdr --database ${DATA}/london --expressions smile)
+expect_refusal("--plot: this command writes no plot" recognition --database ${DATA}/london --plot x.svg)
+expect_refusal("--sketches: no directory" sdr --database ${DATA}/london --figure x.svg --sketches ${OUT}/none)
+expect_refusal("'london/001' has several pairs" sdr --database ${DATA}/london --database ${DATA}/london --limit 2)

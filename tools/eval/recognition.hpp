@@ -11,12 +11,13 @@ namespace eval {
 inline std::string recognition_usage_text() {
   return std::string("netsketch-eval recognition [--variances 0,4]\n") + transfer_usage_common +
          "\n  Prints the rank-1 rate (%) per expression and variance, and the MSE to the target's\n"
-         "  real expression. The gallery of an expression is the neutral faces of its targets.";
+         "  real expression. The gallery of an expression is the neutral faces of everyone with a pair of\n"
+         "  it (with --limit too: the targets are a subset of the gallery).";
 }
 inline const std::string recognition_usage = recognition_usage_text();
 
 inline int recognition_command(examples::Options& options) {
-  const TransferRun run = parse_transfer(options, "0,4");
+  const TransferRun run = parse_transfer(options, "0,4", false);
   const TransferResult r = run_transfer(run.database.db, run.labels, run.limit, run.match_points, run.options);
   print_transfer_header("recognition", run, r);
   for (std::size_t v = 0; v < run.options.variances.size(); ++v) {
@@ -29,9 +30,7 @@ inline int recognition_command(examples::Options& options) {
   }
   if (!run.csv_path.empty()) save_transfer_csv(run.csv_path, "recognition", run, r);
   if (!run.figure_path.empty())
-    save_transfer_figure(run.figure_path, run.database.db, r, run.options.methods, run.sketch_dir);
-  if (!run.plot_path.empty())
-    throw std::invalid_argument("--plot: recognition writes no plot (use netsketch-eval sdr)");
+    save_transfer_figure(run.figure_path, run.database.db, r, run.options, run.sketch_dir);
   return 0;
 }
 

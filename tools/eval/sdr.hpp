@@ -38,8 +38,32 @@ inline void print_label_table(const TransferRun& run, const TransferResult& r,
   }
 }
 
+/// How far each method's brow SDR is from the real expressions' (a small SDR is only right where
+/// the real one is small): the mean over expressions of |SDR(method) - SDR(truth)|, each the
+/// expression's mean, against the variance. Needs the "truth" method.
+inline void print_truth_distance(const TransferRun& run, const TransferResult& r) {
+  const auto& methods = run.options.methods;
+  const auto truth = std::find(methods.begin(), methods.end(), "truth");
+  if (truth == methods.end()) return;
+  const std::size_t t = static_cast<std::size_t>(truth - methods.begin());
+  std::printf("\n|SDR - SDR of the real expression| (points), mean over the expressions:\n%-12s", "method");
+  for (double v : run.options.variances) std::printf("%8g", v);
+  std::printf("\n");
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    if (m == t) continue;
+    std::printf("%-12s", methods[m].c_str());
+    for (std::size_t v = 0; v < run.options.variances.size(); ++v) {
+      double sum = 0;
+      for (const std::string& l : r.labels)
+        sum += std::abs(r.mean.at(l).sdr[m][v] - r.mean.at(l).sdr[t][v]);
+      std::printf("%8.2f", 100 * sum / double(r.labels.size()));
+    }
+    std::printf("\n");
+  }
+}
+
 inline int sdr_command(examples::Options& options) {
-  const TransferRun run = parse_transfer(options, "0,2,4,6,8,10,12,14,16");
+  const TransferRun run = parse_transfer(options, "0,2,4,6,8,10,12,14,16", true);
   const TransferResult r = run_transfer(run.database.db, run.labels, run.limit, run.match_points, run.options);
   print_transfer_header("sdr", run, r);
   const auto& variances = run.options.variances;
@@ -54,9 +78,8 @@ inline int sdr_command(examples::Options& options) {
       std::printf("%8.2f", 100 * label_mean(r, &CaseScores::sdr, m, v));
     std::printf("\n");
   }
+  print_truth_distance(run, r);
   if (!run.csv_path.empty()) save_transfer_csv(run.csv_path, "sdr", run, r);
-  if (!run.figure_path.empty())
-    save_transfer_figure(run.figure_path, run.database.db, r, run.options.methods, run.sketch_dir);
   if (!run.plot_path.empty()) {
     std::vector<tools::Series> series;
     for (std::size_t m = 0; m < run.options.methods.size(); ++m) {
@@ -69,6 +92,8 @@ inline int sdr_command(examples::Options& options) {
                           "noise variance on the source (px^2)", "SDR (%)", series);
     std::printf("wrote %s\n", run.plot_path.c_str());
   }
+  if (!run.figure_path.empty())
+    save_transfer_figure(run.figure_path, run.database.db, r, run.options, run.sketch_dir);
   return 0;
 }
 

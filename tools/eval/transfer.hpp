@@ -56,7 +56,8 @@ struct TransferCase {
 };
 
 /// Per label: the targets (every identity with a pair of that label, or `limit` evenly spaced
-/// ones), each with one random pair of another identity as the source.
+/// ones), each with one random pair of another identity as the source. Throws when a label has
+/// fewer than 2 people or one person twice (the gallery needs one neutral face per person).
 inline std::vector<TransferCase> make_transfer_cases(const Set& all,
                                                      const std::vector<std::string>& labels,
                                                      long limit, std::uint64_t seed) {
@@ -66,18 +67,24 @@ inline std::vector<TransferCase> make_transfer_cases(const Set& all,
     std::vector<Eigen::Index> pairs;
     for (Eigen::Index i = 0; i < all.size(); ++i)
       if (all.label(i) == label) pairs.push_back(i);
+    for (std::size_t a = 0; a < pairs.size(); ++a)
+      for (std::size_t b = a + 1; b < pairs.size(); ++b)
+        if (all.identity(pairs[a]) == all.identity(pairs[b]))
+          throw std::invalid_argument("expression '" + label + "': '" + all.identity(pairs[a]) +
+                                      "' has several pairs (was a --database given twice?); the "
+                                      "experiments need one pair per person");
     if (pairs.size() < 2)
       throw std::invalid_argument("expression '" + label + "': expected pairs of at least 2 people, got " +
                                   std::to_string(pairs.size()));
     const std::size_t n = pairs.size();
     const std::size_t count = limit > 0 && static_cast<std::size_t>(limit) < n ? static_cast<std::size_t>(limit) : n;
     for (std::size_t t = 0; t < count; ++t) {  // evenly spaced, as evenly_spaced() picks them
-      const Eigen::Index target = pairs[t * n / count];
-      Eigen::Index source = target;
-      std::uniform_int_distribution<std::size_t> pick(0, pairs.size() - 1);
-      while (all.identity(source) == all.identity(target)) source = pairs[pick(rng)];
-      const auto at = std::find(pairs.begin(), pairs.end(), target) - pairs.begin();
-      out.push_back({label, target, source, static_cast<Eigen::Index>(at)});
+      const std::size_t at = t * n / count;
+      // Any other pair of the label: identities are distinct, so that is another person.
+      std::uniform_int_distribution<std::size_t> pick(0, n - 2);
+      std::size_t other = pick(rng);
+      if (other >= at) ++other;
+      out.push_back({label, pairs[at], pairs[other], static_cast<Eigen::Index>(at)});
     }
   }
   return out;
@@ -96,6 +103,9 @@ inline netsketch::ExampleDatabase<double> database_without(const netsketch::Exam
   return out;
 }
 
+using ProposedTransfer = netsketch::HierarchicalTransfer<netsketch::StructureLevel<double>,
+                                                         netsketch::ComponentLevel<netsketch::Offset<double>>>;
+
 struct TransferOptions {
   std::vector<std::string> methods;
   std::vector<double> variances;
@@ -113,8 +123,10 @@ struct CaseScores {
 };
 
 /// The scorer: brow SDR (both brows, mean of |rate|), rank-1 identification, MSE to the truth.
+/// The matcher compares the points that move least in the target's own database (the target
+/// left out), against the label's gallery of neutral faces.
 struct TransferScorer {
-  const netsketch::ProcrustesMatcher<double>* matcher;
+  std::optional<netsketch::ProcrustesMatcher<double>> matcher;
   std::vector<int> right_brow, left_brow;
 
   void score(const Face& neutral, const Face& animated, const Face& truth, Eigen::Index own,
@@ -130,30 +142,42 @@ struct TransferScorer {
 /// Every method of one case, over the variances and trials. Throws on a failed step (a method
 /// that cannot animate a real face is a result to report, not to skip).
 inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const TransferCase& c,
-                           const TransferOptions& o, const TransferScorer& scorer, std::size_t index) {
+                           const TransferOptions& o, const std::vector<Face>& gallery,
+                           Eigen::Index match_points, std::size_t index) {
   const Set& all = full.examples();
   const std::string who = "target '" + all.identity(c.target) + "' (" + c.label + ")";
   const netsketch::ExampleDatabase<double> db = database_without(full, all.identity(c.target));
+  TransferScorer scorer;
+  scorer.matcher.emplace(gallery, netsketch::least_moving_points(db.examples(), match_points));
+  const auto component = [&](const char* name) {
+    return db.layout().components.at(static_cast<std::size_t>(db.component_index(name))).points;
+  };
+  scorer.right_brow = component("right_brow");
+  scorer.left_brow = component("left_brow");
   const Face& target_neutral = all.neutral(c.target);
   const Face& truth = all.expression(c.target);
   const Face& source_neutral = all.neutral(c.source);
   const Face& source_expression = all.expression(c.source);
 
-  using Transfer = netsketch::HierarchicalTransfer<netsketch::StructureLevel<double>,
-                                                   netsketch::ComponentLevel<netsketch::Offset<double>>>;
-  std::optional<Transfer> proposed;
-  netsketch::TransferOutput<double> proposed_out;
+  // The proposed method's known expression is the source pair's expression with noise of its own
+  // (another frame of the same noisy tracker), drawn afresh for every trial: a clean known frame
+  // would hand level 1 the answer. Level 2's K and lambda are selected once (they do not depend
+  // on the known frames) and fed back to the later prepares.
   const auto uses = [&](const char* m) { return std::find(o.methods.begin(), o.methods.end(), m) != o.methods.end(); };
+  netsketch::TransferInputs<double> in;
+  in.database = &db;
+  in.source_neutral = source_neutral;
+  in.expression_labels = {c.label};
+  in.source_expressions = {source_expression};
+  in.target_neutral = target_neutral;
+  netsketch::TransferSettings settings = o.pipeline;
+  ProposedTransfer proposed;
+  netsketch::TransferOutput<double> proposed_out;
   if (uses("proposed")) {
-    netsketch::TransferInputs<double> in;
-    in.database = &db;
-    in.source_neutral = source_neutral;
-    in.expression_labels = {c.label};
-    in.source_expressions = {source_expression};
-    in.target_neutral = target_neutral;
-    proposed.emplace();
-    proposed->prepare(in, o.pipeline);
-    proposed_out = proposed->make_output();
+    proposed.prepare(in, settings);
+    proposed_out = proposed.make_output();
+    settings.component_parameters.clear();
+    for (const auto& comp : proposed.level<1>().components()) settings.component_parameters.push_back(comp.parameters);
   }
   const Set label_set = db.examples().with_label(c.label);
   const netsketch::DisplacementTransfer<double> blanz(target_neutral, source_neutral);
@@ -175,11 +199,16 @@ inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const
     for (int trial = 0; trial < o.trials; ++trial) {
       noisy = source_expression;
       netsketch::add_gaussian_noise(noisy, o.variances[v], rng);
+      if (uses("proposed") && o.variances[v] > 0) {
+        in.source_expressions[0] = source_expression;
+        netsketch::add_gaussian_noise(in.source_expressions[0], o.variances[v], rng);
+        proposed.prepare(in, settings);
+      }
       netsketch::Status st = blanz.reconstruct(noisy, blanz_face);
       for (std::size_t m = 0; m < m_count && st == netsketch::Status::ok; ++m) {
         const std::string& method = o.methods[m];
         if (method == "proposed") {
-          st = proposed->step(noisy, proposed_out);
+          st = proposed.step(noisy, proposed_out);
           out = proposed_out.landmarks;
         } else if (method == "blanz") {
           out = blanz_face;
@@ -213,8 +242,9 @@ struct TransferResult {
   std::vector<int> match_points;
 };
 
-/// Runs every case on all cores; the matcher of each label has that label's targets' neutral
-/// faces as its gallery and compares the `match_points` least-moving landmarks.
+/// Runs every case on all cores. The gallery of each label is its targets' neutral faces; each
+/// case's matcher compares the `match_points` landmarks that move least in that case's database
+/// (the target left out). `match_points` of the result is the choice on the whole database.
 inline TransferResult run_transfer(const netsketch::ExampleDatabase<double>& db,
                                    const std::vector<std::string>& labels, long limit,
                                    Eigen::Index match_points, const TransferOptions& o) {
@@ -223,20 +253,14 @@ inline TransferResult run_transfer(const netsketch::ExampleDatabase<double>& db,
   TransferResult r;
   r.labels = labels;
   r.match_points = netsketch::least_moving_points(all, match_points);
-  std::map<std::string, netsketch::ProcrustesMatcher<double>> matchers;
-  for (const std::string& label : labels) {
-    std::vector<Face> gallery;
+  std::map<std::string, std::vector<Face>> galleries;
+  for (const std::string& label : labels)
     for (Eigen::Index i = 0; i < all.size(); ++i)
-      if (all.label(i) == label) gallery.push_back(all.neutral(i));
-    matchers.emplace(label, netsketch::ProcrustesMatcher<double>(gallery, r.match_points));
-  }
-  const netsketch::Layout& layout = db.layout();
-  const auto component = [&](const char* name) { return layout.components.at(static_cast<std::size_t>(db.component_index(name))).points; };
+      if (all.label(i) == label) galleries[label].push_back(all.neutral(i));
   std::vector<CaseScores> scores(cases.size());
   std::atomic<std::size_t> done{0};
   parallel_for(cases.size(), [&](std::size_t i) {
-    const TransferScorer scorer{&matchers.at(cases[i].label), component("right_brow"), component("left_brow")};
-    scores[i] = run_case(db, cases[i], o, scorer, i);
+    scores[i] = run_case(db, cases[i], o, galleries.at(cases[i].label), match_points, i);
     const std::size_t finished = ++done;
     if (cases.size() >= 10 && finished % (cases.size() / 10) == 0)
       std::fprintf(stderr, "  %zu / %zu targets\n", finished, cases.size());
@@ -288,17 +312,34 @@ inline const char* transfer_usage_common =
     "  --figure: four targets' sketches as each method animates them (sketches from --sketches,\n"
     "  default DATA/london/sketch: ID.tem with ../neutral/ID.pts).";
 
-inline TransferRun parse_transfer(examples::Options& options, const std::string& default_variances) {
+/// The --expressions to run: all the database's labels, or the named ones (each once).
+inline std::vector<std::string> parse_expressions(const Set& examples, const std::string& wanted) {
+  const std::vector<std::string> known = examples.labels();
+  if (wanted.empty()) return known;
+  std::string listed;
+  for (const auto& l : known) listed += (listed.empty() ? "" : ", ") + l;
+  std::vector<std::string> out;
+  for (const std::string& l : split(wanted)) {
+    if (std::find(known.begin(), known.end(), l) == known.end())
+      throw std::invalid_argument("--expressions: '" + l + "' is not in the database (it has: " + listed + ")");
+    if (std::find(out.begin(), out.end(), l) != out.end())
+      throw std::invalid_argument("--expressions: '" + l + "' is named twice");
+    out.push_back(l);
+  }
+  return out;
+}
+
+/// Parses the options both commands share; `plots` says whether --plot is accepted. Everything
+/// is checked here, before the experiment runs for minutes.
+inline TransferRun parse_transfer(examples::Options& options, const std::string& default_variances,
+                                  bool plots) {
   TransferRun run;
   std::vector<std::string> specs = options.get_all("--database");
   if (specs.empty())
     specs = {(options.data_dir() / "london").string(),
              (options.data_dir() / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
   for (const std::string& spec : specs) add_source(run.database, spec);
-  const std::vector<std::string> known = run.database.db.examples().labels();
-  const std::string wanted = options.get("--expressions", "");
-  run.labels = wanted.empty() ? known : split(wanted);
-  for (const std::string& l : run.labels) (void)choose_label(run.database.db.examples(), l);
+  run.labels = parse_expressions(run.database.db.examples(), options.get("--expressions", ""));
   run.options.methods = split(options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth,neutral"));
   for (const std::string& m : run.options.methods)
     if (std::find(transfer_methods.begin(), transfer_methods.end(), m) == transfer_methods.end())
@@ -311,13 +352,23 @@ inline TransferRun parse_transfer(examples::Options& options, const std::string&
   run.options.seed = static_cast<std::uint64_t>(options.get_int("--seed", 1));
   run.options.net = parse_parameters(options);
   run.limit = options.get_int("--limit", 0);
+  if (run.limit < 0) throw std::invalid_argument("--limit: expected 0 (all) or more, got " + std::to_string(run.limit));
   run.match_points = options.get_int("--match-points", 20);
+  const Eigen::Index n = run.database.db.layout().point_count;
+  if (run.match_points < 2 || run.match_points > n)
+    throw std::invalid_argument("--match-points: expected 2 to " + std::to_string(n) + ", got " +
+                                std::to_string(run.match_points));
   run.csv_path = options.get("--out", "");
   run.plot_path = options.get("--plot", "");
+  if (!plots && !run.plot_path.empty())
+    throw std::invalid_argument("--plot: this command writes no plot (netsketch-eval sdr does)");
   run.figure_path = options.get("--figure", "");
   const std::string sketches = options.get("--sketches", "");
-  if (!run.figure_path.empty())
+  if (!run.figure_path.empty()) {
     run.sketch_dir = sketches.empty() ? options.data_dir() / "london" / "sketch" : fs::path(sketches);
+    if (!fs::is_directory(run.sketch_dir))
+      throw std::invalid_argument("--sketches: no directory " + run.sketch_dir.string());
+  }
   (void)options.get("--data", "");  // read by data_dir() when needed
   options.finish();
   return run;

@@ -15,16 +15,22 @@
 
 namespace eval {
 
-/// A pair directory's identity ("london/001") without its directory prefix: the file stem.
-inline std::string file_stem(const std::string& identity) {
-  return identity.substr(identity.rfind('/') + 1);
+/// The sketch file stem of an identity when it comes from the pair directory that holds
+/// `sketch_dir` ("london/001" for DIR/london/sketch: "001"), else nothing: an ICT identity
+/// "ict/001" must not get London 001's sketch.
+inline std::optional<std::string> sketch_stem(const std::string& identity, const fs::path& sketch_dir) {
+  const std::string prefix = fs::absolute(sketch_dir).lexically_normal().parent_path().filename().string() + "/";
+  if (identity.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+  return identity.substr(prefix.size());
 }
 
 /// The target's sketch in the canonical frame, or nothing when `dir` has no ID.tem for it (its
 /// feature points: dir/../neutral/ID.pts, the London layout).
 inline std::optional<netsketch::Sketch<double>> canonical_sketch(const netsketch::ExampleDatabase<double>& db,
                                                                 const fs::path& dir, const std::string& identity) {
-  const std::string id = file_stem(identity);
+  const std::optional<std::string> stem = sketch_stem(identity, dir);
+  if (!stem) return std::nullopt;
+  const std::string& id = *stem;
   const fs::path tem = dir / (id + ".tem"), pts = dir.parent_path() / "neutral" / (id + ".pts");
   if (!fs::exists(tem) || !fs::exists(pts)) return std::nullopt;
   netsketch::Sketch<double> sketch = netsketch::read_sketch_tem<double>(tem, pts);
@@ -57,13 +63,15 @@ inline std::string percent_and_mse(double sdr, double mse) {
 }
 
 inline void save_transfer_figure(const std::string& path, const netsketch::ExampleDatabase<double>& db,
-                                 const TransferResult& r, const std::vector<std::string>& methods,
+                                 const TransferResult& r, const TransferOptions& options,
                                  const fs::path& sketch_dir) {
+  const std::vector<std::string>& methods = options.methods;
   const Set& all = db.examples();
   std::vector<std::pair<std::size_t, netsketch::Sketch<double>>> rows;
   std::vector<std::size_t> candidates;
   for (std::size_t i = 0; i < r.cases.size(); ++i)
-    if (fs::exists(sketch_dir / (file_stem(all.identity(r.cases[i].target)) + ".tem"))) candidates.push_back(i);
+    if (const auto stem = sketch_stem(all.identity(r.cases[i].target), sketch_dir))
+      if (fs::exists(sketch_dir / (*stem + ".tem"))) candidates.push_back(i);
   if (candidates.empty())
     throw std::invalid_argument("--figure: no target has a sketch in " + sketch_dir.string() +
                                 " (--sketches DIR: London-style ID.tem beside ../neutral/ID.pts)");
@@ -76,7 +84,9 @@ inline void save_transfer_figure(const std::string& path, const netsketch::Examp
   netsketch::SvgStyle paper = netsketch::SvgStyle::line("none", 0);
   paper.fill = "white";
   svg.rect(0, 0, width, height, paper);
-  svg.text(10, 18, "Each target animated by one other person's pair (left), no noise; SDR (Eq. 14) and MSE to the real expression", 12);
+  svg.text(10, 18, "Each target animated by one other person's pair (left), noise variance " +
+                       examples::short_number(options.variances.front()) +
+                       " (trial 1 drawn); SDR (Eq. 14) and MSE to the real expression, mean over trials", 12);
   svg.text(10 + cell / 2, 40, "source pair", 12, "middle");
   for (std::size_t m = 0; m < methods.size(); ++m)
     svg.text(10 + cell * (static_cast<double>(m) + 1.5), 40, transfer_title(methods[m]), 12, "middle");

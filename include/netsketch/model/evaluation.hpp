@@ -82,9 +82,11 @@ double polygon_area(const Eigen::MatrixBase<D>& points) {
 /// Eq. 14, the square difference rate of one component (the paper's eyebrows):
 ///   SDR = (Area(X_exp) - Area(X_neu)) / Area(X_neu),
 /// X the polygon through `points` (indices into both 2 x n faces, in order; see polygon_area).
-/// Signed: a brow that flattens has a negative rate. Throws netsketch::invalid_argument for faces
-/// of different sizes, fewer than 3 points, an index out of range, or a neutral polygon of zero
-/// area (the rate is undefined), naming which.
+/// Signed: a brow that flattens has a negative rate. For an open curve the denominator is the
+/// area between arc and chord, small for a flat brow, so the rate of a nearly straight brow is
+/// large. Throws netsketch::invalid_argument for faces of different sizes, a non-finite
+/// coordinate, fewer than 3 points, an index out of range, or a neutral polygon of zero area (the
+/// rate is undefined), naming which.
 template <typename DN, typename DE>
 double square_difference_rate(const Eigen::MatrixBase<DN>& neutral,
                               const Eigen::MatrixBase<DE>& expression,
@@ -95,6 +97,11 @@ double square_difference_rate(const Eigen::MatrixBase<DN>& neutral,
             std::to_string(neutral.rows()) + " x " + std::to_string(neutral.cols()) + " and " +
             std::to_string(expression.rows()) + " x " + std::to_string(expression.cols()),
         Status::size_mismatch);
+  if (!neutral.allFinite() || !expression.allFinite())
+    detail::raise_invalid_argument(std::string("square_difference_rate: ") +
+                                       (neutral.allFinite() ? "expression" : "neutral") +
+                                       ": a coordinate is not finite",
+                                   Status::non_finite_input);
   if (points.size() < 3)
     detail::raise_invalid_argument("square_difference_rate: points: expected at least 3, got " +
                                        std::to_string(points.size()),

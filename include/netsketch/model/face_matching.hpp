@@ -62,7 +62,7 @@ class ProcrustesMatcher {
   /// Throws netsketch::invalid_argument for an empty gallery, faces of differing or non-finite
   /// sizes, fewer than 2 points, an index out of range, or a face whose chosen points coincide.
   ProcrustesMatcher(const std::vector<Face>& gallery, std::vector<int> points)
-      : points_(std::move(points)) {
+      : points_(std::move(points)), landmarks_(gallery.empty() ? 0 : gallery.front().cols()) {
     if (gallery.empty())
       detail::raise_invalid_argument("ProcrustesMatcher: gallery: expected faces, got none",
                                      Status::degenerate_input);
@@ -88,10 +88,16 @@ class ProcrustesMatcher {
   const std::vector<int>& points() const noexcept { return points_; }
 
   /// The probe's distance to gallery face g (see the class comment); +infinity when the probe's
-  /// chosen points cannot be aligned (non-finite, coincident).
+  /// chosen points cannot be aligned (non-finite, coincident). Throws netsketch::invalid_argument
+  /// for a probe with another landmark count than the gallery's, or g out of range.
   double distance(const Face& probe, Eigen::Index g) const {
+    check_index(g);
+    if (probe.cols() != landmarks_)
+      detail::raise_invalid_argument("ProcrustesMatcher: probe: expected " + std::to_string(landmarks_) +
+                                         " landmarks, got " + std::to_string(probe.cols()),
+                                     Status::size_mismatch);
     const Face p = gather(probe, "ProcrustesMatcher: probe");
-    const Face& target = gallery_.at(static_cast<std::size_t>(g));
+    const Face& target = gallery_[static_cast<std::size_t>(g)];
     Similarity<Scalar, 2> fit;
     if (similarity_procrustes(p, target, fit) != Status::ok)
       return std::numeric_limits<double>::infinity();
@@ -104,6 +110,7 @@ class ProcrustesMatcher {
   /// The rank (1 = nearest) of gallery face `truth` among all gallery faces for this probe; ties
   /// count against it. Rank 1 is a correct identification.
   Eigen::Index rank(const Face& probe, Eigen::Index truth) const {
+    check_index(truth);
     const double own = distance(probe, truth);
     Eigen::Index better = 0;
     for (Eigen::Index g = 0; g < size(); ++g)
@@ -112,6 +119,13 @@ class ProcrustesMatcher {
   }
 
  private:
+  void check_index(Eigen::Index g) const {
+    if (g < 0 || g >= size())
+      detail::raise_invalid_argument("ProcrustesMatcher: gallery index " + std::to_string(g) +
+                                         " out of range [0, " + std::to_string(size()) + ")",
+                                     Status::invalid_parameter);
+  }
+
   Face gather(const Face& face, const std::string& name) const {
     if (face.rows() != 2)
       detail::raise_invalid_argument(name + ": expected 2 x n, got " + std::to_string(face.rows()) +
@@ -130,6 +144,7 @@ class ProcrustesMatcher {
   }
 
   std::vector<int> points_;
+  Eigen::Index landmarks_ = 0;  // of every gallery face
   std::vector<Face> gallery_;
   std::vector<double> radius_;
 };

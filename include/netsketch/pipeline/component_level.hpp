@@ -21,7 +21,8 @@ namespace netsketch {
 
 /// Offline: T_neu (source neutral curve samples -> target neutral curve samples) applied to the
 /// source neutral landmarks, and one NET<Deformation> per component of the layout (its examples
-/// from ExampleDatabase::component, K and lambda by cross-validation per component unless fixed).
+/// from ExampleDatabase::component, K and lambda by cross-validation per component unless fixed
+/// or given per component in TransferSettings::component_parameters).
 /// Per frame: T_exp (the frame's curve samples -> level 1's target samples), Eq. 11
 ///   W_tar_exp = W_tar_neu + T_exp(W_sou_exp) - T_neu(W_sou_neu),
 /// then each component through its NET (Eq. 12), in the component's neutral-centred frame.
@@ -63,6 +64,12 @@ class ComponentLevel {
     mapped_.setZero(2, ctx.layout.point_count);
     moved_.setZero(2, ctx.layout.point_count);
 
+    const std::vector<NETParameters>& given = ctx.settings.component_parameters;
+    if (!given.empty() && given.size() != ctx.layout.components.size())
+      detail::raise_invalid_argument("component_parameters: expected one per component (" +
+                                         std::to_string(ctx.layout.components.size()) + "), got " +
+                                         std::to_string(given.size()),
+                                     Status::size_mismatch);
     components_.clear();
     for (std::size_t c = 0; c < ctx.layout.components.size(); ++c) {
       const int index = static_cast<int>(c);
@@ -75,7 +82,9 @@ class ComponentLevel {
       comp.from_frame = target.transform.inverse();
       comp.parameters = ctx.settings.component;
       if (ctx.settings.neighbours_per_label) comp.parameters.k = examples.size();
-      if (ctx.settings.select_component_parameters) {
+      if (!given.empty()) {
+        comp.parameters = given[c];
+      } else if (ctx.settings.select_component_parameters) {
         // Per label the candidates are fixed: only lambda is chosen then.
         SelectionSettings grid = ctx.settings.selection;
         if (ctx.settings.neighbours_per_label) grid.k = {examples.size()};

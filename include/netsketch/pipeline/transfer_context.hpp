@@ -43,6 +43,12 @@ struct TransferSettings {
   double curve_regularization = 1e-3;  ///< level 2: eta of T_neu and T_exp (normalised units)
   NETParameters component{10, 0.1};    ///< level 2: NET per component, when not selected
   bool select_component_parameters = true;  ///< level 2: K, lambda by cross-validation per component
+  /// Level 2: K and lambda of each component (the layout's order), used instead of the selection
+  /// and of `component` when not empty (with neighbours_per_label, component.k still says how
+  /// many candidates each label gives). A prepared transfer's choice
+  /// (ComponentLevel::components()) fed back here skips the cross-validation when the same target
+  /// is prepared again, e.g. with other known-expression frames.
+  std::vector<NETParameters> component_parameters;
   bool refine_components = true;       ///< level 2: Eq. 12 (NET per component) after Eq. 11
   /// Level 2: NET's candidates are the K nearest neighbours of EACH expression label (their
   /// union), not the K nearest overall: the nearest neutral components may all come from one
@@ -57,10 +63,11 @@ struct TransferSettings {
   /// Level 3: eta of the sketch warp's thin-plate spline (Eq. 10, canonical units). 0 interpolates
   /// the feature points exactly, but where nearly coincident points move apart (dlib's closed
   /// inner lips when the mouth opens) the interpolant's gradient is huge and folds the strokes
-  /// around them; a little bending penalty trades a sub-pixel lag of the strokes behind their
-  /// points for no fold. 30 is the smallest of 0, 0.3, 1, 3, 10, 30 with no folded frame over
-  /// the three shipped tracks x two London sketches; the points then lag by at most 2.4% of the
-  /// eye distance (RMS; netsketch-animate reports both, docs/results.md section 4).
+  /// around them; a bending penalty trades a lag of the strokes behind their points for no fold.
+  /// 30 is the smallest of 0, 0.3, 1, 3, 10, 30 with no folded frame over the three shipped
+  /// tracks x two London sketches (the largest of the grid: 10 still folded 9 frames of one);
+  /// the points then lag by at most 2.4% of the eye distance, about 3 px of the 300 x 300 frame
+  /// (RMS; netsketch-animate reports both, docs/results.md section 4).
   double sketch_regularization = 30;
 };
 
