@@ -195,14 +195,18 @@ inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const
   std::mt19937_64 rng(o.seed * 1000003u + index);
   Face noisy(2, truth.cols()), blanz_face(2, truth.cols()), out(2, truth.cols());
   const double weight = 1.0 / o.trials;
+  bool known_is_noisy = false;
   for (std::size_t v = 0; v < v_count; ++v)
     for (int trial = 0; trial < o.trials; ++trial) {
       noisy = source_expression;
       netsketch::add_gaussian_noise(noisy, o.variances[v], rng);
-      if (uses("proposed") && o.variances[v] > 0) {
+      // A fresh noisy known frame per trial; back to the clean one (prepared first) at variance 0,
+      // whatever the order of --variances.
+      if (uses("proposed") && (o.variances[v] > 0 || known_is_noisy)) {
         in.source_expressions[0] = source_expression;
         netsketch::add_gaussian_noise(in.source_expressions[0], o.variances[v], rng);
         proposed.prepare(in, settings);
+        known_is_noisy = o.variances[v] > 0;
       }
       netsketch::Status st = blanz.reconstruct(noisy, blanz_face);
       for (std::size_t m = 0; m < m_count && st == netsketch::Status::ok; ++m) {
