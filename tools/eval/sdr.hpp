@@ -86,7 +86,8 @@ inline int sdr_command(examples::Options& options) {
       std::vector<double> y;
       for (std::size_t v = 0; v < variances.size(); ++v) y.push_back(100 * label_mean(r, &CaseScores::sdr, m, v));
       const std::string& method = run.options.methods[m];
-      series.push_back({transfer_title(method), transfer_color(method), variances, y, method == "truth" || method == "neutral"});
+      const TransferMethod& t = *find_transfer_method(method);
+      series.push_back({t.title, t.color, variances, y, t.reference});
     }
     tools::save_line_plot(run.plot_path, "Eyebrow square difference rate against source noise",
                           "noise variance on the source (px^2)", "SDR (%)", series);

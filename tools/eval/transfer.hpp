@@ -26,25 +26,22 @@ namespace eval {
 /// transfer, Blanz refined by the ASM (the paper's third row) and by NET, and the target's real
 /// expression and its neutral face as references ("truth" and "neutral": no method, no noise;
 /// "neutral" is what doing nothing scores).
-inline const std::vector<std::string> transfer_methods = {"proposed", "blanz", "blanz_asm",
-                                                          "blanz_net", "truth", "neutral"};
+struct TransferMethod {
+  const char* name;
+  const char* title;
+  const char* color;
+  bool reference;  // not a method: drawn dashed
+};
+inline constexpr TransferMethod transfer_methods[] = {
+    {"proposed", "proposed", "#d62728", false},        {"blanz", "Blanz", "#1f77b4", false},
+    {"blanz_asm", "Blanz + ASM", "#2ca02c", false},    {"blanz_net", "Blanz + NET", "#ff7f0e", false},
+    {"truth", "real expression", "#7f7f7f", true},     {"neutral", "neutral face", "#bcbd22", true}};
 
-inline std::string transfer_title(const std::string& m) {
-  if (m == "proposed") return "proposed";
-  if (m == "blanz") return "Blanz";
-  if (m == "blanz_asm") return "Blanz + ASM";
-  if (m == "blanz_net") return "Blanz + NET";
-  if (m == "neutral") return "neutral face";
-  return "real expression";
-}
-
-inline const char* transfer_color(const std::string& m) {
-  if (m == "proposed") return "#d62728";
-  if (m == "blanz") return "#1f77b4";
-  if (m == "blanz_asm") return "#2ca02c";
-  if (m == "blanz_net") return "#ff7f0e";
-  if (m == "neutral") return "#bcbd22";
-  return "#7f7f7f";
+/// The method called `name`, or nullptr.
+inline const TransferMethod* find_transfer_method(const std::string& name) {
+  for (const TransferMethod& m : transfer_methods)
+    if (name == m.name) return &m;
+  return nullptr;
 }
 
 /// One animation: `target` (pair index in the database) animated by `source`'s pair, both
@@ -346,7 +343,7 @@ inline TransferRun parse_transfer(examples::Options& options, const std::string&
   run.labels = parse_expressions(run.database.db.examples(), options.get("--expressions", ""));
   run.options.methods = split(options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth,neutral"));
   for (const std::string& m : run.options.methods)
-    if (std::find(transfer_methods.begin(), transfer_methods.end(), m) == transfer_methods.end())
+    if (!find_transfer_method(m))
       throw std::invalid_argument("--methods: expected proposed, blanz, blanz_asm, blanz_net, truth or neutral, got '" + m + "'");
   run.options.variances = parse_list("--variances", options.get("--variances", default_variances));
   for (double v : run.options.variances)

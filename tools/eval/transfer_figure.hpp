@@ -89,7 +89,7 @@ inline void save_transfer_figure(const std::string& path, const netsketch::Examp
                        " (trial 1 drawn); SDR (Eq. 14) and MSE to the real expression, mean over trials", 12);
   svg.text(10 + cell / 2, 40, "source pair", 12, "middle");
   for (std::size_t m = 0; m < methods.size(); ++m)
-    svg.text(10 + cell * (static_cast<double>(m) + 1.5), 40, transfer_title(methods[m]), 12, "middle");
+    svg.text(10 + cell * (static_cast<double>(m) + 1.5), 40, find_transfer_method(methods[m])->title, 12, "middle");
   for (std::size_t row = 0; row < rows.size(); ++row) {
     const auto& [index, sketch] = rows[row];
     const TransferCase& c = r.cases[index];
