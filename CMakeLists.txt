@@ -13,8 +13,12 @@ option(NETSKETCH_BUILD_TESTS "Build the doctest suite" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_WERROR "Treat warnings as errors on netsketch's own targets" ${NETSKETCH_TOP_LEVEL})
-set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "The real face data (see docs/data.md); tests that need it report it missing when absent")
+set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH
+    "The real face data (see docs/data.md): the repository's own copy unless told otherwise")
+# The reference copy the repository's data/ was taken from, with the videos netsketch-track's
+# test reads; tests that need it say they are skipped when it is absent (a bare clone).
+set(NETSKETCH_REFERENCE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The reference data (../shared/data): compared with data/, and its videos for netsketch-track")
 
 find_package(Eigen3 NO_MODULE REQUIRED)
 # Before any target: the install paths below must be known when the target's interface is set.

@@ -3,7 +3,7 @@
 # feature points) animated by the Pexels performance track, through the three levels of the
 # hierarchy (tools/animate). The database is the London smiles plus 40 ICT-generated identities
 # showing the six basic expressions.
-#   scripts/demo.sh                          data from ../shared/data, output in out/demo/
+#   scripts/demo.sh                          data from data/ (the repository's copy), output in out/demo/
 #   scripts/demo.sh --data DIR               another data directory (london/, ict/, tracks/)
 #   scripts/demo.sh --sketch S.svg --landmarks S.pts --track T.txt   any netsketch-animate option
 #   scripts/demo.sh --track A.txt --track B.txt   a batch: one job per track x sketch, on all cores,
@@ -15,7 +15,7 @@ build="$root/build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$build" -j "$(nproc 2>/dev/null || echo 2)" --target netsketch-animate
 
-data="${NETSKETCH_DATA:-$root/../shared/data}"
+data="${NETSKETCH_DATA:-$root/data}"
 args=("$@")
 for ((i = 0; i < ${#args[@]}; ++i)); do
   if [ "${args[$i]}" = "--data" ] && ((i + 1 < ${#args[@]})); then data="${args[$((i + 1))]}"; fi

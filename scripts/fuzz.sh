@@ -4,7 +4,7 @@
 #   scripts/fuzz.sh              20 s per target (CI)
 #   scripts/fuzz.sh 3600         an hour per target; the corpora in build-fuzz/corpus/ grow
 #                                across runs, so a long run starts where the last one stopped
-# Seeds come from the real data ($NETSKETCH_DATA, else ../shared/data): real files, truncated
+# Seeds come from the real data ($NETSKETCH_DATA, else the repository's data/): real files, truncated
 # copies, a few track lines, the first rows of the ICT model, SVGs written from a London sketch.
 # Fails (non-zero exit) on any crash, leak, timeout, sanitizer report or broken invariant; the
 # input that caused it is kept in build-fuzz/artifacts/ (see docs/data.md for how to replay it).
@@ -17,7 +17,7 @@ if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -eq 0 ]; then
   echo "usage: scripts/fuzz.sh [SECONDS per target, a positive integer]" >&2
   exit 2
 fi
-data=${NETSKETCH_DATA:-$root/../shared/data}
+data=${NETSKETCH_DATA:-$root/data}
 build=${NETSKETCH_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${NETSKETCH_JOBS:-$(nproc 2>/dev/null || echo 2)}
 targets=(pts track tem ict database_spec sketch_svg)

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates the tables and figures of docs/results.md with netsketch-eval (a Release build in
 # build/, as scripts/test.sh makes, or $NETSKETCH_BUILD). Takes a few minutes on 2 cores.
-#   scripts/results.sh [DATA_DIR]     (default ../shared/data, or $NETSKETCH_DATA)
+#   scripts/results.sh [DATA_DIR]     (default data/, or $NETSKETCH_DATA)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"  # the result files record the data paths as given: relative ones read better
-data=${1:-${NETSKETCH_DATA:-../shared/data}}
+data=${1:-${NETSKETCH_DATA:-data}}
 eval_tool="${NETSKETCH_BUILD:-$root/build}/tools/netsketch-eval"
 [ -x "$eval_tool" ] || { echo "results: build first (scripts/test.sh): no $eval_tool" >&2; exit 1; }
 [ -d "$data/london" ] || { echo "results: no london/ in $data (pass the data directory)" >&2; exit 1; }

@@ -3,7 +3,7 @@
 #   scripts/test.sh              optimised build in build/ (asserts stay on in the tests)
 #   scripts/test.sh --sanitize   the same under AddressSanitizer + UndefinedBehaviorSanitizer,
 #                                in build-sanitize/
-# The real data is read from ../shared/data, or from $NETSKETCH_DATA when set.
+# The real data is read from the repository's data/, or from $NETSKETCH_DATA when set.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"

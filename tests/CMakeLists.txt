@@ -51,3 +51,9 @@ foreach(mode find_package add_subdirectory)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumers/run_consumer.cmake)
   set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
 endforeach()
+
+# The repository's data/ against the reference copy it was taken from (skipped without it).
+add_test(NAME data_matches_reference
+  COMMAND ${CMAKE_COMMAND} -DDATA=${NETSKETCH_DATA_DIR} -DREFERENCE=${NETSKETCH_REFERENCE_DATA_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/data/check_reference.cmake)
+set_tests_properties(data_matches_reference PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

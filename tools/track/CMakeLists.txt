@@ -24,7 +24,9 @@ if(NETSKETCH_BUILD_TESTS)
   # same frames and the same landmarks (dlib's points are integers; see check_track.cmake).
   add_test(NAME tool_track_pyfeat
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-track>
-            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/track_out
-            -DPREDICTOR=${NETSKETCH_DLIB_PREDICTOR}
+            -DDATA=${NETSKETCH_DATA_DIR} -DVIDEO_DATA=${NETSKETCH_REFERENCE_DATA_DIR}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/track_out -DPREDICTOR=${NETSKETCH_DLIB_PREDICTOR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_track.cmake)
+  # The videos are not in the repository: without ../shared the test says it is skipped.
+  set_tests_properties(tool_track_pyfeat PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()

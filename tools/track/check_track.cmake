@@ -2,7 +2,9 @@
 # the shipped tracks/pyfeat_man.lm68.txt: the same frames must have a face and every coordinate
 # must be within TOLERANCE pixels (default 0: the default settings reproduce the shipped track
 # exactly). Then checks that the errors exit with 1 and a message saying what is wrong.
-#   cmake -DEXE=netsketch-track -DDATA=../shared/data -DOUT=dir [-DPREDICTOR=file]
+# The video comes from VIDEO_DATA (the reference data, ../shared/data: the repository does not
+# carry videos); without it the test prints "SKIPPED:" and ctest reports it skipped.
+#   cmake -DEXE=netsketch-track -DDATA=data -DVIDEO_DATA=../shared/data -DOUT=dir [-DPREDICTOR=file]
 #         [-DFRAMES=20] [-DTOLERANCE=0] -P check_track.cmake
 if(NOT DEFINED FRAMES)
   set(FRAMES 20)
@@ -10,9 +12,17 @@ endif()
 if(NOT DEFINED TOLERANCE)
   set(TOLERANCE 0)
 endif()
-set(video ${DATA}/video/pyfeat_man.mp4)
+if(NOT DEFINED VIDEO_DATA)
+  set(VIDEO_DATA ${DATA})
+endif()
+set(video ${VIDEO_DATA}/video/pyfeat_man.mp4)
 set(shipped ${DATA}/tracks/pyfeat_man.lm68.txt)
-foreach(f ${video} ${shipped})
+if(NOT EXISTS ${video})
+  message("SKIPPED: the video ${video} is not here (the repository carries no videos; "
+          "configure with -DNETSKETCH_REFERENCE_DATA_DIR=DIR to point at one)")
+  return()
+endif()
+foreach(f ${shipped})
   if(NOT EXISTS ${f})
     message(FATAL_ERROR "real data missing: ${f} (configure with -DNETSKETCH_DATA_DIR=DIR; "
                         "see docs/data.md)")
