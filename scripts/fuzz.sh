@@ -1,26 +1,41 @@
 #!/usr/bin/env bash
 # Fuzzes every reader (pts, track, tem, ict, the --database spec, the SVG sketch reader) with
-# libFuzzer under AddressSanitizer + UndefinedBehaviorSanitizer, each for SECONDS (default 20).
-#   scripts/fuzz.sh              20 s per target (CI)
-#   scripts/fuzz.sh 3600         an hour per target; the corpora in build-fuzz/corpus/ grow
-#                                across runs, so a long run starts where the last one stopped
-# Seeds come from the real data ($NETSKETCH_DATA, else the repository's data/): real files, truncated
-# copies, a few track lines, the first rows of the ICT model, SVGs written from a London sketch.
-# Fails (non-zero exit) on any crash, leak, timeout, sanitizer report or broken invariant; the
-# input that caused it is kept in build-fuzz/artifacts/ (see docs/data.md for how to replay it).
-# Environment: NETSKETCH_FUZZ_BUILD (build directory, default build-fuzz), NETSKETCH_JOBS
-# (parallel compile jobs, default nproc).
+# libFuzzer under AddressSanitizer + UndefinedBehaviorSanitizer.
+#   scripts/fuzz.sh [SECONDS]     CI: first every input of the kept corpus fuzz/corpus/<target>/
+#                                 once (regression inputs: each must pass), then SECONDS of new
+#                                 fuzzing per target (default 20)
+#   scripts/fuzz.sh --long [EXECS]
+#                                 a campaign: EXECS executions per target (default 10000000), the
+#                                 track and sketch_svg targets taking inputs up to 1 MiB (the
+#                                 others stay at libFuzzer's 4096 bytes); prints and writes
+#                                 build-fuzz/campaign.md (execs, coverage, corpus, findings)
+#   scripts/fuzz.sh --merge       minimises build-fuzz/corpus/<target> together with
+#                                 fuzz/corpus/<target> back into fuzz/corpus/<target> (commit it)
+# The working corpora in build-fuzz/corpus/ grow across runs, so a run starts where the last one
+# stopped. Seeds come from the real data ($NETSKETCH_DATA, else the repository's data/): real
+# files, truncated copies, a few track lines, the first rows of the ICT model, SVGs written from a
+# London sketch. Fails (non-zero exit) on any crash, leak, timeout, sanitizer report or broken
+# invariant; the input that caused it is kept in build-fuzz/artifacts/ (see docs/data.md for how
+# to replay it). Environment: NETSKETCH_FUZZ_BUILD (build directory, default build-fuzz),
+# NETSKETCH_JOBS (parallel compile jobs, default nproc).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-seconds=${1:-20}
-if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -eq 0 ]; then
-  echo "usage: scripts/fuzz.sh [SECONDS per target, a positive integer]" >&2
-  exit 2
-fi
+mode=short
+seconds=20
+execs=10000000
+case "${1:-}" in
+  --long) mode=long; execs=${2:-$execs}
+          [[ "$execs" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz: --long EXECS: expected a positive integer, got '$execs'" >&2; exit 2; } ;;
+  --merge) mode=merge ;;
+  "") ;;
+  *) seconds=$1
+     [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "usage: scripts/fuzz.sh [SECONDS per target, a positive integer] | --long [EXECS] | --merge" >&2; exit 2; } ;;
+esac
 data=${NETSKETCH_DATA:-$root/data}
 build=${NETSKETCH_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${NETSKETCH_JOBS:-$(nproc 2>/dev/null || echo 2)}
 targets=(pts track tem ict database_spec sketch_svg)
+kept="$root/fuzz/corpus"
 
 "$root/scripts/install-deps.sh"
 cxx=$(command -v clang++-14 || command -v clang++ || true)
@@ -101,27 +116,77 @@ printf '%s' "m.txt,jitter=0.25,identity_scale=1.5,seed=18446744073709551615" \
 printf '%s' "m.txt,colour=red" > "$seeds/database_spec/unknown_key.txt"
 
 # --- run ---------------------------------------------------------------------------------------
+# One libFuzzer run of target $1 with extra flags; prints its line, returns 1 on a finding.
 status=0
-for t in "${targets[@]}"; do
-  log="$build/logs/$t.log"
+fuzz_one() {
+  local t=$1 label=$2; shift 2
+  local log="$build/logs/$t.$label.log" start rc elapsed
   start=$(date +%s)
   set +e
-  "$build/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -dict="$root/fuzz/$t.dict" -artifact_prefix="$build/artifacts/$t-" \
-    "$build/corpus/$t" "$seeds/$t" > "$log" 2>&1
+  "$build/fuzz_$t" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -dict="$root/fuzz/$t.dict" \
+    -artifact_prefix="$build/artifacts/$t-" "$@" > "$log" 2>&1
   rc=$?
   set -e
   elapsed=$(( $(date +%s) - start ))
-  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
-  corpus=$(find "$build/corpus/$t" -type f | wc -l)
+  local ran cov ft
+  ran=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -n 1 | cut -d' ' -f2)
+  ft=$(grep -oE 'ft: [0-9]+' "$log" | tail -n 1 | cut -d' ' -f2)
   # A report without a non-zero exit would still be a finding.
   if [ "$rc" -ne 0 ] || grep -qE '==[0-9]+==ERROR|runtime error:|fuzz invariant failed' "$log"; then
-    echo "fuzz $t: FAILED (exit $rc after ${elapsed}s); log $log, input in $build/artifacts/:"
+    echo "fuzz $t ($label): FAILED (exit $rc after ${elapsed}s); log $log, input in $build/artifacts/:"
     grep -E 'ERROR|runtime error|invariant|Test unit written|SUMMARY' "$log" | head -n 20
     status=1
+    last="$t|$label|${ran:-?}|${elapsed}|${cov:-?}|${ft:-?}|FAILED: see $log"
   else
-    printf 'fuzz %-14s ok: %s execs in %ss, corpus %s inputs\n' "$t" "${execs:-?}" "$elapsed" \
-      "$corpus"
+    printf 'fuzz %-14s %-10s ok: %s execs in %ss, coverage %s edges, %s features\n' "$t" "$label" \
+      "${ran:-?}" "$elapsed" "${cov:-?}" "${ft:-?}"
+    last="$t|$label|${ran:-?}|${elapsed}|${cov:-?}|${ft:-?}|none"
+  fi
+}
+
+if [ "$mode" = merge ]; then
+  for t in "${targets[@]}"; do
+    fresh="$build/merged/$t"
+    rm -rf "$fresh"; mkdir -p "$fresh"
+    "$build/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 "$fresh" "$kept/$t" "$build/corpus/$t" \
+      > "$build/logs/$t.merge.log" 2>&1
+    rm -rf "$kept/$t"; mkdir -p "$kept/$t"; cp "$fresh"/* "$kept/$t"/
+    echo "fuzz $t: fuzz/corpus/$t now $(find "$kept/$t" -type f | wc -l) inputs," \
+         "$(du -sk "$kept/$t" | cut -f1) KB"
+  done
+  exit 0
+fi
+
+# Regression: every kept input once (-runs=0 runs the corpus and stops). The kept inputs are the
+# minimised corpus of earlier campaigns: a reader change that crashes on any of them fails here.
+for t in "${targets[@]}"; do
+  [ -d "$kept/$t" ] || { echo "fuzz: the kept corpus fuzz/corpus/$t is missing" >&2; exit 1; }
+  fuzz_one "$t" regression -runs=0 "$kept/$t"
+done
+
+rows=()
+for t in "${targets[@]}"; do
+  if [ "$mode" = long ]; then
+    max_len=()
+    case "$t" in track|sketch_svg) max_len=(-max_len=1048576) ;; esac
+    fuzz_one "$t" campaign -runs="$execs" "${max_len[@]}" "$build/corpus/$t" "$kept/$t" "$seeds/$t"
+    rows+=("$last")
+  else
+    fuzz_one "$t" fuzz -max_total_time="$seconds" "$build/corpus/$t" "$kept/$t" "$seeds/$t"
   fi
 done
+
+if [ "$mode" = long ]; then
+  report="$build/campaign.md"
+  {
+    echo "| target | execs | seconds | coverage (edges) | features | corpus | findings |"
+    echo "|---|---|---|---|---|---|---|"
+    for r in "${rows[@]}"; do
+      IFS='|' read -r t label ran elapsed cov ft finding <<< "$r"
+      echo "| $t | $ran | $elapsed | $cov | $ft | $(find "$build/corpus/$t" -type f | wc -l) | $finding |"
+    done
+  } > "$report"
+  echo; cat "$report"; echo "fuzz: campaign table in $report; scripts/fuzz.sh --merge keeps the new inputs"
+fi
 exit "$status"
