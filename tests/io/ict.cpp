@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "failing_stream.hpp"
 #include "temp_file.hpp"
 #include "test_data.hpp"
 
@@ -387,7 +388,7 @@ TEST_CASE("io/ict: float output, and a model the settings or recipes cannot use"
     IctSettings huge;
     huge.eye_distance = 1e300;
     CHECK_THROWS_WITH_AS(netsketch::generate_ict_pairs<float>(m, 1, 1, huge),
-                         doctest::Contains("is not finite in pixels"),
+                         doctest::Contains("in pixels, outside [-1e+06, 1e+06] px"),
                          netsketch::invalid_argument);
   }
 }
@@ -476,4 +477,44 @@ TEST_CASE("io/ict: a file that cannot be opened, and the stream form's name") {
                        "models/ict.txt:1: row 'generic_neutral_mesh': expected 204 values (68 "
                        "landmarks x, y, z) after the name, found 3",
                        netsketch::parse_error);
+}
+
+// --- what a reader must never do silently -------------------------------------------------------
+
+TEST_CASE("io/ict: a read error is reported as one, never taken for the end of the file") {
+  // A whole model, then the failure: the rows after it were never seen.
+  const std::string text = row("generic_neutral_mesh") + row("identity000", 1.0);
+  netsketch_test::FailingBuf buf(text);
+  std::istream in(&buf);
+  netsketch_test::expect_parse_error(
+      "disk/ict.txt", [&] { (void)netsketch::read_ict_model(in, "disk/ict.txt"); }, 3,
+      "read failed after line 2 (an I/O error)", "two rows, then a read error");
+}
+
+TEST_CASE("io/ict: a line longer than max_line_length, and a directory, are refused") {
+  expect_error(row("generic_neutral_mesh") + "identity000" + std::string(1048577, ' ') + "1\n", 2,
+               "expected a line of at most 1048576 bytes (netsketch::max_line_length)");
+  const fs::path dir = fs::temp_directory_path() / ("netsketch_test_" + netsketch_test::run_tag() +
+                                                    "_dir_ict");
+  fs::create_directories(dir);
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_ict_model(dir); }, 0,
+      "is a directory, expected a file", "a directory");
+  fs::remove(dir);
+}
+
+TEST_CASE("io/ict: generated faces beyond max_coordinate pixels are refused, not returned") {
+  // The model is in model units, so the reader takes large values; the pixel limit applies where
+  // they become pixels. 1e7 px between the eyes: finite everywhere, absurd as a face.
+  const IctModel<>& m = real_model();
+  IctSettings far;
+  far.eye_distance = 1e7;
+  const std::string message = netsketch_test::message_of(
+      [&] { (void)netsketch::generate_ict_pairs(m, 1, 1, far); }, netsketch::Status::overflow);
+  CHECK(message.find("ict/000 neutral: landmark ") != std::string::npos);
+  CHECK(message.find("in pixels, outside [-1e+06, 1e+06] px (netsketch::max_coordinate)") !=
+        std::string::npos);
+  // The default settings stay far inside the limit.
+  for (const auto& p : netsketch::generate_ict_pairs(m, 3, 7))
+    CHECK(p.expression.cwiseAbs().maxCoeff() < 1000.0);
 }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "failing_stream.hpp"
 #include "temp_file.hpp"
 #include "test_data.hpp"
 
@@ -100,8 +101,9 @@ TEST_CASE("pts: write then read is exact") {
     for (Eigen::Index j = 0; j < s.cols(); ++j) s.col(j) = Eigen::Vector2d(u(rng), u(rng) / 3.0);
     s(0, 0) = 1e-300;  // extremes survive too
     s(1, 0) = -0.0;
-    s(0, 1) = std::numeric_limits<double>::max();
+    s(0, 1) = 1e6;  // netsketch::max_coordinate, the largest the reader accepts
     s(1, 1) = std::numeric_limits<double>::denorm_min();
+    s(0, 2) = -1e6;
     std::stringstream text;
     netsketch::write_pts(text, s);
     const Eigen::Matrix2Xd back = netsketch::read_pts(text, "memory");
@@ -206,4 +208,63 @@ TEST_CASE("pts: a file that cannot be opened, and the stream form's name") {
   CHECK_THROWS_AS(netsketch::write_pts(fs::path("/nonexistent_dir_netsketch/x.pts"),
                                        Eigen::Matrix2Xd::Ones(2, 2)),
                   std::runtime_error);
+}
+
+// --- what a reader must never do silently -------------------------------------------------------
+
+TEST_CASE("pts: a read error is reported as one, never taken for the end of the file") {
+  const std::string file = header(3) + "1 2\n3 4\n5 6\n}\n";
+  const auto read_failing = [](const std::string& served) {
+    netsketch_test::FailingBuf buf(served);
+    std::istream in(&buf);
+    (void)netsketch::read_pts(in, "disk/face.pts");
+  };
+  // Mid-file: not "found end of file (truncated file?)".
+  netsketch_test::expect_parse_error(
+      "disk/face.pts", [&] { read_failing(header(3) + "1 2\n3 4\n"); }, 6,
+      "read failed after line 5 (an I/O error)", "fails after line 5");
+  // After the closing brace: the rest of the file was never seen, so it is not a whole file.
+  netsketch_test::expect_parse_error(
+      "disk/face.pts", [&] { read_failing(file); }, 8, "read failed after line 7", file);
+}
+
+TEST_CASE("pts: a line longer than max_line_length is refused, naming its file and line") {
+  // 1 MiB + 1 bytes of digits: a finite number as far as the old reader knew.
+  const std::string huge(1048577, '7');
+  const std::string content = header(2) + "1 2\n" + huge + " 3\n}\n";
+  const TempFile f("long_line.pts", content);
+  netsketch_test::expect_parse_error(
+      f.path().string(), [&] { (void)netsketch::read_pts(f.path()); }, 5,
+      "expected a line of at most 1048576 bytes (netsketch::max_line_length), found a longer one",
+      "a 1 MiB line");
+  // Read in bounded chunks: an endless line (/dev/zero) stops at the limit, not at memory's end.
+  netsketch_test::EndlessBuf endless(header(1), '0', std::size_t(1) << 26);
+  std::istream in(&endless);
+  CHECK_THROWS_WITH_AS((void)netsketch::read_pts(in, "zero.pts"),
+                       doctest::Contains("zero.pts:4: expected a line of at most 1048576 bytes"),
+                       netsketch::parse_error);
+  CHECK(endless.served() < (std::size_t(1) << 21));
+}
+
+TEST_CASE("pts: a finite coordinate beyond max_coordinate (1e6 px) is refused where it is read") {
+  expect_error(header(2) + "1 2\n1e308 4\n}\n", 5,
+               "point 1: x is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
+  expect_error(header(1) + "1 -1000000.5\n}\n", 4, "point 0: y is '-1000000.5', outside");
+  // The limit itself is a coordinate; the float reader refuses the same.
+  std::istringstream at_limit(header(1) + "1e6 -1000000\n}\n");
+  CHECK(netsketch::read_pts(at_limit, "m").cwiseAbs().maxCoeff() == 1e6);
+  std::istringstream beyond(header(1) + "3e30 0\n}\n");
+  CHECK_THROWS_WITH_AS((void)netsketch::read_pts<float>(beyond, "f.pts"),
+                       doctest::Contains("f.pts:4: point 0: x is '3e30', outside"),
+                       netsketch::parse_error);
+}
+
+TEST_CASE("pts: a directory is not a file") {
+  const fs::path dir = fs::temp_directory_path() / ("netsketch_test_" + netsketch_test::run_tag() +
+                                                    "_dir.pts");
+  fs::create_directories(dir);
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_pts(dir); }, 0, "is a directory, expected a file",
+      "a directory");
+  fs::remove(dir);
 }

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "failing_stream.hpp"
 #include "temp_file.hpp"
 #include "test_data.hpp"
 #include "test_errors.hpp"
@@ -546,11 +547,11 @@ TEST_CASE("io/sketch_io: malformed points, lengths, transforms and styles") {
   element_error("<path transform=\"scale(1e200)\" d=\"M 1 0\"/>",
                 "<path>: the transform makes the stroke width infinite");
   element_error("<path transform=\"matrix(1e200 0 0 1e-200 0 0)\" d=\"M 1e200 0\"/>",
-                "<path>: point 0 is outside the floating-point range (after relative coordinates "
-                "and transforms)");
-  element_error("<path d=\"M 1e308 0 l 1e308 0\"/>",
-                "<path>: point 1 is outside the "
-                "floating-point range");
+                "<path>: point 0 is (inf, 0) after relative coordinates and transforms, outside "
+                "[-1e+06, 1e+06] px (netsketch::max_coordinate)");
+  element_error("<path d=\"M 1 0 l 1e308 0 l 1e308 0\"/>",
+                "<path>: point 1 is (1e+308, 0) after relative coordinates and transforms, "
+                "outside");
   // In float, a number beyond float's range is out of range when read.
   const std::string big = doc("\n\n<path d=\"M 1e39 0\"/>");
   netsketch_test::expect_parse_error(
@@ -798,4 +799,267 @@ TEST_CASE("io/sketch_io: writing refuses bad sketches before touching the file")
   const std::string text = netsketch::sketch_svg(s);
   CHECK(text.find("<path id=\"pupil\" stroke=\"#222222\" stroke-width=\"1\" d=\"M 2 3 Z\"/>") !=
         std::string::npos);
+}
+
+// --- what the readers must never pass on, and the writer never emit ------------------------------
+
+namespace {
+
+// London 001's landmarks cut to their first `n` points, as a .pts file.
+std::string london_pts_text(Eigen::Index n) {
+  const Eigen::Matrix2Xd all =
+      netsketch::read_pts(netsketch_test::require_data("london/neutral/001.pts"));
+  std::ostringstream out;
+  netsketch::write_pts(out, Eigen::Matrix2Xd(all.leftCols(n)));
+  return out.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("netsketch_test_" + netsketch_test::run_tag() + "_" + name);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("io/sketch_io: a .pts without the layout's 68 points is refused, naming the .pts") {
+  const fs::path tem = netsketch_test::require_data("london/sketch/001.tem");
+  const TempFile pts60("face60.pts", london_pts_text(60));
+  const TempFile svg("face.svg", doc("<path d=\"M 1 2 L 3 4\"/>"));
+  const std::string expected = "n_points: expected 68 (the layout's landmark count), found 60";
+  netsketch_test::expect_parse_error(
+      pts60.path().string(), [&] { (void)netsketch::read_sketch_tem(tem, pts60.path()); }, 2,
+      expected, "60 points");
+  netsketch_test::expect_parse_error(
+      pts60.path().string(),
+      [&] { (void)netsketch::read_sketch_svg(svg.path(), pts60.path()); }, 2, expected,
+      "60 points");
+}
+
+TEST_CASE("io/sketch_io: another layout's point count is asked for with landmark_count") {
+  const fs::path tem = netsketch_test::require_data("london/sketch/001.tem");
+  const TempFile pts60("face60.pts", london_pts_text(60));
+  const TempFile svg("face.svg", doc("<path d=\"M 1 2 L 3 4\"/>"));
+  CHECK(netsketch::read_sketch_tem(tem, pts60.path(), {}, 60).landmarks.cols() == 60);
+  CHECK(netsketch::read_sketch_svg(svg.path(), pts60.path(), 60).landmarks.cols() == 60);
+  netsketch_test::expect_parse_error(
+      pts60.path().string(), [&] { (void)netsketch::read_sketch_svg(svg.path(), pts60.path(), 61); },
+      2, "n_points: expected 61 (the layout's landmark count), found 60", "60 points");
+  CHECK_THROWS_WITH_AS(netsketch::read_sketch_tem(tem, pts60.path(), {}, 0),
+                       "landmark_count: expected a positive number (the layout's point count), "
+                       "got 0",
+                       netsketch::invalid_argument);
+}
+
+TEST_CASE("io/sketch_io: a 1e308 landmark is refused naming the .pts and its line") {
+  const fs::path tem = netsketch_test::require_data("london/sketch/001.tem");
+  std::string text = london_pts_text(68);
+  // Point 10 is on line 14 (3 header lines).
+  std::size_t at = 0;
+  for (int line = 1; line < 14; ++line) at = text.find('\n', at) + 1;
+  text.replace(at, text.find(' ', at) - at, "1e308");
+  const TempFile pts("huge.pts", text);
+  const TempFile svg("face.svg", doc("<path d=\"M 1 2 L 3 4\"/>"));
+  const std::string expected = "point 10: x is '1e308', outside [-1e+06, 1e+06] px";
+  netsketch_test::expect_parse_error(
+      pts.path().string(), [&] { (void)netsketch::read_sketch_tem(tem, pts.path()); }, 14,
+      expected, text);
+  netsketch_test::expect_parse_error(
+      pts.path().string(), [&] { (void)netsketch::read_sketch_svg(svg.path(), pts.path()); }, 14,
+      expected, text);
+}
+
+TEST_CASE("io/sketch_io: an SVG point beyond max_coordinate is refused, also after transforms") {
+  const auto element_error = [](const std::string& element, const std::string& fragment) {
+    CAPTURE(element);
+    expect_error(doc("\n\n" + element), 3, fragment);
+  };
+  element_error("<path d=\"M 1e308 0\"/>",
+                "<path>: point 0 is (1e+308, 0) after relative coordinates and transforms, "
+                "outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
+  element_error("<polyline points=\"0,0 0,-2e6\"/>", "<polyline>: point 1 is (0, -2e+06)");
+  element_error("<line x2=\"1e7\"/>", "<line>: point 1 is (1e+07, 0)");
+  // Each number is small; the relative moves add up.
+  element_error("<path d=\"M 600000 0 l 600000 0\"/>", "<path>: point 1 is (1200000, 0)");
+  // A transform scales a small number to 1e300 (its stroke width, sqrt|det|, stays 1).
+  element_error("<g transform=\"scale(1e300 1e-300)\"><path id=\"s\" d=\"M 1 1\"/></g>",
+                "<path id=\"s\">: point 0 is (1e+300, 1e-300)");
+  element_error("<g transform=\"translate(0 999999)\"><path d=\"M 0 2\"/></g>",
+                "<path>: point 0 is (0, 1000001)");
+  // The canvas too: its size is in the same pixels.
+  expect_error("<svg viewBox=\"0 0 1e308 10\">\n<path d=\"M 0 0\"/></svg>", 1,
+               "<svg>: viewBox: the canvas '0 0 1e308 10' is outside [-1e+06, 1e+06] px");
+  expect_error("<svg width=\"10\" height=\"2e6px\">\n<path d=\"M 0 0\"/></svg>", 1,
+               "<svg>: height: '2e6px' is outside");
+  // The limit itself is a coordinate.
+  const Sketch<> at_limit =
+      parse("<svg viewBox=\"-1e6 0 1e6 1e6\"><path d=\"M 0 -1000000 L -2e6 1e6\"/></svg>");
+  CHECK(at_limit.strokes[0].points == pts({1e6, -1e6, -1e6, 1e6}));
+}
+
+TEST_CASE("io/sketch_io: bytes that are not UTF-8 or not XML are refused with line, element and "
+          "offset") {
+  const auto expect_bad = [](const std::string& text, long line, const std::string& fragment,
+                             std::size_t offset) {
+    expect_error(text, line, fragment);
+    expect_error(text, line, " at byte offset " + std::to_string(offset) + " of the file");
+  };
+  std::string text = doc("\n\n<path id=\"ey\xFF" "e\" d=\"M 0 0\"/>");
+  expect_bad(text, 3,
+             "<path>: the value of attribute 'id': invalid UTF-8: byte 0xFF never occurs in UTF-8",
+             text.find('\xFF'));
+  text = doc("\n<path d=\"M 0 0\"><title>caf\xC3</title></path>");
+  expect_bad(text, 2,
+             "text in <title>: invalid UTF-8: the sequence starting with byte 0xC3 is truncated",
+             text.find('\xC3'));
+  text = doc("\n<path d=\"M 0 0\"/>\n<!-- \xC0\xAF -->");
+  expect_bad(text, 3,
+             "a comment in <svg>: invalid UTF-8: the sequence starting with byte 0xC0 is an "
+             "overlong encoding",
+             text.find('\xC0'));
+  text = doc("<desc>\xED\xA0\x80</desc><path d=\"M 0 0\"/>");
+  expect_bad(text, 1, "text in <desc>: invalid UTF-8: the sequence starting with byte 0xED "
+                      "encodes a surrogate", text.find('\xED'));
+  text = doc("<path d=\"M 0 0\"/>") + "\n\x80";
+  expect_bad(text, 2, "text after the root element: invalid UTF-8: byte 0x80 is a continuation",
+             text.size() - 1);
+  // Valid UTF-8 of a character XML forbids, raw or as a reference.
+  text = doc("\n<path stroke=\"red\x01\" d=\"M 0 0\"/>");
+  expect_bad(text, 2,
+             "<path>: the value of attribute 'stroke': U+0001 is not allowed in XML (a control "
+             "character or a non-character)",
+             text.find('\x01'));
+  expect_error(doc("\n<path id=\"&#x1;\" d=\"M 0 0\"/>"), 2,
+               "<path>: the character reference '&#x1;' in attribute 'id' is not an XML "
+               "character");
+  expect_error(doc("\n<path id=\"&#xFFFE;\" d=\"M 0 0\"/>"), 2, "is not an XML character");
+  // UTF-8 proper reads, and the name keeps it.
+  const Sketch<> ok = parse(doc("<path id=\"sourcil \xC3\xA9 \xF0\x9D\x84\x9E\" d=\"M 0 0\"/>"));
+  CHECK(ok.strokes[0].name == "sourcil \xC3\xA9 \xF0\x9D\x84\x9E");
+}
+
+TEST_CASE("io/sketch_io: the writer's output is XML whatever the stroke names") {
+  Sketch<> s;
+  s.width = s.height = 100;
+  const std::vector<std::string> names = {
+      "ey\xFF" "e",     // a byte that never occurs in UTF-8
+      "ctl\x01",        // a control character
+      "sur\xED\xA0\x80",  // a surrogate
+      "x\xFE",  "x\xFF",  // different names, the same once written: neither may be an id
+      "brow \xC3\xA9",    // proper UTF-8, written as it is
+      "tab\there",
+  };
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    Stroke<> st;
+    st.points = pts({double(i), 1, double(i), 2});
+    st.name = names[i];
+    s.strokes.push_back(st);
+  }
+  const std::string text = netsketch::sketch_svg(s);
+  for (const char* raw : {"\xFF", "\xFE", "\x01", "\xED\xA0\x80"}) {
+    CAPTURE(raw);
+    CHECK(text.find(raw) == std::string::npos);
+  }
+  // The strict reader takes it, and the names come back with U+FFFD where the bad bytes were.
+  const Sketch<> back = parse(text, "written.svg");
+  REQUIRE(back.strokes.size() == names.size());
+  const std::string fffd = "\xEF\xBF\xBD";
+  CHECK(back.strokes[0].name == "ey" + fffd + "e");
+  CHECK(back.strokes[1].name == "ctl" + fffd);
+  CHECK(back.strokes[2].name == "sur" + fffd);
+  CHECK(back.strokes[3].name == "<polyline> at line 6");
+  CHECK(back.strokes[4].name == "<polyline> at line 7");
+  CHECK(back.strokes[5].name == "brow \xC3\xA9");
+  CHECK(back.strokes[6].name == "tab\there");
+  for (std::size_t i = 0; i < names.size(); ++i) CHECK(back.strokes[i].points == s.strokes[i].points);
+  // A colour is drawing data: replacing its bytes would change the drawing, so it is refused.
+  s.strokes[2].color = "#22\xFF";
+  CHECK_THROWS_WITH_AS(netsketch::sketch_svg(s),
+                       "sketch: stroke 2: color: expected XML text (UTF-8 without control "
+                       "characters), found invalid UTF-8: byte 0xFF never occurs in UTF-8 at "
+                       "byte 3",
+                       netsketch::invalid_argument);
+  s.strokes[2].color = "red";
+  netsketch::SketchSvgOptions o;
+  o.background = "wh\x02te";
+  CHECK_THROWS_WITH_AS(netsketch::sketch_svg(s, o),
+                       doctest::Contains("SketchSvgOptions::background: expected XML text"),
+                       netsketch::invalid_argument);
+}
+
+TEST_CASE("io/sketch_io: 10^5 strokes with unique and colliding names write and read back") {
+  // The writer's unique-name search was quadratic (a minute at this size); this checks that the
+  // linear one gives the same answer: unique names are ids, repeated ones are not written.
+  constexpr std::size_t count = 100000;
+  Sketch<> s;
+  s.width = s.height = 1000;
+  s.strokes.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    Stroke<>& st = s.strokes[i];
+    st.points = pts({double(i % 1000), double(i / 1000), 0.5, double(i % 7)});
+    st.layer = static_cast<int>(i % 3);  // layer order: the writer must not lose track of names
+    // i % 4: 0 a unique name (an id), 1 a name of exactly two strokes, 2 none, 3 a name of
+    // three or four strokes.
+    const std::size_t quartet = i / 4;
+    if (i % 4 == 0) st.name = "u" + std::to_string(i);
+    if (i % 4 == 1) st.name = "pair " + std::to_string(quartet % (count / 8));
+    if (i % 4 == 3) st.name = "many " + std::to_string(quartet % (count / 12));
+  }
+  const std::string text = netsketch::sketch_svg(s);
+  const Sketch<> back = parse(text, "big.svg");
+  REQUIRE(back.strokes.size() == count);
+  // Written (and so read back) in layer order, stable: layer 0 first.
+  std::size_t k = 0;
+  for (int layer = 0; layer < 3; ++layer)
+    for (std::size_t i = static_cast<std::size_t>(layer); i < count; i += 3, ++k) {
+      const Stroke<>& a = back.strokes[k];
+      const Stroke<>& b = s.strokes[i];
+      if (a.points != b.points || a.layer != b.layer) {
+        CAPTURE(i);
+        FAIL_CHECK("stroke moved or changed");
+      }
+      // Without an id a stroke is named by its line: 1 is <svg>, 2 is <g>, stroke k on 3 + k.
+      const std::string expected =
+          i % 4 == 0 ? b.name : "<polyline> at line " + std::to_string(3 + k);
+      if (a.name != expected) {
+        CAPTURE(i);
+        CHECK(a.name == expected);
+      }
+    }
+}
+
+TEST_CASE("io/sketch_io: a directory given as the .svg, the .tem or the .pts is named as such") {
+  const fs::path dir = temp_dir("dir.svg");
+  const fs::path pts_file = netsketch_test::require_data("london/neutral/001.pts");
+  const fs::path tem = netsketch_test::require_data("london/sketch/001.tem");
+  const TempFile svg("face.svg", doc("<path d=\"M 1 2 L 3 4\"/>"));
+  const std::string expected = "is a directory, expected a file";
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_sketch_svg(dir, pts_file); }, 0, expected, "dir");
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_sketch_tem(dir, pts_file); }, 0, expected, "dir");
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_sketch_svg(svg.path(), dir); }, 0, expected,
+      "dir");
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_sketch_tem(tem, dir); }, 0, expected, "dir");
+  fs::remove(dir);
+}
+
+TEST_CASE("io/sketch_io: a read error in an SVG is reported, never taken for the end of the file") {
+  // The whole document, then the failure: the reader cannot know the file ended there.
+  const std::string text = doc("\n<path d=\"M 1 2 L 3 4\"/>\n");
+  netsketch_test::FailingBuf buf(text);
+  std::istream in(&buf);
+  bool thrown = false;
+  try {
+    (void)netsketch::read_sketch_svg(in, "disk/face.svg");
+  } catch (const netsketch::parse_error& e) {
+    thrown = true;
+    CHECK(e.file() == "disk/face.svg");
+    CHECK(std::string(e.what()).find("read failed after byte") != std::string::npos);
+    CHECK(std::string(e.what()).find("(an I/O error)") != std::string::npos);
+  }
+  CHECK(thrown);
 }

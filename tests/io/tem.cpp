@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "failing_stream.hpp"
 #include "temp_file.hpp"
 #include "test_data.hpp"
 
@@ -161,7 +162,7 @@ TEST_CASE("io/tem: write then read is exact") {
     for (Eigen::Index j = 0; j < t.points.cols(); ++j)
       t.points.col(j) = Eigen::Vector2d(u(rng), u(rng) / 7.0);
     t.points(0, 0) = -0.0;
-    t.points(1, 0) = std::numeric_limits<double>::max();
+    t.points(1, 0) = -1e6;  // netsketch::max_coordinate, the largest the reader accepts
     t.points(0, 1) = 1e-300;
     t.points(1, 1) = 12.0;
     t.lines = {{true, {0, 1, 2}}, {false, {19}}, {false, {5, 5, 6, 7}}};
@@ -349,4 +350,44 @@ TEST_CASE("io/tem: a file that cannot be opened, and the stream form's name") {
   t.points = Eigen::Matrix2Xd::Ones(2, 2);
   CHECK_THROWS_AS(netsketch::write_tem(fs::path("/nonexistent_dir_netsketch/x.tem"), t),
                   std::runtime_error);
+}
+
+// --- what a reader must never do silently -------------------------------------------------------
+
+TEST_CASE("io/tem: a read error is reported as one, never taken for the end of the file") {
+  const auto read_failing = [](const std::string& served) {
+    netsketch_test::FailingBuf buf(served);
+    std::istream in(&buf);
+    (void)netsketch::read_tem(in, "disk/a.tem");
+  };
+  netsketch_test::expect_parse_error(
+      "disk/a.tem", [&] { read_failing(points3); }, 5, "read failed after line 4 (an I/O error)",
+      points3);
+  // The whole template, then the failure: what followed was never seen.
+  netsketch_test::expect_parse_error(
+      "disk/a.tem", [&] { read_failing(good); }, 12, "read failed after line 11", good);
+}
+
+TEST_CASE("io/tem: a line longer than max_line_length is refused, naming its file and line") {
+  expect_error("3\n1 2\n" + std::string(1048577, '1') + " 4\n5 6\n0\n", 3,
+               "expected a line of at most 1048576 bytes (netsketch::max_line_length), found a "
+               "longer one");
+}
+
+TEST_CASE("io/tem: a finite coordinate beyond max_coordinate (1e6 px) is refused where it is read") {
+  expect_error("3\n1 2\n3 1e308\n5 6\n0\n", 3,
+               "point 1: y is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
+  expect_error("1\n-1000001 0\n0\n", 2, "point 0: x is '-1000001', outside");
+  std::istringstream at_limit("1\n1e6 -1e6\n0\n");
+  CHECK(netsketch::read_tem(at_limit, "m").points.cwiseAbs().minCoeff() == 1e6);
+}
+
+TEST_CASE("io/tem: a directory is not a file") {
+  const fs::path dir = fs::temp_directory_path() / ("netsketch_test_" + netsketch_test::run_tag() +
+                                                    "_dir.tem");
+  fs::create_directories(dir);
+  netsketch_test::expect_parse_error(
+      dir.string(), [&] { (void)netsketch::read_tem(dir); }, 0, "is a directory, expected a file",
+      "a directory");
+  fs::remove(dir);
 }

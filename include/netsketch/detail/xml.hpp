@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <netsketch/detail/text_io.hpp>
+#include <netsketch/detail/utf8.hpp>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -40,8 +41,11 @@ struct XmlEvent {
 
 // Strict where a lenient reader would guess: an unterminated comment or value, a duplicate
 // attribute, '<' inside a value, an unknown entity, a DOCTYPE with entity declarations (which
-// could redefine what the drawing means) are errors naming the line. Namespaces are not
-// resolved: "sodipodi:namedview" is just a name.
+// could redefine what the drawing means) are errors naming the line. So is any byte that is not
+// UTF-8 or not an XML character (a raw control character, &#1;), wherever it is: names, values,
+// text, comments; the error names the line, the element and the byte offset, and nothing is
+// repaired behind the caller's back. Namespaces are not resolved: "sodipodi:namedview" is just
+// a name.
 class XmlTokenizer {
  public:
   /// `input` must outlive the tokenizer (events view it); `file` names it in messages.
@@ -66,13 +70,14 @@ class XmlTokenizer {
       if (in_[pos_] != '<') {
         const std::size_t end = in_.find('<', pos_);
         const std::size_t stop = end == std::string_view::npos ? in_.size() : end;
+        check_text(pos_, stop, "text" + context());
         e.kind = XmlEvent::Kind::text;
         e.text = in_.substr(pos_, stop - pos_);
         pos_ = stop;
         return;
       }
       if (starts_with("<!--")) {
-        skip_past("-->", 4, "unterminated comment: expected '-->'");
+        skip_past("-->", 4, "unterminated comment: expected '-->'", "a comment");
         continue;
       }
       if (starts_with("<![CDATA[")) {
@@ -80,13 +85,15 @@ class XmlTokenizer {
         const std::size_t end = in_.find("]]>", start);
         if (end == std::string_view::npos)
           fail(e.line, "unterminated CDATA section: expected ']]>', found end of file");
+        check_text(start, end, "CDATA" + context());
         e.kind = XmlEvent::Kind::text;
         e.text = in_.substr(start, end - start);
         pos_ = end + 3;
         return;
       }
       if (starts_with("<?")) {
-        skip_past("?>", 2, "unterminated processing instruction: expected '?>'");
+        skip_past("?>", 2, "unterminated processing instruction: expected '?>'",
+                  "a processing instruction");
         continue;
       }
       if (starts_with("<!DOCTYPE")) {
@@ -98,6 +105,7 @@ class XmlTokenizer {
             fail(line_at(i),
                  "a DOCTYPE with an internal subset (entity declarations) is not supported");
           if (in_[i] == '>') {
+            check_text(pos_, i, "the DOCTYPE");
             pos_ = i + 1;
             break;
           }
@@ -111,6 +119,7 @@ class XmlTokenizer {
         pos_ += 2;
         e.kind = XmlEvent::Kind::end_tag;
         e.name = read_name("after '</'");
+        if (!open_.empty() && open_.back() == e.name) open_.pop_back();
         skip_space();
         if (pos_ >= in_.size() || in_[pos_] != '>')
           fail(line_at(pos_), "</" + e.name + ">: expected '>', found " + found_here());
@@ -122,6 +131,7 @@ class XmlTokenizer {
       e.name = read_name("after '<'");
       seen_element_ = true;
       read_attributes(e);
+      if (!e.self_closing) open_.push_back(e.name);
       return;
     }
   }
@@ -144,11 +154,30 @@ class XmlTokenizer {
  private:
   bool starts_with(std::string_view s) const noexcept { return in_.substr(pos_, s.size()) == s; }
 
-  void skip_past(std::string_view end, std::size_t open_length, const char* what) {
+  void skip_past(std::string_view end, std::size_t open_length, const char* what,
+                 const char* where) {
     const std::size_t at = in_.find(end, pos_ + open_length);
     if (at == std::string_view::npos)
       fail(line_at(pos_), std::string(what) + ", found end of file");
+    check_text(pos_, at, where + context());
     pos_ = at + end.size();
+  }
+
+  // Where the tokenizer is, for messages: the innermost element open (by name; the reader
+  // checks that the end tags match).
+  std::string context() const {
+    if (!open_.empty()) return " in <" + open_.back() + ">";
+    return seen_element_ ? " after the root element" : " before the root element";
+  }
+
+  // Refuses the first sequence of in_[begin, end) that is not UTF-8 or not an XML character.
+  void check_text(std::size_t begin, std::size_t end, const std::string& where) {
+    const std::string_view s = in_.substr(begin, end - begin);
+    const TextProblem p = find_text_problem(s, true);
+    if (p)
+      fail(line_at(begin + p.offset), where + ": " + describe_text_problem(s, p) +
+                                          " at byte offset " + std::to_string(begin + p.offset) +
+                                          " of the file");
   }
 
   void skip_space() noexcept {
@@ -174,6 +203,7 @@ class XmlTokenizer {
            std::string("expected an element name ") + where + ", found " + found_here());
     const std::size_t start = pos_;
     while (pos_ < in_.size() && name_char(in_[pos_])) ++pos_;
+    check_text(start, pos_, std::string("the element name ") + where);
     return std::string(in_.substr(start, pos_ - start));
   }
 
@@ -201,6 +231,7 @@ class XmlTokenizer {
       XmlAttribute a;
       const std::size_t name_start_pos = pos_;
       while (pos_ < in_.size() && name_char(in_[pos_])) ++pos_;
+      check_text(name_start_pos, pos_, tag + ": an attribute name");
       a.name = std::string(in_.substr(name_start_pos, pos_ - name_start_pos));
       if (name_start_pos == before)
         fail(line_at(name_start_pos), tag + ": expected a space before attribute '" + a.name + "'");
@@ -219,6 +250,7 @@ class XmlTokenizer {
       if (close == std::string_view::npos)
         fail(a.line, tag + ": unterminated value of attribute '" + a.name +
                          "' (expected a closing " + std::string(1, quote) + ")");
+      check_text(pos_, close, tag + ": the value of attribute '" + a.name + "'");
       decode(in_.substr(pos_, close - pos_), pos_, tag, a);
       pos_ = close + 1;
       for (const auto& other : e.attributes)
@@ -278,6 +310,11 @@ class XmlTokenizer {
           code = code * (hex ? 16u : 10u) + v;
         }
         if (!ok || code == 0 || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) bad();
+        if (!is_xml_char(code))
+          fail(line_at(offset + i), tag + ": the character reference " + shown(ref) +
+                                        " in attribute '" + a.name +
+                                        "' is not an XML character (XML forbids it even "
+                                        "as a reference)");
         append_utf8(a.value, code);
       } else {
         bad();
@@ -308,8 +345,38 @@ class XmlTokenizer {
   std::string file_;
   std::size_t pos_ = 0;
   bool seen_element_ = false;
+  std::vector<std::string> open_;  // names of the open elements, for messages
   std::size_t counted_pos_ = 0;
   long counted_line_ = 1;
 };
+
+/// Appends `s` as the text of a double-quoted XML attribute value (or of an element): the
+/// markup characters and tab, line feed, carriage return as references (so that an attribute
+/// keeps them), every sequence that is not UTF-8 or not an XML character as U+FFFD, one per
+/// sequence. Whatever `s` holds, the output is XML.
+inline void append_xml_escaped(std::string& out, std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const char c = s[i];
+    const char* reference = c == '<'    ? "&lt;"
+                            : c == '>'  ? "&gt;"
+                            : c == '&'  ? "&amp;"
+                            : c == '"'  ? "&quot;"
+                            : c == '\n' ? "&#10;"
+                            : c == '\r' ? "&#13;"
+                            : c == '\t' ? "&#9;"
+                                        : nullptr;
+    if (reference) {
+      out += reference;
+      ++i;
+      continue;
+    }
+    const Utf8Sequence q = decode_utf8(s, i);
+    if (q.issue == TextIssue::none && is_xml_char(q.code))
+      out.append(s.substr(i, q.length));
+    else
+      out += "\xEF\xBF\xBD";  // U+FFFD, the replacement character
+    i += q.length;
+  }
+}
 
 }  // namespace netsketch::detail

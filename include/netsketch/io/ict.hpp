@@ -79,8 +79,11 @@ inline bool is_ict_name(std::string_view s) noexcept {
 /// netsketch::parse_error naming the file and line for: a name that is not an identifier
 /// (letters, digits, '_'), a row with another number of values ("row 'jawOpen': expected 204
 /// values ..., found 203"), a non-numeric or NaN/infinite value, a duplicate name or identity
-/// index, a row whose difference from the neutral overflows; and at line 0 (a whole-file problem)
-/// for a missing neutral row, no identity rows, or a gap in the identity indices. Allocates.
+/// index, a row whose difference from the neutral overflows, a line longer than
+/// netsketch::max_line_length, a failed read; and at line 0 (a whole-file problem)
+/// for a missing neutral row, no identity rows, or a gap in the identity indices. Values are in
+/// model units (~10 across a face), not pixels, so netsketch::max_coordinate does not apply here:
+/// generate_ict_pairs applies it to the faces it projects to pixels. Allocates.
 template <typename Scalar = double>
 IctModel<Scalar> read_ict_model(std::istream& in, const std::string& name) {
   static_assert(std::is_floating_point_v<Scalar>, "read_ict_model: Scalar must be floating point");
@@ -89,7 +92,7 @@ IctModel<Scalar> read_ict_model(std::istream& in, const std::string& name) {
   constexpr std::string_view neutral_name = "generic_neutral_mesh";
   constexpr std::string_view identity_prefix = "identity";
 
-  detail::LineReader reader(in);
+  detail::LineReader reader(in, name);
   std::string line;
   std::vector<std::string_view> tok;
   const auto fail = [&](long at, const std::string& what) {
@@ -198,12 +201,12 @@ IctModel<Scalar> read_ict_model(std::istream& in, const std::string& name) {
   return model;
 }
 
-/// Reads the ICT landmark model file (see the istream form; messages name `file`). A file that
-/// cannot be opened is a parse_error at line 0. Allocates; throws netsketch::parse_error.
+/// Reads the ICT landmark model file (see the istream form; messages name `file`). A directory
+/// or a file that cannot be opened is a parse_error at line 0. Allocates; throws
+/// netsketch::parse_error.
 template <typename Scalar = double>
 IctModel<Scalar> read_ict_model(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) detail::raise_parse_error(file.string(), 0, "cannot open the file for reading");
+  std::ifstream in = detail::open_for_reading(file);
   return read_ict_model<Scalar>(in, file.string());
 }
 
@@ -378,7 +381,8 @@ void check_ict_model(const IctModel<Scalar>& model) {
 /// (identity_scale < 0, recipe_jitter outside [0, 1], eye_distance <= 0, anything non-finite);
 /// a recipe with an empty or repeated label, no terms, a weight outside [0, 1] or a shape the
 /// model lacks (naming the missing shape); a model whose shapes are not 3 x 68; coincident outer
-/// eye corners; a face that overflows. Allocates the pairs.
+/// eye corners; a face with a landmark beyond netsketch::max_coordinate pixels (Status::overflow).
+/// Allocates the pairs.
 template <typename Scalar = double, typename ModelScalar>
 std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>& model,
                                                     int identities, std::uint64_t seed,
@@ -418,15 +422,16 @@ std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>&
   const double mid_y = 0.5 * (neutral(1, 36) + neutral(1, 45));
   const auto project = [&](const Eigen::Matrix3Xd& face, const std::string& who) {
     Eigen::Matrix<Scalar, 2, Eigen::Dynamic> out(2, face.cols());
-    // Checked in double before the cast: a double beyond float's range does not convert.
-    constexpr double largest = static_cast<double>(std::numeric_limits<Scalar>::max());
+    // The pixel limit of the readers applies here, where model units become pixels; checked in
+    // double before the cast (a double beyond float's range does not convert).
     for (Eigen::Index j = 0; j < face.cols(); ++j) {
       const double x = settings.eye_center_x + scale * x_sign * (face(0, j) - mid_x);
       const double y = settings.eye_center_y - scale * (face(1, j) - mid_y);
-      if (!(std::abs(x) <= largest && std::abs(y) <= largest))
+      if (!detail::within_coordinate_limit(x) || !detail::within_coordinate_limit(y))
         raise_invalid_argument("ict model " + model.source + ": " + who + ": landmark " +
-                                   std::to_string(j) +
-                                   " is not finite in pixels (the model's values are too large)",
+                                   std::to_string(j) + " is " + detail::number_pair_text(x, y) +
+                                   " in pixels, " + detail::coordinate_limit_text() +
+                                   " (the model's values or the settings are too large)",
                                Status::overflow);
       out(0, j) = static_cast<Scalar>(x);
       out(1, j) = static_cast<Scalar>(y);

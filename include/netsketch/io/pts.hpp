@@ -23,16 +23,16 @@ namespace netsketch {
 // silently half-read file (a truncated copy, a stray token) would poison every result downstream.
 // Tolerated: trailing whitespace, Windows line ends, blank lines after the closing brace.
 
-/// Reads a .pts text from `in`; `name` is the file name used in messages. With N fixed (e.g. 68)
-/// the file's n_points must equal N. Throws netsketch::parse_error (file, line, what was expected
-/// and what was found) for: a missing or wrong header, an n_points that is not a positive
-/// integer, fewer point lines than n_points (a truncated file), a point line with a missing,
-/// non-numeric, NaN/infinite or extra token, a missing closing brace, text after it. Allocates
-/// the result (and a line buffer).
-template <typename Scalar = double, int N = Eigen::Dynamic>
-Shape<Scalar, N> read_pts(std::istream& in, const std::string& name) {
+namespace detail {
+
+// The reader behind both read_pts forms and the sketch readers: `expected_count` > 0 is the
+// n_points the caller needs, `why` says whose count it is in the message ("the layout's
+// landmark count"); -1 accepts any.
+template <typename Scalar>
+Shape<Scalar> read_pts_(std::istream& in, const std::string& name, Eigen::Index expected_count,
+                        const char* why) {
   static_assert(std::is_floating_point_v<Scalar>, "read_pts: Scalar must be floating point");
-  detail::LineReader reader(in);
+  detail::LineReader reader(in, name);
   std::string line;
   std::vector<std::string_view> tok;
   const auto fail = [&](long at, const std::string& what) {
@@ -59,9 +59,9 @@ Shape<Scalar, N> read_pts(std::istream& in, const std::string& name) {
          "n_points: expected a positive integer, found an extra token " + detail::shown(tok[2]));
   if (!detail::parse_number(tok[1], count) || count <= 0)
     fail(reader.line(), "n_points: expected a positive integer, found " + detail::shown(tok[1]));
-  if (N != Eigen::Dynamic && count != N)
-    fail(reader.line(), "n_points: expected " + std::to_string(N) +
-                            " (the landmark count asked for), found " + std::to_string(count));
+  if (expected_count > 0 && count != expected_count)
+    fail(reader.line(), "n_points: expected " + std::to_string(expected_count) + " (" + why +
+                            "), found " + std::to_string(count));
 
   if (!reader.next(line)) fail(reader.line() + 1, "expected '{', found end of file");
   detail::split_tokens(line, tok);
@@ -94,6 +94,10 @@ Shape<Scalar, N> read_pts(std::istream& in, const std::string& name) {
       if (!std::isfinite(v))
         fail(reader.line(), "point " + std::to_string(i) + ": " + axis[k] + " is not finite (" +
                                 detail::shown(tok[static_cast<std::size_t>(k)]) + ")");
+      if (!detail::within_coordinate_limit(v))
+        fail(reader.line(), "point " + std::to_string(i) + ": " + axis[k] + " is " +
+                                detail::shown(tok[static_cast<std::size_t>(k)]) + ", " +
+                                detail::coordinate_limit_text());
       xy.push_back(v);
     }
   }
@@ -111,18 +115,38 @@ Shape<Scalar, N> read_pts(std::istream& in, const std::string& name) {
   }
 
   const Eigen::Index n = static_cast<Eigen::Index>(count);
-  Shape<Scalar, N> shape(2, n);
-  shape = Eigen::Map<const Shape<Scalar>>(xy.data(), 2, n);
-  return shape;
+  return Eigen::Map<const Shape<Scalar>>(xy.data(), 2, n);
 }
 
-/// Reads a .pts file (see the istream form; messages name `file`). A file that cannot be opened
-/// is a parse_error at line 0. Allocates; throws netsketch::parse_error.
+// The file form of read_pts_.
+template <typename Scalar>
+Shape<Scalar> read_pts_file_(const std::filesystem::path& file, Eigen::Index expected_count,
+                             const char* why) {
+  std::ifstream in = open_for_reading(file);
+  return read_pts_<Scalar>(in, file.string(), expected_count, why);
+}
+
+}  // namespace detail
+
+/// Reads a .pts text from `in`; `name` is the file name used in messages. With N fixed (e.g. 68)
+/// the file's n_points must equal N. Throws netsketch::parse_error (file, line, what was expected
+/// and what was found) for: a missing or wrong header, an n_points that is not a positive
+/// integer, fewer point lines than n_points (a truncated file), a point line with a missing,
+/// non-numeric, NaN/infinite or extra token, a coordinate beyond netsketch::max_coordinate, a
+/// missing closing brace, text after it, a line longer than netsketch::max_line_length and a
+/// failed read. Allocates the result (and a line buffer).
+template <typename Scalar = double, int N = Eigen::Dynamic>
+Shape<Scalar, N> read_pts(std::istream& in, const std::string& name) {
+  static_assert(std::is_floating_point_v<Scalar>, "read_pts: Scalar must be floating point");
+  return detail::read_pts_<Scalar>(in, name, N, "the landmark count asked for");
+}
+
+/// Reads a .pts file (see the istream form; messages name `file`). A directory or a file that
+/// cannot be opened is a parse_error at line 0. Allocates; throws netsketch::parse_error.
 template <typename Scalar = double, int N = Eigen::Dynamic>
 Shape<Scalar, N> read_pts(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) detail::raise_parse_error(file.string(), 0, "cannot open the file for reading");
-  return read_pts<Scalar, N>(in, file.string());
+  static_assert(std::is_floating_point_v<Scalar>, "read_pts: Scalar must be floating point");
+  return detail::read_pts_file_<Scalar>(file, N, "the landmark count asked for");
 }
 
 /// Writes `shape` (2 x N) as .pts text, each coordinate in the shortest form that reads back

@@ -12,16 +12,17 @@
 #include <istream>
 #include <netsketch/detail/svg_path.hpp>
 #include <netsketch/detail/text_io.hpp>
+#include <netsketch/detail/utf8.hpp>
 #include <netsketch/detail/xml.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/tem.hpp>
 #include <netsketch/pipeline/sketch.hpp>
 #include <ostream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -118,18 +119,39 @@ Sketch<Scalar> sketch_from_template(const Template<Scalar>& t,
   return sketch;
 }
 
+namespace detail {
+
+// The sketch's landmarks: a .pts of exactly the layout's count, so that a file with 60 of 68
+// points is refused naming that file and line, not later by a model that never saw the file.
+template <typename Scalar>
+typename Sketch<Scalar>::Points read_sketch_landmarks_(const std::filesystem::path& pts,
+                                                      Eigen::Index landmark_count) {
+  if (landmark_count <= 0)
+    raise_invalid_argument("landmark_count: expected a positive number (the layout's point "
+                           "count), got " + std::to_string(landmark_count),
+                           Status::invalid_parameter);
+  return read_pts_file_<Scalar>(pts, landmark_count, "the layout's landmark count");
+}
+
+}  // namespace detail
+
 /// Reads a template (`tem`, see read_tem) and the face's landmarks (`pts`, see read_pts) into a
-/// sketch (see sketch_from_template). Throws netsketch::parse_error for a malformed file, one
-/// that cannot be opened, and a template without lines (at line 0 of the .tem);
-/// netsketch::invalid_argument for bad options. Allocates.
+/// sketch (see sketch_from_template). `landmark_count` is the layout's point count (68: iBUG,
+/// the London set's); the .pts must have exactly that many. Throws netsketch::parse_error naming
+/// the file that has the problem (the .tem or the .pts) and its line: a malformed file, a
+/// directory, one that cannot be opened, a coordinate beyond netsketch::max_coordinate, a .pts
+/// with another point count ("face.pts:2: n_points: expected 68 (the layout's landmark count),
+/// found 60"), a template without lines (at line 0 of the .tem); netsketch::invalid_argument for
+/// bad options or a landmark_count <= 0. Allocates.
 template <typename Scalar = double>
 Sketch<Scalar> read_sketch_tem(const std::filesystem::path& tem, const std::filesystem::path& pts,
-                               const TemSketchOptions& options = {}) {
+                               const TemSketchOptions& options = {},
+                               Eigen::Index landmark_count = 68) {
   const Template<Scalar> t = read_tem<Scalar>(tem);
   if (t.lines.empty())
     detail::raise_parse_error(tem.string(), 0,
                               "expected at least one line (the sketch's strokes), found none");
-  const auto landmarks = read_pts<Scalar>(pts);
+  const auto landmarks = detail::read_sketch_landmarks_<Scalar>(pts, landmark_count);
   return sketch_from_template(t, landmarks, options);
 }
 
@@ -282,6 +304,14 @@ void add_svg_strokes_(const XmlEvent& e, const std::string& file, const std::str
   const std::string base = e.attribute("id") ? e.attribute("id")->value
                                              : "<" + e.name + "> at line " + std::to_string(e.line);
   const bool identity = st.ctm.is_identity();
+  // Checked on the final position, in double and before the cast to Scalar: relative
+  // coordinates add up and a transform can scale a small number to 1e308.
+  const auto point_outside = [&](Eigen::Index j, double x, double y) {
+    raise_parse_error(file, e.line,
+                      label + ": point " + std::to_string(j) + " is " + number_pair_text(x, y) +
+                          " after relative coordinates and transforms, " +
+                          coordinate_limit_text());
+  };
   for (std::size_t k = 0; k < subpaths.size(); ++k) {
     const SvgSubpath& sp = subpaths[k];
     const std::vector<double>& xy = sp.curved ? sp.cubic : sp.vertices;
@@ -294,13 +324,9 @@ void add_svg_strokes_(const XmlEvent& e, const std::string& file, const std::str
       const SvgAffine& m = st.ctm;
       const double tx = identity ? x : m.a * x + m.c * y + m.e;
       const double ty = identity ? y : m.b * x + m.d * y + m.f;
+      if (!within_coordinate_limit(tx) || !within_coordinate_limit(ty)) point_outside(j, tx, ty);
       s.points(0, j) = static_cast<Scalar>(tx);
       s.points(1, j) = static_cast<Scalar>(ty);
-      if (!std::isfinite(s.points(0, j)) || !std::isfinite(s.points(1, j)))
-        raise_parse_error(file, e.line,
-                          label + ": point " + std::to_string(j) +
-                              " is outside the floating-point range (after relative "
-                              "coordinates and transforms)");
     }
     s.closed = sp.closed && n >= 2;
     s.width = width;
@@ -334,17 +360,14 @@ void add_svg_strokes_(const XmlEvent& e, const std::string& file, const std::str
 /// the element and what was expected (`face.svg:12: <path id="brow">: expected a number after
 /// 'C', found 'x'`): other elements (<rect>, <circle>, <text>, <style>, <use>, nested <svg>...),
 /// arcs, malformed numbers, points or transforms, stroke="none", a stroke width that is not > 0,
-/// text outside the skipped elements, malformed or truncated XML, a file without strokes.
-/// Allocates the result.
+/// a point beyond netsketch::max_coordinate after its transforms, a canvas larger than it, text
+/// outside the skipped elements, malformed or truncated XML, bytes that are not UTF-8 or not XML
+/// characters anywhere in the file (with the byte offset), a file without strokes, a file larger
+/// than netsketch::max_svg_size, a failed read. Allocates the result.
 template <typename Scalar = double>
 Sketch<Scalar> read_sketch_svg(std::istream& in, const std::string& name) {
   static_assert(std::is_floating_point_v<Scalar>, "read_sketch_svg: Scalar must be floating point");
-  std::string text;
-  {
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    text = buffer.str();
-  }
+  const std::string text = detail::read_all(in, name, max_svg_size, "netsketch::max_svg_size");
   using detail::XmlAttribute;
   using detail::XmlEvent;
   detail::XmlTokenizer tokens(text, name);
@@ -408,6 +431,9 @@ Sketch<Scalar> read_sketch_svg(std::istream& in, const std::string& name) {
       if (!(box[2] > 0) || !(box[3] > 0))
         v.fail(0, "viewBox: expected a width and height > 0, found " +
                       detail::shown(detail::trim_svg_(v.text)));
+      if (!detail::within_coordinate_limit(box[2]) || !detail::within_coordinate_limit(box[3]))
+        v.fail(0, "viewBox: the canvas " + detail::shown(detail::trim_svg_(v.text)) + " is " +
+                      detail::coordinate_limit_text());
       sketch.width = box[2];
       sketch.height = box[3];
       root.ctm.e = -box[0];
@@ -421,6 +447,12 @@ Sketch<Scalar> read_sketch_svg(std::istream& in, const std::string& name) {
       sketch.height = detail::parse_svg_length(value_of(*h), "height");
       if (!(sketch.width > 0)) value_of(*w).fail(0, "width: expected a number > 0");
       if (!(sketch.height > 0)) value_of(*h).fail(0, "height: expected a number > 0");
+      if (!detail::within_coordinate_limit(sketch.width))
+        value_of(*w).fail(0, "width: " + detail::shown(w->value) + " is " +
+                                 detail::coordinate_limit_text());
+      if (!detail::within_coordinate_limit(sketch.height))
+        value_of(*h).fail(0, "height: " + detail::shown(h->value) + " is " +
+                                 detail::coordinate_limit_text());
     }
     detail::read_svg_style_(e, name, label, root);
     if (e.self_closing)
@@ -515,48 +547,48 @@ Sketch<Scalar> read_sketch_svg(std::istream& in, const std::string& name) {
   return sketch;
 }
 
-/// Reads an SVG sketch (see the stream form) and the face's landmarks (`pts`, see read_pts).
-/// A file that cannot be opened is a parse_error at line 0. Allocates; throws
-/// netsketch::parse_error.
+/// Reads an SVG sketch (see the stream form) and the face's landmarks (`pts`, see read_pts),
+/// exactly `landmark_count` of them (the layout's point count; 68: iBUG, the London set's).
+/// Throws netsketch::parse_error naming the file that has the problem (the .svg or the .pts) and
+/// its line: see the stream form, and a directory or a file that cannot be opened (line 0), a
+/// .pts with another point count ("face.pts:2: n_points: expected 68 (the layout's landmark
+/// count), found 60"); netsketch::invalid_argument for a landmark_count <= 0. Allocates.
 template <typename Scalar = double>
-Sketch<Scalar> read_sketch_svg(const std::filesystem::path& svg, const std::filesystem::path& pts) {
-  std::ifstream in(svg, std::ios::binary);
-  if (!in) detail::raise_parse_error(svg.string(), 0, "cannot open the file for reading");
+Sketch<Scalar> read_sketch_svg(const std::filesystem::path& svg, const std::filesystem::path& pts,
+                               Eigen::Index landmark_count = 68) {
+  std::ifstream in = detail::open_for_reading(svg, std::ios::binary);
   Sketch<Scalar> sketch = read_sketch_svg<Scalar>(in, svg.string());
-  sketch.landmarks = read_pts<Scalar>(pts);
+  sketch.landmarks = detail::read_sketch_landmarks_<Scalar>(pts, landmark_count);
   return sketch;
 }
 
 namespace detail {
 
-inline void append_svg_escaped_(std::string& out, std::string_view s) {
-  for (const char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;
-      case '\r':
-        out += "&#13;";
-        break;
-      case '\t':
-        out += "&#9;";
-        break;
-      default:
-        out += c;
-    }
-  }
+// A text the writer copies into the SVG as drawing data (a colour) must already be XML text:
+// replacing its bytes would change the drawing, so it is refused, naming what and where.
+inline void check_svg_text_(const std::string& what, std::string_view text) {
+  const TextProblem p = find_text_problem(text, true);
+  if (p)
+    raise_invalid_argument(what + ": expected XML text (UTF-8 without control characters), " +
+                               "found " + describe_text_problem(text, p) + " at byte " +
+                               std::to_string(p.offset),
+                           Status::invalid_parameter);
+}
+
+// What sketch_svg writes as each stroke's id: its name as XML text (see append_xml_escaped),
+// or nothing when that is empty or not unique among the strokes. One hash map, so a sketch of
+// 10^5 strokes costs 10^5 look-ups (counting the names per stroke took a minute there).
+template <typename Scalar>
+std::vector<std::string> svg_stroke_ids_(const std::vector<Stroke<Scalar>>& strokes) {
+  std::vector<std::string> ids(strokes.size());
+  for (std::size_t i = 0; i < strokes.size(); ++i) append_xml_escaped(ids[i], strokes[i].name);
+  std::unordered_map<std::string_view, std::size_t> count;
+  count.reserve(ids.size());
+  for (const std::string& id : ids)
+    if (!id.empty()) ++count[id];
+  for (std::string& id : ids)
+    if (!id.empty() && count[id] != 1) id.clear();
+  return ids;
 }
 
 template <typename Scalar>
@@ -570,8 +602,9 @@ void append_svg_point_(std::string& out, const Eigen::Matrix<Scalar, 2, Eigen::D
 }  // namespace detail
 
 /// The SVG text of `sketch` (see write_sketch_svg). Throws netsketch::invalid_argument when
-/// check_sketch refuses the sketch, for an unknown canvas (width or height 0) and for bad
-/// options. Allocates.
+/// check_sketch refuses the sketch, for an unknown canvas (width or height 0), for bad options
+/// and for a colour (a stroke's, the background, landmark_color) that is not UTF-8 XML text.
+/// Linear in the strokes. Allocates.
 template <typename Scalar>
 std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& options = {}) {
   check_sketch(sketch);
@@ -585,6 +618,11 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
         "SketchSvgOptions::landmark_radius: expected a finite number >= 0 (0: automatic), got " +
             detail::number_text_(options.landmark_radius),
         Status::invalid_parameter);
+  detail::check_svg_text_("SketchSvgOptions::background", options.background);
+  detail::check_svg_text_("SketchSvgOptions::landmark_color", options.landmark_color);
+  for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
+    detail::check_svg_text_("sketch: stroke " + std::to_string(i) + ": color",
+                            sketch.strokes[i].color);
 
   std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
   detail::append_number(out, sketch.width);
@@ -597,7 +635,7 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
   out += "\">\n";
   if (!options.background.empty()) {
     out += "<rect data-netsketch=\"overlay\" width=\"100%\" height=\"100%\" fill=\"";
-    detail::append_svg_escaped_(out, options.background);
+    detail::append_xml_escaped(out, options.background);
     out += "\"/>\n";
   }
 
@@ -607,13 +645,8 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return sketch.strokes[a].layer < sketch.strokes[b].layer;
   });
-  // Names become ids only when unique, so the document stays valid XML.
-  const auto unique_name = [&](const std::string& n) {
-    if (n.empty()) return false;
-    std::size_t count = 0;
-    for (const auto& s : sketch.strokes) count += s.name == n;
-    return count == 1;
-  };
+  // Names become ids only when unique, so the document stays valid SVG.
+  const std::vector<std::string> ids = detail::svg_stroke_ids_(sketch.strokes);
 
   out += "<g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
   for (const std::size_t i : order) {
@@ -621,15 +654,11 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
     const Eigen::Index n = s.points.cols();
     const bool as_path = s.kind == StrokeKind::cubic_bezier || n == 1;
     out += as_path ? "<path" : s.closed ? "<polygon" : "<polyline";
-    if (unique_name(s.name)) {
-      out += " id=\"";
-      detail::append_svg_escaped_(out, s.name);
-      out += '"';
-    }
+    if (!ids[i].empty()) out += " id=\"" + ids[i] + '"';
     if (s.layer != 0) out += " data-layer=\"" + std::to_string(s.layer) + "\"";
     if (!s.color.empty()) {
       out += " stroke=\"";
-      detail::append_svg_escaped_(out, s.color);
+      detail::append_xml_escaped(out, s.color);
       out += '"';
     }
     out += " stroke-width=\"";
@@ -666,7 +695,7 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
     const double r = options.landmark_radius > 0 ? options.landmark_radius
                                                  : std::max(sketch.width, sketch.height) / 300.0;
     out += "<g data-netsketch=\"overlay\" fill=\"";
-    detail::append_svg_escaped_(out, options.landmark_color);
+    detail::append_xml_escaped(out, options.landmark_color);
     out += "\">\n";
     for (Eigen::Index j = 0; j < sketch.landmarks.cols(); ++j) {
       out += "<circle cx=\"";
@@ -685,9 +714,11 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
 
 /// Writes `sketch` as SVG: the canvas as width, height and viewBox "0 0 width height"; an
 /// optional background; the strokes in layer order (stable), each with its stroke colour,
-/// stroke-width, data-layer (when not 0) and id (its name, when non-empty and unique): a
-/// polyline as <polyline> (closed: <polygon>), a cubic Bezier as <path d="M .. C .. [Z]">, a
-/// one-point stroke as the dot <path d="M x y Z"/>; optional landmark dots. Coordinates are
+/// stroke-width, data-layer (when not 0) and id (its name, when non-empty and unique; a name
+/// is a label, so one that is not UTF-8 XML text is written with U+FFFD in place of each
+/// offending sequence, and uniqueness is that of the written ids; the file is XML whatever the
+/// names): a polyline as <polyline> (closed: <polygon>), a cubic Bezier as <path d="M .. C ..
+/// [Z]">, a one-point stroke as the dot <path d="M x y Z"/>; optional landmark dots. Coordinates are
 /// written in the shortest text that reads back exactly, so read_sketch_svg gives back the same
 /// points, kinds, closed flags, widths, colours and layers, in layer order. Throws like
 /// sketch_svg (nothing is written then) and std::runtime_error when the stream fails.

@@ -2,6 +2,7 @@
 /// A small SVG writer for what the tools draw: faces, sketches, panels and plots.
 #pragma once
 
+#include <netsketch/detail/xml.hpp>
 #include <netsketch/errors.hpp>
 
 #include <Eigen/Core>
@@ -101,9 +102,9 @@ class SvgDocument {
 
   void save(const std::filesystem::path& file) const {
     std::ofstream out(file);
-    if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+    if (!out) detail::raise_io_error(file.string() + ": cannot open for writing");
     out << str();
-    if (!out) throw std::runtime_error(file.string() + ": write failed");
+    if (!out) detail::raise_io_error(file.string() + ": write failed");
   }
 
  private:
@@ -112,17 +113,10 @@ class SvgDocument {
     std::snprintf(buf, sizeof buf, "%.2f", v);
     return buf;
   }
+  // The shared XML escaper: a label that is not UTF-8 (a directory name, say) still gives XML.
   static std::string escape(const std::string& in) {
     std::string out;
-    for (const char c : in) {
-      switch (c) {
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '&': out += "&amp;"; break;
-        case '"': out += "&quot;"; break;
-        default: out += c;
-      }
-    }
+    detail::append_xml_escaped(out, in);
     return out;
   }
   static std::string attributes(const SvgStyle& s) {

@@ -117,12 +117,14 @@ void check_template(const Template<Scalar>& t) {
 /// point count n, and n point indices. Throws netsketch::parse_error (file, line, what was expected
 /// and what was found) for: a truncated file, a count that is not a positive (line count:
 /// non-negative) integer, a point line with a missing, non-numeric, NaN/infinite or extra token, a
-/// flag other than 0/1, an index that is not an integer in [0, P), a line whose index count
-/// differs from its declared count, and text after the last line. Allocates the result.
+/// coordinate beyond netsketch::max_coordinate, a flag other than 0/1, an index that is not an
+/// integer in [0, P), a line whose index count differs from its declared count, text after the
+/// last line, a line longer than netsketch::max_line_length and a failed read. Allocates the
+/// result.
 template <typename Scalar = double>
 Template<Scalar> read_tem(std::istream& in, const std::string& name) {
   static_assert(std::is_floating_point_v<Scalar>, "read_tem: Scalar must be floating point");
-  detail::LineReader reader(in);
+  detail::LineReader reader(in, name);
   std::string line;
   std::vector<std::string_view> tok;
   const auto fail = [&](long at, const std::string& what) {
@@ -177,6 +179,9 @@ Template<Scalar> read_tem(std::istream& in, const std::string& name) {
       if (!std::isfinite(v))
         fail(reader.line(),
              point + ": " + axis[k] + " is not finite (" + detail::shown(tok[k]) + ")");
+      if (!detail::within_coordinate_limit(v))
+        fail(reader.line(), point + ": " + axis[k] + " is " + detail::shown(tok[k]) + ", " +
+                                detail::coordinate_limit_text());
       xy.push_back(v);
     }
   }
@@ -227,12 +232,11 @@ Template<Scalar> read_tem(std::istream& in, const std::string& name) {
   return result;
 }
 
-/// Reads a .tem file (see the istream form; messages name `file`). A file that cannot be opened
-/// is a parse_error at line 0. Allocates; throws netsketch::parse_error.
+/// Reads a .tem file (see the istream form; messages name `file`). A directory or a file that
+/// cannot be opened is a parse_error at line 0. Allocates; throws netsketch::parse_error.
 template <typename Scalar = double>
 Template<Scalar> read_tem(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) detail::raise_parse_error(file.string(), 0, "cannot open the file for reading");
+  std::ifstream in = detail::open_for_reading(file);
   return read_tem<Scalar>(in, file.string());
 }
 

@@ -132,7 +132,7 @@ Track<Scalar> read_track(std::istream& in, const std::string& name,
     detail::raise_invalid_argument("landmark_count: expected a positive number or "
                                    "infer_landmark_count, got " + std::to_string(landmark_count),
                                    Status::invalid_parameter);
-  detail::LineReader reader(in);
+  detail::LineReader reader(in, name);
   std::string line;
   std::vector<std::string_view> tok;
   std::vector<typename Track<Scalar>::FrameIndex> frames;
