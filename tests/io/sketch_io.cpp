@@ -844,8 +844,8 @@ TEST_CASE("io/sketch_io: another layout's point count is asked for with landmark
   CHECK(netsketch::read_sketch_tem(tem, pts60.path(), {}, 60).landmarks.cols() == 60);
   CHECK(netsketch::read_sketch_svg(svg.path(), pts60.path(), 60).landmarks.cols() == 60);
   netsketch_test::expect_parse_error(
-      pts60.path().string(), [&] { (void)netsketch::read_sketch_svg(svg.path(), pts60.path(), 61); },
-      2, "n_points: expected 61 (the layout's landmark count), found 60", "60 points");
+      pts60.path().string(),
+      [&] { (void)netsketch::read_sketch_svg(svg.path(), pts60.path(), 61); }, 2, "n_points: expected 61 (the layout's landmark count), found 60", "60 points");
   CHECK_THROWS_WITH_AS(netsketch::read_sketch_tem(tem, pts60.path(), {}, 0),
                        "landmark_count: expected a positive number (the layout's point count), "
                        "got 0",
@@ -972,7 +972,8 @@ TEST_CASE("io/sketch_io: the writer's output is XML whatever the stroke names") 
   CHECK(back.strokes[4].name == "<polyline> at line 7");
   CHECK(back.strokes[5].name == "brow \xC3\xA9");
   CHECK(back.strokes[6].name == "tab\there");
-  for (std::size_t i = 0; i < names.size(); ++i) CHECK(back.strokes[i].points == s.strokes[i].points);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    CHECK(back.strokes[i].points == s.strokes[i].points);
   // A colour is drawing data: replacing its bytes would change the drawing, so it is refused.
   s.strokes[2].color = "#22\xFF";
   CHECK_THROWS_WITH_AS(netsketch::sketch_svg(s),

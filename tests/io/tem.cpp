@@ -374,7 +374,7 @@ TEST_CASE("io/tem: a line longer than max_line_length is refused, naming its fil
                "longer one");
 }
 
-TEST_CASE("io/tem: a finite coordinate beyond max_coordinate (1e6 px) is refused where it is read") {
+TEST_CASE("io/tem: a finite coordinate beyond max_coordinate (1e6 px) is refused when read") {
   expect_error("3\n1 2\n3 1e308\n5 6\n0\n", 3,
                "point 1: y is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
   expect_error("1\n-1000001 0\n0\n", 2, "point 0: x is '-1000001', outside");

@@ -26,8 +26,10 @@ namespace netsketch {
 // The readers' limits: one place, documented in docs/data.md ("Formats read"), so that every
 // reader refuses the same things with the same words.
 
-/// The largest coordinate magnitude the readers accept, in pixels: a point of a .pts, .tem, SVG
-/// sketch (after its transforms) or track with |x| or |y| above it is refused where it is read.
+/// The largest coordinate magnitude the readers accept, in pixels: a point of a .pts, .tem or
+/// SVG sketch (after its transforms) with |x| or |y| above it is refused where it is read (the
+/// track reader is to apply it too; the ICT model is in model units, so generate_ict_pairs
+/// applies it to the pixel faces it makes).
 /// A finite 1e308 would pass a finiteness check and then overflow the first squared distance
 /// downstream; a million pixels is far beyond any photo or video frame (the London photos are
 /// 1350 px) and still leaves the squares of coordinates and their sums exact to ~1e-4 px.
@@ -168,7 +170,8 @@ inline std::string read_all(std::istream& in, const std::string& file, std::size
     in.read(chunk, sizeof chunk);
     if (in.bad())
       raise_parse_error(file, line_after(),
-                        "read failed after byte " + std::to_string(text.size()) + " (an I/O error)");
+                        "read failed after byte " + std::to_string(text.size()) +
+                            " (an I/O error)");
     text.append(chunk, static_cast<std::size_t>(in.gcount()));
     if (text.size() > max_bytes)
       raise_parse_error(file, line_after(),

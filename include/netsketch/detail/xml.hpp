@@ -70,7 +70,7 @@ class XmlTokenizer {
       if (in_[pos_] != '<') {
         const std::size_t end = in_.find('<', pos_);
         const std::size_t stop = end == std::string_view::npos ? in_.size() : end;
-        check_text(pos_, stop, "text" + context());
+        check_text(pos_, stop, [&] { return "text" + context(); });
         e.kind = XmlEvent::Kind::text;
         e.text = in_.substr(pos_, stop - pos_);
         pos_ = stop;
@@ -85,7 +85,7 @@ class XmlTokenizer {
         const std::size_t end = in_.find("]]>", start);
         if (end == std::string_view::npos)
           fail(e.line, "unterminated CDATA section: expected ']]>', found end of file");
-        check_text(start, end, "CDATA" + context());
+        check_text(start, end, [&] { return "CDATA" + context(); });
         e.kind = XmlEvent::Kind::text;
         e.text = in_.substr(start, end - start);
         pos_ = end + 3;
@@ -105,7 +105,7 @@ class XmlTokenizer {
             fail(line_at(i),
                  "a DOCTYPE with an internal subset (entity declarations) is not supported");
           if (in_[i] == '>') {
-            check_text(pos_, i, "the DOCTYPE");
+            check_text(pos_, i, [] { return "the DOCTYPE"; });
             pos_ = i + 1;
             break;
           }
@@ -159,7 +159,7 @@ class XmlTokenizer {
     const std::size_t at = in_.find(end, pos_ + open_length);
     if (at == std::string_view::npos)
       fail(line_at(pos_), std::string(what) + ", found end of file");
-    check_text(pos_, at, where + context());
+    check_text(pos_, at, [&] { return where + context(); });
     pos_ = at + end.size();
   }
 
@@ -170,12 +170,14 @@ class XmlTokenizer {
     return seen_element_ ? " after the root element" : " before the root element";
   }
 
-  // Refuses the first sequence of in_[begin, end) that is not UTF-8 or not an XML character.
-  void check_text(std::size_t begin, std::size_t end, const std::string& where) {
+  // Refuses the first sequence of in_[begin, end) that is not UTF-8 or not an XML character;
+  // `where` makes the start of the message, only then (the check runs on every byte).
+  template <typename Where>
+  void check_text(std::size_t begin, std::size_t end, Where&& where) {
     const std::string_view s = in_.substr(begin, end - begin);
     const TextProblem p = find_text_problem(s, true);
     if (p)
-      fail(line_at(begin + p.offset), where + ": " + describe_text_problem(s, p) +
+      fail(line_at(begin + p.offset), std::string(where()) + ": " + describe_text_problem(s, p) +
                                           " at byte offset " + std::to_string(begin + p.offset) +
                                           " of the file");
   }
@@ -203,7 +205,7 @@ class XmlTokenizer {
            std::string("expected an element name ") + where + ", found " + found_here());
     const std::size_t start = pos_;
     while (pos_ < in_.size() && name_char(in_[pos_])) ++pos_;
-    check_text(start, pos_, std::string("the element name ") + where);
+    check_text(start, pos_, [&] { return std::string("the element name ") + where; });
     return std::string(in_.substr(start, pos_ - start));
   }
 
@@ -231,7 +233,7 @@ class XmlTokenizer {
       XmlAttribute a;
       const std::size_t name_start_pos = pos_;
       while (pos_ < in_.size() && name_char(in_[pos_])) ++pos_;
-      check_text(name_start_pos, pos_, tag + ": an attribute name");
+      check_text(name_start_pos, pos_, [&] { return tag + ": an attribute name"; });
       a.name = std::string(in_.substr(name_start_pos, pos_ - name_start_pos));
       if (name_start_pos == before)
         fail(line_at(name_start_pos), tag + ": expected a space before attribute '" + a.name + "'");
@@ -250,7 +252,7 @@ class XmlTokenizer {
       if (close == std::string_view::npos)
         fail(a.line, tag + ": unterminated value of attribute '" + a.name +
                          "' (expected a closing " + std::string(1, quote) + ")");
-      check_text(pos_, close, tag + ": the value of attribute '" + a.name + "'");
+      check_text(pos_, close, [&] { return tag + ": the value of attribute '" + a.name + "'"; });
       decode(in_.substr(pos_, close - pos_), pos_, tag, a);
       pos_ = close + 1;
       for (const auto& other : e.attributes)

@@ -718,8 +718,8 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
 /// is a label, so one that is not UTF-8 XML text is written with U+FFFD in place of each
 /// offending sequence, and uniqueness is that of the written ids; the file is XML whatever the
 /// names): a polyline as <polyline> (closed: <polygon>), a cubic Bezier as <path d="M .. C ..
-/// [Z]">, a one-point stroke as the dot <path d="M x y Z"/>; optional landmark dots. Coordinates are
-/// written in the shortest text that reads back exactly, so read_sketch_svg gives back the same
+/// [Z]">, a one-point stroke as the dot <path d="M x y Z"/>; optional landmark dots. Coordinates
+/// are written in the shortest text that reads back exactly, so read_sketch_svg gives back the same
 /// points, kinds, closed flags, widths, colours and layers, in layer order. Throws like
 /// sketch_svg (nothing is written then) and std::runtime_error when the stream fails.
 template <typename Scalar>
