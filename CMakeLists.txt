@@ -12,6 +12,7 @@ endif()
 option(NETSKETCH_BUILD_TESTS "Build the doctest suite" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${NETSKETCH_TOP_LEVEL})
+option(NETSKETCH_PRECOMPILED_HEADERS "Precompile Eigen and doctest for the test executables" ON)
 option(NETSKETCH_WERROR "Treat warnings as errors on netsketch's own targets" ${NETSKETCH_TOP_LEVEL})
 set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH
     "The real face data (see docs/data.md): the repository's own copy unless told otherwise")

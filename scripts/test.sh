@@ -39,6 +39,10 @@ if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja > /dev/null; then
 fi
 if [ "${NETSKETCH_CCACHE:-1}" != 0 ] && command -v ccache > /dev/null; then
   configure+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Paths relative to the clone, so another clone hits the same cache; the test executables'
+  # precompiled headers are cacheable only with these sloppiness settings.
+  export CCACHE_BASEDIR="$root"
+  export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
 fi
 
 mkdir -p "$build"

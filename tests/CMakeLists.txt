@@ -35,9 +35,24 @@ target_compile_options(netsketch_no_malloc PRIVATE
 add_test(NAME no_malloc COMMAND netsketch_no_malloc)
 
 # Tests build optimised (thousands of random problems) but keep every assert, ours and Eigen's.
+# In an optimised build (Release: -O3) they build at -O2: about a third less compile time on these
+# template-heavy files (docs/ci.md), still optimised; the tools, examples and benchmarks keep the
+# build type's own level, as users build them.
 foreach(t netsketch_tests netsketch_no_malloc)
-  target_compile_options(${t} PRIVATE -UNDEBUG)
+  target_compile_options(${t} PRIVATE -UNDEBUG $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O2>)
 endforeach()
+
+# Precompiled headers: Eigen and doctest are parsed once per target, not once per file (about 3.5 s
+# of each file's compile). The no-malloc files must see the guard before Eigen, so its header
+# leads that target's precompiled header; the two main files configure doctest themselves.
+if(NETSKETCH_PRECOMPILED_HEADERS)
+  set(netsketch_common_headers <Eigen/Core> <Eigen/Dense> <doctest/doctest.h> <algorithm> <cmath>
+      <limits> <random> <string> <vector>)
+  target_precompile_headers(netsketch_tests PRIVATE ${netsketch_common_headers})
+  set_source_files_properties(test_main.cpp no_malloc.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+  target_precompile_headers(netsketch_no_malloc PRIVATE
+    "${CMAKE_CURRENT_SOURCE_DIR}/no_malloc_guard.hpp" ${netsketch_common_headers})
+endif()
 
 # Packaging: a consumer through find_package() after install, and one through add_subdirectory().
 foreach(mode find_package add_subdirectory)
