@@ -4,6 +4,7 @@
 // or sketches make a batch: every track x sketch is a job, and the jobs run on all cores.
 #include "../../examples/options.hpp"
 #include "../eval/common.hpp"
+#include "frame_choice.hpp"
 #include "measures.hpp"
 #include "outputs.hpp"
 
@@ -17,12 +18,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <csignal>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -58,7 +62,23 @@ const char* usage =
     "  sketch is a job; the jobs run in parallel on all cores, each into\n"
     "  DIR/<track stem>__<sketch stem>/ (the files of a single job), with one row per job in\n"
     "  DIR/batch.csv. Every track gets its own automatic neutral and expression frames\n"
-    "  (--neutral-frame and --expression-frames are frame numbers of a single track).";
+    "  (--neutral-frame and --expression-frames are frame numbers of a single track).\n"
+    "  --frame-svgs all|none|every=N: which track lines get frames/frame_NNNNN.svg (default all;\n"
+    "  every=N: lines 0, N, 2N, ...); animation.html plays those (none: no page). Memory stays\n"
+    "  flat in the track's length: the frames are read from the file as they are needed (two or\n"
+    "  three times: the track must be a regular file, not a pipe).\n"
+    "  Outputs: a run first removes what an earlier run of this tool left in DIR (its own names\n"
+    "  only: DONE, landmarks.csv, animation.html, contact_sheet.svg, sketch.svg, batch.csv,\n"
+    "  frames/frame_*.svg, and their .partial forms); every file is written as NAME.partial and\n"
+    "  renamed when complete; DIR/DONE ('complete: N frames ...') is written last (in a batch:\n"
+    "  each job directory's when its job completed, DIR's when every job did). Without DONE the\n"
+    "  outputs are not complete. Exit status: 0 complete; 1 on an error (a write error names the\n"
+    "  file), when no frame could be animated (every step failed; failed steps among good ones\n"
+    "  are listed and the last good frame repeated), or when a job of a batch failed (the other\n"
+    "  jobs still run; batch.csv's status column says which failed and why); 130 after SIGINT,\n"
+    "  143 after SIGTERM (the run stops at the next frame; a second signal ends it at once).\n"
+    "  A mouth correlation is undefined (batch.csv: empty) when the source's or the target's mouth\n"
+    "  opening does not move (standard deviation <= 1e-9 eye distances: rounding noise).";
 
 /// printf into a std::string.
 [[gnu::format(printf, 1, 2)]] std::string formatted(const char* format, ...) {
@@ -117,17 +137,56 @@ struct Request {
   std::string neutral, known, levels, deformation;
   netsketch::TransferSettings settings;
   long max_frames = 0;
+  std::string frame_svgs;
 };
 
-/// One performance: the track's frames (up to --max-frames) and level 1's source examples (the
-/// neutral and the known-expression frames, as lines of `frames`), with the report lines that
-/// say which they are.
+/// The signal that asked the run to stop (SIGINT or SIGTERM), 0 while none did. The passes over
+/// a track look at it every frame.
+volatile std::sig_atomic_t stop_signal = 0;
+
+/// Notes the signal, and lets a second one end the process at once (its files are then still
+/// .partial: none looks complete).
+void request_stop(int signal) {
+  stop_signal = signal;
+  std::signal(signal, SIG_DFL);
+}
+
+/// SIGINT and SIGTERM stop the run cleanly, unless the caller made them ignored (as a shell does
+/// for a background job). SIGXFSZ is ignored: a write beyond the file size limit then fails
+/// with EFBIG, which names the file, instead of killing the process mid-file.
+void handle_signals() {
+  for (int s : {SIGINT, SIGTERM})
+    if (std::signal(s, request_stop) == SIG_IGN) std::signal(s, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);
+}
+
+/// Thrown where the run stops because a signal asked it to.
+struct Interrupted : std::runtime_error {
+  explicit Interrupted(int s)
+      : std::runtime_error(std::string("interrupted by ") + (s == SIGINT ? "SIGINT" : "SIGTERM")),
+        signal(s) {}
+  int signal;
+};
+
+void stop_if_asked() {
+  if (stop_signal != 0) throw Interrupted(stop_signal);
+}
+
+/// A track frame level 1 uses as a source example: the neutral or a known expression.
+struct SourceFrame {
+  std::string label;
+  long line = 0, number = 0;  // the track line, the (video) frame number
+  Face face;
+};
+
+/// One performance: its track, how many of its lines are animated (up to --max-frames), and
+/// level 1's source examples, with the report lines that say which they are. The frames stay in
+/// the file: each job reads them again as it animates them.
 struct Performance {
   fs::path path;
-  std::vector<Face> frames;
-  std::vector<long> numbers;  // the track's (video) frame numbers
-  long neutral_line = 0;
-  std::vector<std::pair<std::string, long>> known;  // label, line
+  long frame_count = 0;
+  SourceFrame neutral;
+  std::vector<SourceFrame> known;
   std::vector<std::string> choice;
 };
 
@@ -138,22 +197,28 @@ struct Job {
   const Performance* performance = nullptr;
   Sketch sketch;
   netsketch::TransferInputs<double> inputs;
+  animate::FrameSvgs svgs;
+  std::string error;  // why the job cannot run (its track or sketch could not be read), else ""
 };
 
 /// What a job measured: its report's numbers and its row of batch.csv.
 struct Outcome {
-  std::size_t frames = 0;
+  long frames = 0;
   long failed = 0;
-  double us_per_step = 0, prepare_s = 0, correlation = 0, drift_ours = 0, drift_blanz = 0;
+  double us_per_step = 0, prepare_s = 0, drift_ours = 0, drift_blanz = 0;
+  std::optional<double> correlation;  // none when the source or the target mouth does not move
   double largest_source_mouth = 0, largest_target_mouth = 0;
   long folded_frames = 0;  // level 3: frames whose sketch warp folds somewhere (-1: no level 3)
   double largest_lag = 0;  // level 3: the warp's largest feature-point lag / eye distance
 };
 
-/// The per-frame measures: performer's and target's mouth opening, and the identity drift on
-/// the stable points of ours and of Blanz's displacement transfer.
+/// The per-frame measures, accumulated as the frames pass: performer's and target's mouth
+/// opening, and the identity drift on the stable points of ours and of Blanz's displacement
+/// transfer.
 struct Measures {
-  std::vector<double> source_mouth, target_mouth, ours, blanz;
+  animate::Correlation mouth;
+  double sum_ours = 0, sum_blanz = 0, largest_source_mouth = 0, largest_target_mouth = 0;
+  long count = 0;
 
   /// One frame; a frame the source alignment rejects is left out.
   void add(const netsketch::TransferContext<double>& ctx, const Face& frame, const Face& target,
@@ -161,33 +226,50 @@ struct Measures {
     Face aligned(2, frame.cols());
     netsketch::Similarity<double, 2> head;
     if (ctx.source.align(frame, aligned, head) != netsketch::Status::ok) return;
-    source_mouth.push_back(animate::mouth_opening(aligned));
-    target_mouth.push_back(animate::mouth_opening(target));
+    const double source_mouth = animate::mouth_opening(aligned);
+    const double target_mouth = animate::mouth_opening(target);
+    mouth.add(source_mouth, target_mouth);
+    largest_source_mouth = std::max(largest_source_mouth, source_mouth);
+    largest_target_mouth = std::max(largest_target_mouth, target_mouth);
     const Face transferred = ctx.target_neutral + (aligned - ctx.source.neutral_canonical());
-    blanz.push_back(animate::stable_distance(transferred, ctx.target_neutral));
-    ours.push_back(animate::stable_distance(target, target_neutral));
+    sum_blanz += animate::stable_distance(transferred, ctx.target_neutral);
+    sum_ours += animate::stable_distance(target, target_neutral);
+    ++count;
   }
 
   void summarize(Outcome& o) const {
-    for (std::size_t i = 0; i < ours.size(); ++i)
-      o.drift_ours += ours[i] / double(ours.size()), o.drift_blanz += blanz[i] / double(ours.size());
-    o.correlation = animate::correlation(source_mouth, target_mouth);
-    for (double m : source_mouth) o.largest_source_mouth = std::max(o.largest_source_mouth, m);
-    for (double m : target_mouth) o.largest_target_mouth = std::max(o.largest_target_mouth, m);
+    if (count > 0) o.drift_ours = sum_ours / double(count), o.drift_blanz = sum_blanz / double(count);
+    o.correlation = mouth.value();
+    o.largest_source_mouth = largest_source_mouth;
+    o.largest_target_mouth = largest_target_mouth;
   }
 };
 
-/// Runs the prepared transfer over every frame of the job, writing its files.
+/// The track file changed between two passes over it (its frames no longer match).
+std::runtime_error changed_while_read(const Performance& p, const std::string& what) {
+  return std::runtime_error("--track: " + p.path.string() + " changed while it was read (" + what + ")");
+}
+
+/// How many failed steps a buffered (batch) report lists one by one: its lines are kept until
+/// the job ends, so they must not grow with the track. A single run prints every one.
+constexpr long listed_failures = 100;
+
+/// Runs the prepared transfer over every frame of the job, as the track file gives them, writing
+/// its files.
 template <typename Transfer>
 Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings, Report& report) {
   const Performance& p = *job.performance;
   const auto start = Clock::now();
   Transfer transfer;
   transfer.prepare(job.inputs, settings);
+  stop_if_asked();
   Outcome outcome;
   outcome.prepare_s = seconds_since(start);
   report.out(formatted("prepared in %.2f s", outcome.prepare_s));
-  animate::Writer writer(job.out, job.sketch, job.inputs.target_neutral, Transfer::renders);
+  std::vector<std::pair<std::string, long>> known;
+  for (const SourceFrame& k : p.known) known.emplace_back(k.label, k.line);
+  animate::Writer writer(job.out, job.sketch, job.inputs.target_neutral, Transfer::renders,
+                         job.svgs, animate::key_frames(p.neutral.line, known, p.frame_count));
   auto out = transfer.make_output();
   // Before the first good frame there is nothing to repeat: start from the target's neutral.
   out.landmarks = job.inputs.target_neutral;
@@ -197,28 +279,47 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   if constexpr (Transfer::renders) warp.emplace(transfer.context());
   else outcome.folded_frames = -1;
   double step_seconds = 0;
-  for (std::size_t f = 0; f < p.frames.size(); ++f) {
+  std::string first_failure;
+  netsketch::TrackReader<double> track(p.path);
+  Face frame(2, p.neutral.face.cols());
+  for (long line = 0; line < p.frame_count; ++line) {
+    stop_if_asked();
+    if (!track.next())
+      throw changed_while_read(p, "it now ends after " + std::to_string(line) + " frames");
+    frame = track.shape();
+    if (line == p.neutral.line && frame != p.neutral.face)
+      throw changed_while_read(p, "line " + std::to_string(line + 1) + " is not the neutral frame read before");
+    const long number = static_cast<long>(track.frame());
     const auto t0 = Clock::now();
-    const netsketch::Status s = transfer.step(p.frames[f], out);
+    const netsketch::Status s = transfer.step(frame, out);
     step_seconds += seconds_since(t0);
     if (s != netsketch::Status::ok) {
+      if (outcome.failed == 0) first_failure = formatted("frame %ld: %s", number, netsketch::to_string(s));
+      if (!report.buffered() || outcome.failed < listed_failures)
+        report.err(formatted("frame %ld: %s (the last good frame is repeated)", number,
+                             netsketch::to_string(s)));
       ++outcome.failed;
-      report.err(formatted("frame %ld: %s (the last good frame is repeated)", p.numbers[f],
-                           netsketch::to_string(s)));
     }
-    writer.frame(p.numbers[f], p.frames[f], out.landmarks, out.sketch_points);
-    measures.add(transfer.context(), p.frames[f], out.landmarks, job.inputs.target_neutral);
+    writer.frame(line, number, frame, out.landmarks, out.sketch_points);
+    measures.add(transfer.context(), frame, out.landmarks, job.inputs.target_neutral);
     if (warp && s == netsketch::Status::ok) {
       outcome.folded_frames += warp->folded_points(transfer.frame().face) > 0;
       outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.frame().face));
     }
-    if (!report.buffered() && ((f + 1) % 50 == 0 || f + 1 == p.frames.size()))
-      std::fprintf(stderr, "\r  frame %zu / %zu", f + 1, p.frames.size()), std::fflush(stderr);
+    if (!report.buffered() && ((line + 1) % 50 == 0 || line + 1 == p.frame_count))
+      std::fprintf(stderr, "\r  frame %ld / %ld", line + 1, p.frame_count), std::fflush(stderr);
   }
   if (!report.buffered()) std::fprintf(stderr, "\n");
-  writer.finish(p.known, p.neutral_line, p.numbers);
-  outcome.frames = p.frames.size();
-  outcome.us_per_step = 1e6 * step_seconds / double(p.frames.size());
+  if (report.buffered() && outcome.failed > listed_failures)
+    report.err(formatted("... and %ld more failed steps (not listed)", outcome.failed - listed_failures));
+  outcome.frames = p.frame_count;
+  // Some good frames among failed ones still make an animation (the failures are listed); none
+  // would make a still sketch that only looks like a result.
+  if (outcome.failed == outcome.frames)
+    throw std::runtime_error(formatted("no frame could be animated: all %ld steps failed (the first: %s)",
+                                       outcome.failed, first_failure.c_str()));
+  writer.finish();
+  outcome.us_per_step = 1e6 * step_seconds / double(p.frame_count);
   measures.summarize(outcome);
   return outcome;
 }
@@ -235,17 +336,30 @@ Outcome animate_levels(const Job& job, const Request& r, Report& report) {
   return animate_all<HierarchicalTransfer<L1, L2, L3>>(job, s, report);
 }
 
-/// One job from start to end: the performance's choice, the animation, the measures.
+/// The files a job wrote, for its report's last line.
+std::string written_files(const Job& job) {
+  const std::string dir = job.out.string();
+  if (job.svgs.stride == 0)
+    return dir + "/landmarks.csv, contact_sheet.svg, sketch.svg, DONE (no frame SVGs: --frame-svgs none)";
+  const std::string which = job.svgs.stride == 1 ? "" : formatted(" (every %ld track lines)", job.svgs.stride);
+  return dir + "/frames/*.svg" + which + ", landmarks.csv, animation.html, contact_sheet.svg, sketch.svg, DONE";
+}
+
+/// One job from start to end: the performance's choice, the earlier run's files removed, the
+/// animation, the measures, and DONE last.
 Outcome run_job(const Job& job, const Request& r, Report& report) {
   for (const std::string& line : job.performance->choice) report.out(line);
-  fs::create_directories(job.out / "frames");
+  fs::create_directories(job.out);
+  if (const long removed = animate::remove_previous_outputs(job.out))
+    report.out(formatted("removed %ld files an earlier run left in %s", removed, job.out.string().c_str()));
   const Outcome o = r.deformation == "tps"
                         ? animate_levels<netsketch::ThinPlateSpline<double>>(job, r, report)
                         : animate_levels<netsketch::Offset<double>>(job, r, report);
-  report.out(formatted("%zu frames, %ld repeated after a failed step; %.1f us per step (the transfer "
+  report.out(formatted("%ld frames, %ld repeated after a failed step; %.1f us per step (the transfer "
                        "alone)", o.frames, o.failed, o.us_per_step));
-  report.out(formatted("mouth opening (inner lips / eye distance), target vs source: correlation %.3f",
-                       o.correlation));
+  report.out("mouth opening (inner lips / eye distance), target vs source: correlation " +
+             (o.correlation ? formatted("%.3f", *o.correlation)
+                            : std::string("undefined (the source's or the target's mouth does not move)")));
   report.out(formatted("largest mouth opening: target %.3f, source %.3f", o.largest_target_mouth,
                        o.largest_source_mouth));
   report.out(formatted("identity drift on the stable points (RMS / eye distance): ours %.4f, "
@@ -254,8 +368,10 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
     report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
                          "lag by at most %.4f eye distances", r.settings.sketch_regularization,
                          o.folded_frames, o.largest_lag));
-  report.out(formatted("wrote %s/frames/*.svg, landmarks.csv, animation.html, contact_sheet.svg, sketch.svg",
-                       job.out.string().c_str()));
+  animate::write_file(job.out / animate::done_marker,
+                      formatted("netsketch-animate: complete: %ld frames, %ld repeated after a failed step\n",
+                                o.frames, o.failed));
+  report.out("wrote " + written_files(job));
   return o;
 }
 
@@ -322,6 +438,7 @@ Request parse(int argc, char** argv) {
   r.settings.sketch_regularization =
       options.get_double("--sketch-smoothing", r.settings.sketch_regularization);
   r.max_frames = options.get_int("--max-frames", 0);
+  r.frame_svgs = options.get("--frame-svgs", "all");  // checked by frame_svgs()
   (void)options.get("--data", "");  // read by data_dir() below when no --database is given
   r.sources = options.get_all("--database");
   if (r.sources.empty()) {
@@ -347,65 +464,125 @@ Database load_database(const std::vector<std::string>& specs) {
   return db;
 }
 
-/// The line of video frame `number` among the frames read; throws naming the option.
-long line_of(const netsketch::Track<double>& track, const Performance& p, const std::string& name,
-             const std::string& number) {
-  const long n = to_long(name, number);
-  const Eigen::Index line = track.find(n);
-  if (line < 0)
-    throw std::invalid_argument(name + ": the track has no frame " + number +
-                                " (frames without a face are absent)");
-  if (static_cast<std::size_t>(line) >= p.frames.size())
-    throw std::invalid_argument(name + ": frame " + number + " is beyond --max-frames (the first " +
-                                std::to_string(p.frames.size()) + " track lines)");
-  return static_cast<long>(line);
+/// --frame-svgs: all, none, or every=N (N >= 1).
+animate::FrameSvgs frame_svgs(const std::string& text) {
+  if (text == "all") return {1};
+  if (text == "none") return {0};
+  if (text.rfind("every=", 0) == 0) {
+    const long n = to_long("--frame-svgs", text.substr(6));
+    if (n >= 1) return {n};
+  }
+  throw std::invalid_argument("--frame-svgs: expected all, none or every=N (N >= 1), got '" + text + "'");
 }
 
-/// Level 1's source examples: the neutral frame and the known-expression frames, given or chosen.
-void choose_frames(Performance& p, const netsketch::Track<double>& track, const Request& r,
-                   const netsketch::ExampleSet<double>& examples) {
-  const bool auto_neutral = r.neutral == "auto";
-  p.neutral_line = auto_neutral ? static_cast<long>(netsketch::choose_neutral_frame(p.frames, examples))
-                                : line_of(track, p, "--neutral-frame", r.neutral);
+/// The track is read more than once (the frame choice, then each job's animation), which a pipe
+/// or a terminal cannot be: only a regular file is accepted. A missing file is the reader's
+/// error (it names the file).
+void require_regular_file(const fs::path& path) {
+  if (fs::exists(path) && !fs::is_regular_file(path))
+    throw std::invalid_argument("--track: " + path.string() + " is not a regular file (the track "
+                                "is read two or three times, which a pipe cannot be: save it to a "
+                                "file first)");
+}
+
+/// A frame an option names by its number, looked for in the first pass.
+struct WantedFrame {
+  const char* option;
+  long number;
+  SourceFrame* into;
+  bool found = false;
+};
+
+/// The frames --neutral-frame and --expression-frames name (checked as numbers before any read).
+std::vector<WantedFrame> wanted_frames(Performance& p, const Request& r) {
+  if (r.neutral != "auto") p.neutral.number = to_long("--neutral-frame", r.neutral);
   for (const std::string& item : eval::split(r.known)) {
     const auto eq = item.find('=');
     if (eq == std::string::npos)
       throw std::invalid_argument("--expression-frames: expected LABEL=FRAME, got '" + item + "'");
-    const std::string label = item.substr(0, eq);
-    p.known.emplace_back(label, line_of(track, p, "--expression-frames", item.substr(eq + 1)));
+    SourceFrame k;
+    k.label = item.substr(0, eq);
+    k.number = to_long("--expression-frames", item.substr(eq + 1));
+    p.known.push_back(std::move(k));
   }
-  const auto number = [&](long line) { return p.numbers[static_cast<std::size_t>(line)]; };
-  if (r.known.empty()) {
-    const netsketch::SourceAlignment<double> source(p.frames[static_cast<std::size_t>(p.neutral_line)]);
-    const std::vector<std::string> labels = examples.labels();
-    for (const auto& c : netsketch::choose_expression_frames(source, p.frames, examples, labels)) {
-      if (c.frame >= 0)
-        p.known.emplace_back(c.label, static_cast<long>(c.frame));
-      else
-        p.choice.push_back(formatted("  %-10s no frame matches (best score %.2f): not used",
-                                     c.label.c_str(), c.score));
-    }
-  }
-  const char* how = auto_neutral ? " (chosen: nearest the database's mean neutral face)" : "";
-  p.choice.push_back(formatted("neutral frame %ld%s", number(p.neutral_line), how));
-  for (const auto& [label, line] : p.known)
-    p.choice.push_back(formatted("  %-10s frame %ld%s", label.c_str(), number(line),
-                                 r.known.empty() ? " (chosen)" : ""));
+  std::vector<WantedFrame> wanted;
+  if (r.neutral != "auto") wanted.push_back({"--neutral-frame", p.neutral.number, &p.neutral});
+  for (SourceFrame& k : p.known) wanted.push_back({"--expression-frames", k.number, &k});
+  return wanted;
 }
 
+/// Pass 1 over the track: how many lines are animated (up to --max-frames), the frames the
+/// options name, and the automatic neutral frame. Reads past --max-frames only to tell a named
+/// frame beyond it from one the track does not have.
+void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<double>& examples) {
+  std::vector<WantedFrame> wanted = wanted_frames(p, r);
+  std::optional<animate::NeutralChoice> neutral;
+  if (r.neutral == "auto") neutral.emplace(examples);
+  const long limit = r.max_frames > 0 ? r.max_frames : LONG_MAX;
+  std::size_t missing = wanted.size();
+  netsketch::TrackReader<double> track(p.path);
+  for (long line = 0; (line < limit || missing > 0) && track.next(); ++line) {
+    stop_if_asked();
+    const long number = static_cast<long>(track.frame());
+    for (WantedFrame& w : wanted)
+      if (!w.found && w.number == number) {
+        if (line >= limit)
+          throw std::invalid_argument(std::string(w.option) + ": frame " + std::to_string(number) +
+                                      " is beyond --max-frames (the first " + std::to_string(limit) +
+                                      " track lines)");
+        w.found = true, --missing;
+        w.into->line = line, w.into->face = track.shape();
+      }
+    if (line >= limit) continue;
+    p.frame_count = line + 1;
+    if (neutral) neutral->add(line, number, track.shape());
+  }
+  if (p.frame_count == 0) throw std::invalid_argument("--track: " + p.path.string() + " has no frame");
+  for (const WantedFrame& w : wanted)
+    if (!w.found)
+      throw std::invalid_argument(std::string(w.option) + ": the track has no frame " +
+                                  std::to_string(w.number) + " (frames without a face are absent)");
+  if (neutral) {
+    animate::ChosenFrame c = neutral->choose();
+    if (c.line < 0)
+      throw std::invalid_argument("--track: " + p.path.string() + ": no frame can be aligned to "
+                                  "choose the neutral frame");
+    p.neutral.line = c.line, p.neutral.number = c.number, p.neutral.face = std::move(c.face);
+  }
+}
+
+/// Pass 2: every label of the database gets the frame that best matches its mean expression
+/// change (choose_expression_frames, in bounded memory).
+void choose_expression_frames(Performance& p, const netsketch::ExampleSet<double>& examples) {
+  animate::ExpressionChoice choice(p.neutral.face, examples, examples.labels());
+  netsketch::TrackReader<double> track(p.path);
+  for (long line = 0; line < p.frame_count && track.next(); ++line) {
+    stop_if_asked();
+    choice.add(line, static_cast<long>(track.frame()), track.shape());
+  }
+  for (animate::ChosenFrame& c : choice.choose()) {
+    if (c.line >= 0)
+      p.known.push_back({c.label, c.line, c.number, std::move(c.face)});
+    else
+      p.choice.push_back(formatted("  %-10s no frame matches (best score %.2f): not used",
+                                   c.label.c_str(), c.score));
+  }
+}
+
+/// Level 1's source examples: the neutral frame and the known-expression frames, given or
+/// chosen, and the report lines that say which.
 Performance read_performance(const fs::path& path, const Request& r,
                              const netsketch::ExampleSet<double>& examples) {
-  const netsketch::Track<double> track = netsketch::read_track(path);
-  if (track.empty()) throw std::invalid_argument("--track: " + path.string() + " has no frame");
+  require_regular_file(path);
   Performance p;
   p.path = path;
-  const Eigen::Index count =
-      r.max_frames > 0 ? std::min<Eigen::Index>(r.max_frames, track.size()) : track.size();
-  for (Eigen::Index i = 0; i < count; ++i) {
-    p.frames.push_back(track.shape(i));
-    p.numbers.push_back(static_cast<long>(track.frame(i)));
-  }
-  choose_frames(p, track, r, examples);
+  scan_track(p, r, examples);
+  if (r.known.empty()) choose_expression_frames(p, examples);
+  const char* how = r.neutral == "auto" ? " (chosen: nearest the database's mean neutral face)" : "";
+  p.choice.push_back(formatted("neutral frame %ld%s", p.neutral.number, how));
+  for (const SourceFrame& k : p.known)
+    p.choice.push_back(formatted("  %-10s frame %ld%s", k.label.c_str(), k.number,
+                                 r.known.empty() ? " (chosen)" : ""));
   return p;
 }
 
@@ -419,88 +596,156 @@ Job make_job(const Performance& p, const Sketch& sketch, const Database& db) {
   job.performance = &p;
   job.sketch = sketch;
   job.inputs.database = &db;
-  job.inputs.source_neutral = p.frames[static_cast<std::size_t>(p.neutral_line)];
-  for (const auto& [label, line] : p.known) {
-    job.inputs.expression_labels.push_back(label);
-    job.inputs.source_expressions.push_back(p.frames[static_cast<std::size_t>(line)]);
+  job.inputs.source_neutral = p.neutral.face;
+  for (const SourceFrame& k : p.known) {
+    job.inputs.expression_labels.push_back(k.label);
+    job.inputs.source_expressions.push_back(k.face);
   }
   job.inputs.target_neutral = sketch.landmarks;
   job.inputs.sketch_points = sketch.stroke_points();
   return job;
 }
 
+/// A track or a sketch of a batch, or why it could not be read: a job that needs it fails, the
+/// others still run.
+template <typename T>
+struct Input {
+  std::optional<T> value;
+  std::string error;
+};
+
 /// Every track x sketch; in a batch each job writes into OUT/<track stem>__<sketch stem>/.
-std::vector<Job> make_jobs(const std::vector<Performance>& performances,
-                           const std::vector<Sketch>& sketches, const Database& db,
+std::vector<Job> make_jobs(const std::vector<Input<Performance>>& performances,
+                           const std::vector<Input<Sketch>>& sketches, const Database& db,
                            const Request& r) {
   const bool batch = performances.size() * sketches.size() > 1;
   std::vector<Job> jobs;
   std::set<std::string> names;
-  for (const Performance& p : performances)
+  for (std::size_t t = 0; t < performances.size(); ++t)
     for (std::size_t s = 0; s < sketches.size(); ++s) {
-      Job job = make_job(p, sketches[s], db);
+      const Input<Performance>& p = performances[t];
+      Job job = p.value && sketches[s].value ? make_job(*p.value, *sketches[s].value, db) : Job{};
+      job.error = !p.error.empty() ? p.error : sketches[s].error;
       job.sketch_path = r.sketches[s].first;
-      const std::string name = p.path.stem().string() + "__" + job.sketch_path.stem().string();
+      const std::string name = r.tracks[t].stem().string() + "__" + job.sketch_path.stem().string();
       if (batch && !names.insert(name).second)
         throw std::invalid_argument("--track, --sketch: two jobs would write into " +
                                     (r.out / name).string() + " (the file names' stems must differ)");
       job.name = batch ? name : "";
       job.out = batch ? r.out / name : r.out;
+      job.svgs = frame_svgs(r.frame_svgs);
       jobs.push_back(std::move(job));
     }
   return jobs;
 }
 
-void write_batch_csv(const std::vector<Job>& jobs, const std::vector<Outcome>& outcomes,
+/// What became of a job of a batch: its measures, and "ok" or "failed: " and why.
+struct JobResult {
+  Outcome outcome;
+  std::string status;
+};
+
+void write_batch_csv(const std::vector<Job>& jobs, const std::vector<JobResult>& results,
                      const Request& r) {
   netsketch::CsvTable csv({"track", "sketch", "frames", "failed_steps", "mouth_correlation",
                            "drift_ours", "drift_blanz", "folded_frames", "largest_lag", "us_per_step",
-                           "prepare_s"});
+                           "prepare_s", "status"});
   csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
+  csv.add_comment("status", "ok, or failed: why (the measures of a failed job are empty)");
+  csv.add_comment("mouth_correlation", "empty when undefined: the source's or the target's mouth does not move");
   csv.add_comment("levels", r.levels);
   csv.add_comment("deformation", r.deformation);
   csv.add_comment("sketch smoothing", examples::short_number(r.settings.sketch_regularization));
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const Outcome& o = outcomes[i];
-    csv.add_row({jobs[i].performance->path.string(), jobs[i].sketch_path.string(), o.frames, o.failed,
-                 o.correlation, o.drift_ours, o.drift_blanz, o.folded_frames, o.largest_lag,
-                 o.us_per_step, o.prepare_s});
+    const Outcome& o = results[i].outcome;
+    // Jobs run track-major: job i is track i / sketches, sketch i % sketches.
+    std::vector<netsketch::CsvField> row{r.tracks[i / r.sketches.size()].string(),
+                                         jobs[i].sketch_path.string()};
+    if (results[i].status == "ok")
+      row.insert(row.end(), {o.frames, o.failed,
+                             o.correlation ? netsketch::CsvField(*o.correlation) : netsketch::CsvField(""),
+                             o.drift_ours, o.drift_blanz, o.folded_frames, o.largest_lag, o.us_per_step,
+                             o.prepare_s});
+    else
+      row.resize(row.size() + 9, netsketch::CsvField(""));
+    row.emplace_back(results[i].status);
+    csv.add_row(std::move(row));
   }
-  csv.save(r.out / "batch.csv");
+  animate::write_file(r.out / "batch.csv", csv.str());
 }
 
-/// The jobs on all cores, each job's report printed whole when it ends; then batch.csv.
+/// One job of a batch; whatever stops it is its status, and the other jobs still run.
+JobResult run_batch_job(const Job& job, const Request& r) {
+  Report report(job.name);
+  JobResult result;
+  try {
+    if (!job.error.empty()) throw std::runtime_error(job.error);
+    stop_if_asked();
+    result.outcome = run_job(job, r, report);
+    result.status = "ok";
+  } catch (const std::exception& e) {
+    result.status = std::string("failed: ") + e.what();
+    report.err(std::string("error: ") + e.what());
+  }
+  report.flush();
+  return result;
+}
+
+/// The jobs on all cores, each job's report printed whole when it ends; then batch.csv, and DONE
+/// when every job completed. Throws when a job failed or a signal stopped the batch.
 void run_batch(const std::vector<Job>& jobs, const Request& r) {
   std::printf("batch: %zu jobs (%zu track%s x %zu sketch%s) in parallel, into %s/<track>__<sketch>/\n",
               jobs.size(), r.tracks.size(), r.tracks.size() == 1 ? "" : "s", r.sketches.size(),
               r.sketches.size() == 1 ? "" : "es", r.out.string().c_str());
   std::fflush(stdout);
-  std::vector<Outcome> outcomes(jobs.size());
-  eval::parallel_for(jobs.size(), [&](std::size_t i) {
-    Report report(jobs[i].name);
-    try {
-      outcomes[i] = run_job(jobs[i], r, report);
-    } catch (const std::exception& e) {
-      report.flush();
-      throw std::runtime_error(jobs[i].name + ": " + e.what());
-    }
-    report.flush();
-  });
-  write_batch_csv(jobs, outcomes, r);
+  std::vector<JobResult> results(jobs.size());
+  eval::parallel_for(jobs.size(), [&](std::size_t i) { results[i] = run_batch_job(jobs[i], r); });
+  write_batch_csv(jobs, results, r);
   std::printf("wrote %s\n", (r.out / "batch.csv").string().c_str());
+  stop_if_asked();
+  std::size_t failed = 0;
+  for (const JobResult& result : results) failed += result.status != "ok";
+  if (failed > 0)
+    throw std::runtime_error(formatted("%zu of %zu jobs failed (batch.csv's status column says why)",
+                                       failed, jobs.size()));
+  animate::write_file(r.out / animate::done_marker,
+                      formatted("netsketch-animate: complete: %zu jobs\n", jobs.size()));
+}
+
+/// Reads the batch's inputs; an input that cannot be read fails only the jobs that need it.
+template <typename T, typename Read>
+std::vector<Input<T>> read_inputs(std::size_t count, bool batch, Read read) {
+  std::vector<Input<T>> inputs(count);
+  eval::parallel_for(count, [&](std::size_t i) {
+    if (!batch) return void(inputs[i].value = read(i));
+    try {
+      inputs[i].value = read(i);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      inputs[i].error = e.what();
+    }
+  });
+  return inputs;
 }
 
 int run(int argc, char** argv) {
   const Request r = parse(argc, argv);
+  (void)frame_svgs(r.frame_svgs);  // checked before the run
+  const bool batch = r.tracks.size() * r.sketches.size() > 1;
+  fs::create_directories(r.out);
+  if (const long removed = animate::remove_previous_outputs(r.out))
+    std::printf("removed %ld files an earlier run left in %s\n", removed, r.out.string().c_str());
   const Database db = load_database(r.sources);
-  std::vector<Performance> performances(r.tracks.size());
-  eval::parallel_for(r.tracks.size(), [&](std::size_t i) {
-    performances[i] = read_performance(r.tracks[i], r, db.examples());
+  stop_if_asked();
+  const auto performances = read_inputs<Performance>(r.tracks.size(), batch, [&](std::size_t i) {
+    return read_performance(r.tracks[i], r, db.examples());
   });
-  std::vector<Sketch> sketches;
-  for (const auto& [sketch, landmarks] : r.sketches) sketches.push_back(read_sketch(sketch, landmarks));
+  const auto sketches = read_inputs<Sketch>(r.sketches.size(), batch, [&](std::size_t i) {
+    return read_sketch(r.sketches[i].first, r.sketches[i].second);
+  });
   const std::vector<Job> jobs = make_jobs(performances, sketches, db, r);
-  if (jobs.size() > 1) {
+  if (batch) {
     run_batch(jobs, r);
     return 0;
   }
@@ -512,8 +757,13 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  handle_signals();
   try {
     return run(argc, argv);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "\nnetsketch-animate: %s: stopped; the outputs are incomplete (no %s "
+                 "written)\n", e.what(), animate::done_marker);
+    return 128 + e.signal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "netsketch-animate: error: %s\n", e.what());
     return 1;

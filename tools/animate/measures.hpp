@@ -9,7 +9,9 @@
 #include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace animate {
@@ -22,18 +24,40 @@ inline double mouth_opening(const Face& f) {
   return (f.col(66) - f.col(62)).norm() / (f.col(45) - f.col(36)).norm();
 }
 
-inline double correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  const double n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
+/// Pearson's correlation of two series, accumulated one pair at a time (Welford's updates: no
+/// series is kept, and no large sums cancel). Undefined when either series does not move: a
+/// standard deviation at or below `still` (the series' own units) is taken for no movement. A
+/// static track's mouth still "moves" by rounding noise (about 1e-15 of the eye distance, grown
+/// at most a thousandfold through the transfer), and the correlation of that noise is any number
+/// in [-1, 1]: with mouth openings in eye distances, the default 1e-9 sits far above that noise
+/// and far below any real movement (a tracker's 0.01 px on a 100 px eye distance is 1e-4).
+class Correlation {
+ public:
+  explicit Correlation(double still = 1e-9) : still_(still) {}
+
+  void add(double a, double b) {
+    ++n_;
+    const double da = a - mean_a_, db = b - mean_b_;
+    mean_a_ += da / double(n_);
+    mean_b_ += db / double(n_);
+    saa_ += da * (a - mean_a_);
+    sbb_ += db * (b - mean_b_);
+    sab_ += da * (b - mean_b_);
   }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
-}
+
+  /// The correlation, or nothing when it is undefined (fewer than two pairs, or a still series).
+  std::optional<double> value() const {
+    if (n_ < 2) return std::nullopt;
+    const double n = double(n_);
+    if (std::sqrt(saa_ / n) <= still_ || std::sqrt(sbb_ / n) <= still_) return std::nullopt;
+    return std::clamp(sab_ / std::sqrt(saa_ * sbb_), -1.0, 1.0);
+  }
+
+ private:
+  double still_;
+  long n_ = 0;
+  double mean_a_ = 0, mean_b_ = 0, saa_ = 0, sbb_ = 0, sab_ = 0;
+};
 
 /// RMS distance, after a similarity fitted on the stable points, between a face and a reference
 /// face on the points that move least with expression, relative to the reference's eye distance:

@@ -1,6 +1,6 @@
 /// @file
 /// Per-frame landmark tracks (`frame x0 y0 ... x67 y67`, one line per frame with a face): the
-/// Track type, its reader and its writer.
+/// Track type, a streaming reader (one frame at a time), the whole-track reader and the writer.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <memory>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -118,78 +119,147 @@ class Track {
 /// enforce it on every other line).
 inline constexpr Eigen::Index infer_landmark_count = -1;
 
-/// Reads a track from `in`; `name` is the file name used in messages. Every line is
-/// `frame x0 y0 ... x{N-1} y{N-1}` (N = landmark_count, or inferred); blank lines are skipped; an
-/// input without frame lines gives an empty track. Throws netsketch::parse_error (file, line, what
-/// was expected and what was found) for: a wrong token count ("expected 137 numbers (frame + 68
-/// x,y pairs), got 135"), a frame index that is not a non-negative integer or not greater than
-/// the previous one, a non-numeric or NaN/infinite coordinate. Throws netsketch::invalid_argument
-/// for a landmark_count that is neither positive nor infer_landmark_count. Allocates the track.
+/// Reads a track one frame line at a time, in memory that does not grow with the track (one
+/// line, one frame): for tracks too long to hold, and for passes that keep only what they need.
+/// The format, the checks and the messages are read_track's (read_track is built on it): every
+/// line is `frame x0 y0 ... x{N-1} y{N-1}` (N = landmark_count, or inferred from the first frame
+/// line); blank lines are skipped. next() throws netsketch::parse_error (file, line, what was
+/// expected and what was found) for: a wrong token count ("expected 137 numbers (frame + 68 x,y
+/// pairs), got 135"), a frame index that is not a non-negative integer or not greater than the
+/// previous one, a non-numeric or NaN/infinite coordinate. The constructors throw
+/// netsketch::invalid_argument for a landmark_count that is neither positive nor
+/// infer_landmark_count, and the file form a parse_error at line 0 for a file that cannot be
+/// opened. Allocates while the longest line grows its buffers, then nothing.
 template <typename Scalar = double>
-Track<Scalar> read_track(std::istream& in, const std::string& name,
-                         Eigen::Index landmark_count = 68) {
-  if (landmark_count <= 0 && landmark_count != infer_landmark_count)
-    detail::raise_invalid_argument("landmark_count: expected a positive number or "
-                                   "infer_landmark_count, got " + std::to_string(landmark_count),
-                                   Status::invalid_parameter);
-  detail::LineReader reader(in);
-  std::string line;
-  std::vector<std::string_view> tok;
-  std::vector<typename Track<Scalar>::FrameIndex> frames;
-  std::vector<Scalar> xy;
-  long previous_line = 0;
-  const auto fail = [&](const std::string& what) {
-    detail::raise_parse_error(name, reader.line(), what);
-  };
+class TrackReader {
+ public:
+  using FrameIndex = typename Track<Scalar>::FrameIndex;
 
-  while (reader.next(line)) {
-    detail::split_tokens(line, tok);
-    if (tok.empty()) continue;
-    if (landmark_count == infer_landmark_count) {
-      if (tok.size() < 3 || tok.size() % 2 == 0)
-        fail("expected an odd number of numbers (frame + x,y pairs) to infer the landmark "
-             "count, got " + std::to_string(tok.size()));
-      landmark_count = static_cast<Eigen::Index>((tok.size() - 1) / 2);
+  /// Reads from `in` (which must outlive the reader); `name` is the file name used in messages.
+  TrackReader(std::istream& in, std::string name, Eigen::Index landmark_count = 68)
+      : reader_(in), name_(std::move(name)), landmark_count_(checked_count(landmark_count)) {}
+
+  /// Reads `file` (messages name it).
+  explicit TrackReader(const std::filesystem::path& file, Eigen::Index landmark_count = 68)
+      : file_(std::make_unique<std::ifstream>(file)), reader_(*file_), name_(file.string()) {
+    if (!*file_) detail::raise_parse_error(name_, 0, "cannot open the file for reading");
+    landmark_count_ = checked_count(landmark_count);
+  }
+
+  /// The next frame line into frame() and shape(); false at the end of the input.
+  bool next() {
+    while (reader_.next(line_)) {
+      detail::split_tokens(line_, tokens_);
+      if (tokens_.empty()) continue;
+      parse_line();
+      ++frames_read_;
+      return true;
     }
-    const std::size_t expected = 1 + 2 * static_cast<std::size_t>(landmark_count);
-    if (tok.size() != expected)
-      fail("expected " + std::to_string(expected) + " numbers (frame + " +
-           std::to_string(landmark_count) + " x,y pairs), got " + std::to_string(tok.size()));
+    return false;
+  }
 
-    typename Track<Scalar>::FrameIndex frame = 0;
-    if (!detail::parse_number(tok[0], frame) || frame < 0)
-      fail("expected a non-negative integer frame index, found " + detail::shown(tok[0]));
-    if (!frames.empty() && frame <= frames.back())
+  /// The video frame index of the frame last read.
+  FrameIndex frame() const noexcept { return frame_; }
+  /// The frame last read as a 2 x N shape, a view into the reader (valid until the next next()).
+  Eigen::Map<const Shape<Scalar>> shape() const noexcept {
+    return Eigen::Map<const Shape<Scalar>>(xy_.data(), 2, landmark_count());
+  }
+  /// Landmarks per frame (N); 0 while an inferred count has seen no frame line.
+  Eigen::Index landmark_count() const noexcept {
+    return landmark_count_ == infer_landmark_count ? 0 : landmark_count_;
+  }
+  /// Frame lines read so far.
+  Eigen::Index frames_read() const noexcept { return frames_read_; }
+  /// The file name used in messages.
+  const std::string& name() const noexcept { return name_; }
+
+ private:
+  static Eigen::Index checked_count(Eigen::Index landmark_count) {
+    if (landmark_count <= 0 && landmark_count != infer_landmark_count)
+      detail::raise_invalid_argument("landmark_count: expected a positive number or "
+                                     "infer_landmark_count, got " + std::to_string(landmark_count),
+                                     Status::invalid_parameter);
+    return landmark_count;
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    detail::raise_parse_error(name_, reader_.line(), what);
+  }
+
+  void parse_line() {
+    if (landmark_count_ == infer_landmark_count) {
+      if (tokens_.size() < 3 || tokens_.size() % 2 == 0)
+        fail("expected an odd number of numbers (frame + x,y pairs) to infer the landmark "
+             "count, got " + std::to_string(tokens_.size()));
+      landmark_count_ = static_cast<Eigen::Index>((tokens_.size() - 1) / 2);
+    }
+    const std::size_t expected = 1 + 2 * static_cast<std::size_t>(landmark_count_);
+    if (tokens_.size() != expected)
+      fail("expected " + std::to_string(expected) + " numbers (frame + " +
+           std::to_string(landmark_count_) + " x,y pairs), got " + std::to_string(tokens_.size()));
+
+    FrameIndex frame = 0;
+    if (!detail::parse_number(tokens_[0], frame) || frame < 0)
+      fail("expected a non-negative integer frame index, found " + detail::shown(tokens_[0]));
+    if (frames_read_ > 0 && frame <= frame_)
       fail("frame " + std::to_string(frame) + " does not come after frame " +
-           std::to_string(frames.back()) + " (line " + std::to_string(previous_line) +
+           std::to_string(frame_) + " (line " + std::to_string(previous_line_) +
            "): frame indices must be strictly increasing");
 
-    for (std::size_t k = 1; k < tok.size(); ++k) {
+    xy_.resize(expected - 1);
+    for (std::size_t k = 1; k < tokens_.size(); ++k) {
       const std::size_t landmark = (k - 1) / 2;
       const char* axis = (k % 2 == 1) ? "x" : "y";
       Scalar v{};
-      if (!detail::parse_number(tok[k], v))
+      if (!detail::parse_number(tokens_[k], v))
         fail(std::string(axis) + std::to_string(landmark) + ": expected a number, found " +
-             detail::shown(tok[k]));
+             detail::shown(tokens_[k]));
       if (!std::isfinite(v))
         fail(std::string(axis) + std::to_string(landmark) + " is not finite (" +
-             detail::shown(tok[k]) + ")");
-      xy.push_back(v);
+             detail::shown(tokens_[k]) + ")");
+      xy_[k - 1] = v;
     }
-    frames.push_back(frame);
-    previous_line = reader.line();
+    frame_ = frame;
+    previous_line_ = reader_.line();
   }
 
-  if (landmark_count == infer_landmark_count) landmark_count = 0;  // no frame lines at all
+  std::unique_ptr<std::ifstream> file_;  // the file form's own stream, before reader_ uses it
+  detail::LineReader reader_;
+  std::string name_;
+  Eigen::Index landmark_count_ = 68;
+  std::string line_;
+  std::vector<std::string_view> tokens_;
+  std::vector<Scalar> xy_;
+  FrameIndex frame_ = 0;
+  Eigen::Index frames_read_ = 0;
+  long previous_line_ = 0;
+};
+
+/// Reads a whole track from `in`; `name` is the file name used in messages. The format, checks
+/// and messages are TrackReader's; an input without frame lines gives an empty track. Throws
+/// netsketch::parse_error, and netsketch::invalid_argument for a landmark_count that is neither
+/// positive nor infer_landmark_count. Allocates the track.
+template <typename Scalar = double>
+Track<Scalar> read_track(std::istream& in, const std::string& name,
+                         Eigen::Index landmark_count = 68) {
+  TrackReader<Scalar> reader(in, name, landmark_count);
+  std::vector<typename Track<Scalar>::FrameIndex> frames;
+  std::vector<Scalar> xy;
+  while (reader.next()) {
+    frames.push_back(reader.frame());
+    const auto shape = reader.shape();
+    xy.insert(xy.end(), shape.data(), shape.data() + shape.size());
+  }
+  const Eigen::Index n = reader.landmark_count();  // 0 for an inferred count without frame lines
   const auto count = static_cast<Eigen::Index>(frames.size());
-  if (count == 0) return Track<Scalar>(landmark_count);
+  if (count == 0) return Track<Scalar>(landmark_count == infer_landmark_count ? 0 : landmark_count);
   typename Track<Scalar>::Coordinates coordinates =
-      Eigen::Map<const typename Track<Scalar>::Coordinates>(xy.data(), 2 * landmark_count, count);
+      Eigen::Map<const typename Track<Scalar>::Coordinates>(xy.data(), 2 * n, count);
   return Track<Scalar>(std::move(frames), std::move(coordinates));
 }
 
-/// Reads a track file (see the istream form; messages name `file`). A file that cannot be opened
-/// is a parse_error at line 0. Allocates; throws netsketch::parse_error.
+/// Reads a whole track file (see the istream form; messages name `file`). A file that cannot be
+/// opened is a parse_error at line 0. Allocates; throws netsketch::parse_error.
 template <typename Scalar = double>
 Track<Scalar> read_track(const std::filesystem::path& file, Eigen::Index landmark_count = 68) {
   std::ifstream in(file);
