@@ -8,6 +8,7 @@ file(GLOB_RECURSE NETSKETCH_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/deformation/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
 target_link_libraries(netsketch_tests PRIVATE netsketch::netsketch doctest::doctest)

@@ -36,6 +36,26 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_svg_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_svg.cmake)
+  # Outputs that never look complete when they are not (each script says what it checks): a
+  # rerun into a used --out, a write error, SIGINT/SIGTERM, a batch with a failing job, a run
+  # whose every step fails, a static track's undefined correlation, and a 10^6-frame track
+  # under a 1.5 GB memory limit.
+  foreach(check rerun write_error batch_failure no_good_step static)
+    add_test(NAME tool_animate_${check}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
+              -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_${check}_out
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_${check}.cmake)
+  endforeach()
+  add_test(NAME tool_animate_interrupt
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_interrupt.sh
+            $<TARGET_FILE:netsketch-animate> ${NETSKETCH_DATA_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/animate_interrupt_out)
+  add_test(NAME tool_animate_long
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_long_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_long.cmake)
+  # 550 MB of track and 50 MB of landmarks on disk, both cores busy: alone, with room.
+  set_tests_properties(tool_animate_long PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
 endif()
 
 # netsketch-track (tools/track): the video front end, built only when dlib and OpenCV are

@@ -139,4 +139,7 @@ TEST_CASE("io/csv: save writes the file, and names it when it cannot") {
   const fs::path bad("/nonexistent_dir_netsketch/table.csv");
   CHECK_THROWS_WITH_AS(t.save(bad), (bad.string() + ": cannot open the file for writing").c_str(),
                        std::runtime_error);
+  // A full disk: the small table only reaches the device at the close, which is checked.
+  if (fs::exists("/dev/full"))
+    CHECK_THROWS_WITH_AS(t.save("/dev/full"), "/dev/full: writing failed", std::runtime_error);
 }

@@ -283,11 +283,11 @@ TEST_CASE("track: TrackReader yields read_track's frames one at a time") {
 
 TEST_CASE("track: TrackReader's constructors check like read_track") {
   const fs::path missing = fs::temp_directory_path() / "netsketch_test_no_such_track.txt";
-  CHECK_THROWS_WITH_AS(netsketch::TrackReader<>(missing),
+  CHECK_THROWS_WITH_AS(netsketch::TrackReader<>{missing},
                        (missing.string() + ":0: cannot open the file for reading").c_str(),
                        netsketch::parse_error);
   std::istringstream in(line(0));
-  CHECK_THROWS_WITH_AS(netsketch::TrackReader<>(in, "x", 0),
+  CHECK_THROWS_WITH_AS((netsketch::TrackReader<>{in, "x", 0}),
                        "landmark_count: expected a positive number or infer_landmark_count, got 0",
                        netsketch::invalid_argument);
   std::istringstream bad(line(0) + "oops\n");

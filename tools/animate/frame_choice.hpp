@@ -50,11 +50,13 @@ struct ChosenFrame {
 /// and wins the ties it would win in the whole track.
 class NeutralChoice {
  public:
-  explicit NeutralChoice(const netsketch::ExampleSet<double>& examples) : examples_(examples) {}
+  explicit NeutralChoice(const netsketch::ExampleSet<double>& examples,
+                         std::size_t chunk_frames = choice_chunk_frames)
+      : examples_(examples), chunk_frames_(chunk_frames) {}
 
   void add(long line, long number, Face face) {
     chunk_.add(line, number, std::move(face));
-    if (chunk_.size() == choice_chunk_frames) reduce();
+    if (chunk_.size() >= chunk_frames_) reduce();
   }
 
   /// The chosen frame (line -1 when no frame could be aligned).
@@ -75,6 +77,7 @@ class NeutralChoice {
   }
 
   const netsketch::ExampleSet<double>& examples_;
+  std::size_t chunk_frames_;
   LinedFrames chunk_;
 };
 
@@ -87,13 +90,13 @@ class NeutralChoice {
 class ExpressionChoice {
  public:
   ExpressionChoice(const Face& neutral, const netsketch::ExampleSet<double>& examples,
-                   std::vector<std::string> labels)
+                   std::vector<std::string> labels, std::size_t chunk_frames = choice_chunk_frames)
       : source_(neutral), examples_(examples), labels_(std::move(labels)),
-        candidates_(labels_.size()) {}
+        chunk_frames_(chunk_frames), candidates_(labels_.size()) {}
 
   void add(long line, long number, Face face) {
     chunk_.add(line, number, std::move(face));
-    if (chunk_.size() == choice_chunk_frames) reduce();
+    if (chunk_.size() >= chunk_frames_) reduce();
   }
 
   /// A frame per label, in the labels' order.
@@ -156,6 +159,7 @@ class ExpressionChoice {
   netsketch::SourceAlignment<double> source_;
   const netsketch::ExampleSet<double>& examples_;
   std::vector<std::string> labels_;
+  std::size_t chunk_frames_;
   std::vector<LinedFrames> candidates_;  // per label, at most L, in track order
   LinedFrames chunk_;
 };

@@ -63,8 +63,10 @@ const char* usage =
     "  DIR/<track stem>__<sketch stem>/ (the files of a single job), with one row per job in\n"
     "  DIR/batch.csv. Every track gets its own automatic neutral and expression frames\n"
     "  (--neutral-frame and --expression-frames are frame numbers of a single track).\n"
-    "  --frame-svgs all|none|every=N: which track lines get frames/frame_NNNNN.svg (default all;\n"
-    "  every=N: lines 0, N, 2N, ...); animation.html plays those (none: no page). Memory stays\n"
+    "  --frame-step N: animate track lines 0, N, 2N, ... and the neutral and known-expression\n"
+    "  lines (default 1: every line); the automatic choice still looks at every line.\n"
+    "  --frame-svgs all|none|every=N: which animated lines get frames/frame_NNNNN.svg (default\n"
+    "  all; every=N: lines 0, N, 2N, ...); animation.html plays those (none: no page). Memory stays\n"
     "  flat in the track's length: the frames are read from the file as they are needed (two or\n"
     "  three times: the track must be a regular file, not a pipe).\n"
     "  Outputs: a run first removes what an earlier run of this tool left in DIR (its own names\n"
@@ -138,6 +140,7 @@ struct Request {
   netsketch::TransferSettings settings;
   long max_frames = 0;
   std::string frame_svgs;
+  long frame_step = 1;
 };
 
 /// The signal that asked the run to stop (SIGINT or SIGTERM), 0 while none did. The passes over
@@ -198,6 +201,7 @@ struct Job {
   Sketch sketch;
   netsketch::TransferInputs<double> inputs;
   animate::FrameSvgs svgs;
+  long frame_step = 1;  // --frame-step
   std::string error;  // why the job cannot run (its track or sketch could not be read), else ""
 };
 
@@ -268,8 +272,12 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   report.out(formatted("prepared in %.2f s", outcome.prepare_s));
   std::vector<std::pair<std::string, long>> known;
   for (const SourceFrame& k : p.known) known.emplace_back(k.label, k.line);
-  animate::Writer writer(job.out, job.sketch, job.inputs.target_neutral, Transfer::renders,
-                         job.svgs, animate::key_frames(p.neutral.line, known, p.frame_count));
+  const auto animated = [&](long line) {
+    return line % job.frame_step == 0 || line == p.neutral.line ||
+           std::any_of(known.begin(), known.end(), [&](const auto& k) { return k.second == line; });
+  };
+  animate::Writer writer(job.out, job.sketch, job.inputs.target_neutral, Transfer::renders, job.svgs,
+                         animate::key_frames(p.neutral.line, known, p.frame_count, job.frame_step));
   auto out = transfer.make_output();
   // Before the first good frame there is nothing to repeat: start from the target's neutral.
   out.landmarks = job.inputs.target_neutral;
@@ -288,7 +296,9 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
       throw changed_while_read(p, "it now ends after " + std::to_string(line) + " frames");
     frame = track.shape();
     if (line == p.neutral.line && frame != p.neutral.face)
-      throw changed_while_read(p, "line " + std::to_string(line + 1) + " is not the neutral frame read before");
+      throw changed_while_read(p, "frame " + std::to_string(track.frame()) + " is not the neutral frame read before");
+    if (!animated(line)) continue;
+    ++outcome.frames;
     const long number = static_cast<long>(track.frame());
     const auto t0 = Clock::now();
     const netsketch::Status s = transfer.step(frame, out);
@@ -312,14 +322,13 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   if (!report.buffered()) std::fprintf(stderr, "\n");
   if (report.buffered() && outcome.failed > listed_failures)
     report.err(formatted("... and %ld more failed steps (not listed)", outcome.failed - listed_failures));
-  outcome.frames = p.frame_count;
   // Some good frames among failed ones still make an animation (the failures are listed); none
   // would make a still sketch that only looks like a result.
   if (outcome.failed == outcome.frames)
     throw std::runtime_error(formatted("no frame could be animated: all %ld steps failed (the first: %s)",
                                        outcome.failed, first_failure.c_str()));
   writer.finish();
-  outcome.us_per_step = 1e6 * step_seconds / double(p.frame_count);
+  outcome.us_per_step = 1e6 * step_seconds / double(outcome.frames);
   measures.summarize(outcome);
   return outcome;
 }
@@ -355,8 +364,10 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
   const Outcome o = r.deformation == "tps"
                         ? animate_levels<netsketch::ThinPlateSpline<double>>(job, r, report)
                         : animate_levels<netsketch::Offset<double>>(job, r, report);
-  report.out(formatted("%ld frames, %ld repeated after a failed step; %.1f us per step (the transfer "
-                       "alone)", o.frames, o.failed, o.us_per_step));
+  const std::string of_lines = job.frame_step == 1 ? "" : formatted(" (every %ld of %ld track lines, "
+      "and the source frames)", job.frame_step, job.performance->frame_count);
+  report.out(formatted("%ld frames%s, %ld repeated after a failed step; %.1f us per step (the "
+                       "transfer alone)", o.frames, of_lines.c_str(), o.failed, o.us_per_step));
   report.out("mouth opening (inner lips / eye distance), target vs source: correlation " +
              (o.correlation ? formatted("%.3f", *o.correlation)
                             : std::string("undefined (the source's or the target's mouth does not move)")));
@@ -439,6 +450,7 @@ Request parse(int argc, char** argv) {
       options.get_double("--sketch-smoothing", r.settings.sketch_regularization);
   r.max_frames = options.get_int("--max-frames", 0);
   r.frame_svgs = options.get("--frame-svgs", "all");  // checked by frame_svgs()
+  r.frame_step = options.get_int("--frame-step", 1);  // checked by check_frame_step()
   (void)options.get("--data", "");  // read by data_dir() below when no --database is given
   r.sources = options.get_all("--database");
   if (r.sources.empty()) {
@@ -634,6 +646,7 @@ std::vector<Job> make_jobs(const std::vector<Input<Performance>>& performances,
       job.name = batch ? name : "";
       job.out = batch ? r.out / name : r.out;
       job.svgs = frame_svgs(r.frame_svgs);
+      job.frame_step = r.frame_step;
       jobs.push_back(std::move(job));
     }
   return jobs;
@@ -732,6 +745,8 @@ std::vector<Input<T>> read_inputs(std::size_t count, bool batch, Read read) {
 int run(int argc, char** argv) {
   const Request r = parse(argc, argv);
   (void)frame_svgs(r.frame_svgs);  // checked before the run
+  if (r.frame_step < 1)
+    throw std::invalid_argument("--frame-step: expected an integer >= 1, got " + std::to_string(r.frame_step));
   const bool batch = r.tracks.size() * r.sketches.size() > 1;
   fs::create_directories(r.out);
   if (const long removed = animate::remove_previous_outputs(r.out))

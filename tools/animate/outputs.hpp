@@ -139,14 +139,15 @@ struct KeyFrame {
   Points sketch_points;
 };
 
-/// The contact sheet's frames: the neutral, the known expressions and evenly spaced ones, in time
-/// order (one per line: of two on a line, the label that sorts first).
+/// The contact sheet's frames: the neutral, the known expressions and evenly spaced ones (on
+/// lines animated with --frame-step `step`), in time order (one per line: of two on a line, the
+/// label that sorts first).
 inline std::vector<KeyFrame> key_frames(long neutral_line,
                                         const std::vector<std::pair<std::string, long>>& known,
-                                        long frame_count) {
+                                        long frame_count, long step = 1) {
   std::vector<std::pair<long, std::string>> keys{{neutral_line, "neutral"}};
   for (const auto& [label, line] : known) keys.emplace_back(line, label);
-  for (int i = 1; i <= 4; ++i) keys.emplace_back(i * (frame_count - 1) / 5, "");
+  for (int i = 1; i <= 4; ++i) keys.emplace_back(i * (frame_count - 1) / 5 / step * step, "");
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), keys.end());
   std::vector<KeyFrame> out;

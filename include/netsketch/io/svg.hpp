@@ -99,10 +99,13 @@ class SvgDocument {
     return s.str();
   }
 
+  /// Writes str() to `file` (replacing it). The close is checked too: a small document sits in
+  /// the stream's buffer until then, so a full disk shows only there.
   void save(const std::filesystem::path& file) const {
     std::ofstream out(file);
     if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
     out << str();
+    out.close();
     if (!out) throw std::runtime_error(file.string() + ": write failed");
   }
 

@@ -1,0 +1,49 @@
+# ctest: memory flat in the track's length. A track of 10^6 frames (pyfeat_man's 72 lines
+# repeated with increasing frame numbers, about 550 MB, generated here and removed after) under
+# a 1.5 GB address-space limit (ulimit -v): the old tool, which held the whole track and every
+# frame's rows, needed about 25 KB per frame (25 GB here). The frame choice streams all 10^6
+# frames (twice); to keep CI fast the animation takes every 50th line (--frame-step 50: 20 000
+# frames, each still read) and writes no frame SVG (--frame-svgs none). Must complete: exit 0,
+# DONE, the frame choice of pyfeat_man's own frames, landmarks.csv with a row per animated frame.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+string(TIMESTAMP start "%s")
+set(track ${OUT}/million.lm68.txt)
+execute_process(
+  COMMAND awk -v n=1000000
+          "{ rest[NR - 1] = substr($0, index($0, \" \")) } END { for (i = 0; i < n; i++) print i rest[i % NR] }"
+          ${DATA}/tracks/pyfeat_man.lm68.txt
+  OUTPUT_FILE ${track} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cannot generate ${track} (${rc})")
+endif()
+execute_process(
+  COMMAND bash -c "ulimit -v 1500000; exec \"$0\" \"$@\"" ${EXE} --track ${track}
+          --sketch ${DATA}/london/sketch/001.tem --landmarks ${DATA}/london/neutral/001.pts
+          --data ${DATA} --levels 1 --frame-step 50 --frame-svgs none --out ${OUT}/run
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(TIMESTAMP end "%s")
+math(EXPR seconds "${end} - ${start}")
+string(REGEX REPLACE "[^\n]*\r" "" err "${err}")  # the progress line
+message("${out}${err}\n(${seconds} s with the track's generation)")
+file(REMOVE ${track})
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "netsketch-animate on 10^6 frames under a 1.5 GB limit failed (${rc})")
+endif()
+if(NOT EXISTS ${OUT}/run/DONE)
+  message(FATAL_ERROR "no DONE")
+endif()
+# The chosen frames are pyfeat_man's own (its choice on 72 frames: neutral 71, sadness 2).
+if(NOT out MATCHES "neutral frame 71 " OR NOT out MATCHES "sadness +frame 2 ")
+  message(FATAL_ERROR "unexpected frame choice")
+endif()
+if(NOT out MATCHES "([0-9]+) frames \\(every 50 of 1000000 track lines")
+  message(FATAL_ERROR "no report of the animated frames")
+endif()
+set(animated ${CMAKE_MATCH_1})
+file(STRINGS ${OUT}/run/landmarks.csv rows REGEX "^[0-9]")
+list(LENGTH rows row_count)
+if(NOT row_count EQUAL animated OR animated LESS 20000)
+  message(FATAL_ERROR "landmarks.csv: ${row_count} rows for ${animated} animated frames")
+endif()
+file(REMOVE_RECURSE ${OUT})
