@@ -258,6 +258,20 @@ std::runtime_error changed_while_read(const Performance& p, const std::string& w
 /// the job ends, so they must not grow with the track. A single run prints every one.
 constexpr long listed_failures = 100;
 
+/// A single run's "\r  frame N / M" line on stderr, ended by a line break however the frame loop
+/// ends, so that an error after it starts on its own line.
+struct ProgressLine {
+  bool shown = false;
+  void show(long done, long total) {
+    std::fprintf(stderr, "\r  frame %ld / %ld", done, total);
+    std::fflush(stderr);
+    shown = true;
+  }
+  ~ProgressLine() {
+    if (shown) std::fprintf(stderr, "\n");
+  }
+};
+
 /// Runs the prepared transfer over every frame of the job, as the track file gives them, writing
 /// its files.
 template <typename Transfer>
@@ -290,6 +304,7 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   std::string first_failure;
   netsketch::TrackReader<double> track(p.path);
   Face frame(2, p.neutral.face.cols());
+  ProgressLine progress;
   for (long line = 0; line < p.frame_count; ++line) {
     stop_if_asked();
     if (!track.next())
@@ -317,9 +332,8 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
       outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.frame().face));
     }
     if (!report.buffered() && ((line + 1) % 50 == 0 || line + 1 == p.frame_count))
-      std::fprintf(stderr, "\r  frame %ld / %ld", line + 1, p.frame_count), std::fflush(stderr);
+      progress.show(line + 1, p.frame_count);
   }
-  if (!report.buffered()) std::fprintf(stderr, "\n");
   if (report.buffered() && outcome.failed > listed_failures)
     report.err(formatted("... and %ld more failed steps (not listed)", outcome.failed - listed_failures));
   // Some good frames among failed ones still make an animation (the failures are listed); none
