@@ -239,6 +239,33 @@ TEST_CASE("track: malformed lines name the file, the line and the problem") {
   }
 }
 
+TEST_CASE("track: a finite coordinate beyond max_coordinate is refused where it is read") {
+  // A finite 1e308 passes a finiteness check, then every frame fails downstream; the reader must
+  // say which line has it (the other readers' limit, netsketch::max_coordinate).
+  std::string l = line(1);
+  const auto at = l.find(" 1007 ");  // y3 of frame 1
+  REQUIRE(at != std::string::npos);
+  l.replace(at, 6, " 1e308 ");
+  expect_error(line(0) + l, 2, "y3 = '1e308' is outside [-1e+06, 1e+06] px");
+  l = line(0);
+  l.replace(l.find(' '), 2, " -1000001");  // x0
+  expect_error(l, 1, "x0 = '-1000001");
+  // The limit itself is accepted.
+  l = line(0);
+  l.replace(l.find(' '), 2, " 1e6");
+  const TempFile ok("edge.lm68.txt", l);
+  CHECK(netsketch::read_track(ok.path()).coordinates()(0, 0) == 1e6);
+}
+
+TEST_CASE("track: a directory is not a file") {
+  const fs::path dir = fs::temp_directory_path() / "netsketch_test_track_dir";
+  fs::create_directories(dir);
+  const std::string expected = dir.string() + ":0: is a directory, expected a file";
+  CHECK_THROWS_WITH_AS(netsketch::read_track(dir), expected.c_str(), netsketch::parse_error);
+  CHECK_THROWS_WITH_AS(netsketch::TrackReader<> reader{dir}, expected.c_str(), netsketch::parse_error);
+  fs::remove(dir);
+}
+
 TEST_CASE("track: a file that cannot be opened, and the stream form's name") {
   const fs::path missing = fs::temp_directory_path() / "netsketch_test_no_such_track.txt";
   CHECK_THROWS_WITH_AS(netsketch::read_track(missing),
