@@ -35,6 +35,7 @@
 #include <netsketch/pipeline/component_level.hpp>
 #include <netsketch/pipeline/correspondence_spline.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/render_level.hpp>
 #include <netsketch/pipeline/sketch.hpp>

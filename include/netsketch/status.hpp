@@ -19,6 +19,7 @@ enum class Status {
   not_converged,      ///< the iteration limit was reached (a safeguard; the methods are finite)
   invalid_parameter,  ///< a setting outside its domain (negative tolerance, K = 0, ...)
   overflow,           ///< finite input too large: an intermediate overflowed (rescale it)
+  implausible_head_motion,  ///< a frame's head moved or scaled beyond TransferSettings::head_motion
 };
 
 /// A short, stable, human-readable name ("size_mismatch"). Never allocates.
@@ -34,6 +35,7 @@ constexpr const char* to_string(Status s) noexcept {
     case Status::not_converged: return "not_converged";
     case Status::invalid_parameter: return "invalid_parameter";
     case Status::overflow: return "overflow";
+    case Status::implausible_head_motion: return "implausible_head_motion";
   }
   return "unknown";
 }

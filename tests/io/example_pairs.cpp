@@ -236,6 +236,15 @@ TEST_CASE("io/example_pairs: bad --database specs are named with what was expect
   CHECK(spec_error("m.txt,identities=0") ==
         "database 'm.txt,identities=0': identities: expected a positive integer, found '0'");
   CHECK(spec_error("m.txt,identities=2.5").find("found '2.5'") != std::string::npos);
+  // Too many identities is named as such, however many digits (no allocation failure later).
+  CHECK(spec_error("m.txt,identities=100001") ==
+        "database 'm.txt,identities=100001': identities: expected at most 100000 "
+        "(ict_max_identities), found '100001'");
+  CHECK(spec_error("m.txt,identities=999999999").find("expected at most 100000") !=
+        std::string::npos);
+  CHECK(spec_error("m.txt,identities=999999999999").find("expected at most 100000") !=
+        std::string::npos);
+  CHECK(netsketch::parse_database_source("m.txt,identities=100000").identities == 100000);
   CHECK(spec_error("m.txt,identities=").find("expected a positive integer, found ''") !=
         std::string::npos);
   CHECK(spec_error("m.txt,seed=-1") ==

@@ -348,6 +348,8 @@ TEST_CASE("io/ict: float output, and a model the settings or recipes cannot use"
     };
     IctSettings s;
     CHECK(message(-1, s) == "identities: expected a non-negative number, got -1");
+    CHECK(message(netsketch::ict_max_identities + 1, s) ==
+          "identities: expected at most 100000 (ict_max_identities), got 100001");
     s.identity_scale = -1.0;
     CHECK(message(1, s).find("identity_scale: expected a finite number >= 0") == 0);
     s = {};

@@ -3,6 +3,7 @@
 // frames of the Pexels performance, a lost face, and an engine's interleaved float buffer.
 #include <doctest/doctest.h>
 
+#include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 
 #include <limits>
@@ -35,6 +36,50 @@ TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, all three levels", S,
     auto xy = map_interleaved(engine.data(), 68);
     xy = frames[3];
     failures += transfer.step(xy, out) != Status::ok;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("no_malloc: HierarchicalTransfer::step with reapply_head_motion, a teleported frame lost") {
+  using namespace netsketch;
+  HierarchicalTransfer<StructureLevel<double>, ComponentLevel<Offset<double>>, RenderLevel<double>> transfer;
+  TransferSettings settings;
+  settings.select_component_parameters = false;
+  settings.reapply_head_motion = true;
+  transfer.prepare(netsketch_test::pipeline_inputs<double>(), settings);
+  auto out = transfer.make_output();
+  const Eigen::Matrix2Xd frame = netsketch_test::pexels().shape(200);
+  Eigen::Matrix2Xd far = frame;
+  far.row(0).array() += 1e5;
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    failures += transfer.step(frame, out) != Status::ok;
+    failures += transfer.step(far, out) != Status::implausible_head_motion;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("no_malloc: FramePlausibility::judge") {
+  using namespace netsketch;
+  std::vector<Eigen::Matrix2Xd> frames;
+  for (Eigen::Index f = 0; f < netsketch_test::pexels().size(); ++f)
+    frames.push_back(netsketch_test::pexels().shape(f));
+  const FramePlausibility<double> check(frames);
+  Eigen::Matrix2Xd far = frames[10];
+  far.row(0).array() += 1e5;
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    for (const auto& f : frames) failures += check.judge(f) != FrameVerdict::plausible;
+    failures += check.judge(far) != FrameVerdict::far_pose;
+    failures += check.judge(netsketch_test::pexels().shape(3)) != FrameVerdict::plausible;  // a Map
     allocations = scope.allocations();
   }
   CHECK(failures == 0);

@@ -2,7 +2,9 @@
 // source_alignment.hpp and expression_frames.hpp, on the real London + ICT database and the real
 // Pexels performance: closed forms (the neutral frame gives the target's neutral face, a known
 // expression frame gives exactly that expression's weights), invariance to head motion, the
-// target following the source, and frames with a lost face.
+// target following the source, frames with a lost face or an implausible head motion, and bad
+// frames never chosen as exemplars.
+#include "pipeline/bad_frames.hpp"
 #include "pipeline/pipeline_data.hpp"
 #include "test_errors.hpp"
 
@@ -249,6 +251,69 @@ TEST_CASE("pipeline/hierarchical_transfer: a lost face or a bad frame repeats th
   CHECK(unprepared.step(pexels().shape(101), out) == Status::not_initialized);
 }
 
+TEST_CASE("pipeline/hierarchical_transfer: with reapply_head_motion a teleported or blown-up frame is lost") {
+  const auto in = pipeline_inputs();
+  netsketch::TransferSettings s = fast_settings();
+  s.reapply_head_motion = true;
+  Full transfer;
+  transfer.prepare(in, s);
+  auto out = transfer.make_output();
+  const Face frame = pexels().shape(200);
+  REQUIRE(transfer.step(frame, out) == Status::ok);
+  const auto good = out;
+  const std::vector<Face> implausible{
+      netsketch_test::teleported(frame, 1e4 / netsketch_test::eye_distance(frame)),  // 10^4 px
+      netsketch_test::scaled(frame, 1000), netsketch_test::scaled(frame, 1e-3),
+      moved(frame, 1000, 0.0, {0, 0})};  // about the image origin: scaled and thrown away
+  for (std::size_t i = 0; i < implausible.size(); ++i) {
+    CAPTURE(i);
+    CHECK(transfer.step(implausible[i], out) == Status::implausible_head_motion);
+    CHECK(out.landmarks == good.landmarks);
+    CHECK(out.sketch_points == good.sketch_points);
+    CHECK(out.weights == good.weights);
+  }
+  CHECK(std::string(netsketch::to_string(Status::implausible_head_motion)) == "implausible_head_motion");
+  // A plausible head motion passes and moves the target with it.
+  REQUIRE(transfer.step(moved(frame, 1.3, 0.4, {20, -7}), out) == Status::ok);
+  CHECK((out.landmarks - good.landmarks).cwiseAbs().maxCoeff() > 10);
+  // The bounds decide: with a tight max_shift the neutral frame itself passes, the same frame
+  // moved does not.
+  netsketch::TransferSettings tight = s;
+  tight.head_motion.max_shift = 0.01;
+  Full strict;
+  strict.prepare(in, tight);
+  auto strict_out = strict.make_output();
+  CHECK(strict.step(in.source_neutral, strict_out) == Status::ok);
+  CHECK(strict.step(moved(in.source_neutral, 1.0, 0.0, {20, -7}), strict_out) ==
+        Status::implausible_head_motion);
+  // Without reapply_head_motion the head motion never reaches the output: not judged.
+  Full still;
+  still.prepare(in, fast_settings());
+  auto a = still.make_output(), b = still.make_output();
+  REQUIRE(still.step(frame, a) == Status::ok);
+  REQUIRE(still.step(implausible[0], b) == Status::ok);
+  CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-6);
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: head motion bounds are checked in prepare, naming the bound") {
+  using netsketch_test::message_of;
+  const auto in = pipeline_inputs();
+  const auto refused = [&](void (*spoil)(netsketch::HeadMotionBounds&)) {
+    netsketch::TransferSettings s = fast_settings();
+    spoil(s.head_motion);
+    Full t;
+    return message_of([&] { t.prepare(in, s); }, Status::invalid_parameter);
+  };
+  CHECK(refused([](netsketch::HeadMotionBounds& b) { b.min_scale = 2; })
+            .find("head_motion.min_scale: expected a value in (0, 1], got 2") != std::string::npos);
+  CHECK(refused([](netsketch::HeadMotionBounds& b) { b.min_scale = 0; }).find("head_motion.min_scale") !=
+        std::string::npos);
+  CHECK(refused([](netsketch::HeadMotionBounds& b) { b.max_scale = 0.5; })
+            .find("head_motion.max_scale: expected a finite value >= 1, got 0.5") != std::string::npos);
+  CHECK(refused([](netsketch::HeadMotionBounds& b) { b.max_shift = std::nan(""); })
+            .find("head_motion.max_shift: expected a finite value > 0") != std::string::npos);
+}
+
 TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
   using netsketch_test::message_of;
   auto in = pipeline_inputs();
@@ -300,4 +365,69 @@ TEST_CASE("pipeline/expression_frames: each label gets the frame that shows its 
   CHECK(netsketch::choose_neutral_frame(frames, db.examples()) != 3);
   CHECK_THROWS_AS(netsketch::choose_expression_frames(source, frames, db.examples(), {"joy"}),
                   netsketch::invalid_argument);
+}
+
+namespace {
+
+// The database's mean change for `label`, in the pixels of `source`'s neutral frame.
+Face mean_change_pixels(const netsketch::SourceAlignment<double>& source, const std::string& label) {
+  const auto pairs = netsketch_test::pipeline_database().examples().with_label(label);
+  Face mean = Face::Zero(2, 68);
+  for (Eigen::Index i = 0; i < pairs.size(); ++i) mean += pairs.expression(i) - pairs.neutral(i);
+  mean /= double(pairs.size());
+  return (source.canonical().rotation().transpose() * mean) / source.canonical().scale();
+}
+
+// The frame every chooser would love: the database's mean neutral face, put where `neutral` is.
+Face ideal_neutral(const Face& neutral) {
+  const auto& examples = netsketch_test::pipeline_database().examples();
+  Face mean = Face::Zero(2, 68);
+  for (Eigen::Index i = 0; i < examples.size(); ++i) mean += examples.neutral(i);
+  mean /= double(examples.size());
+  netsketch::Similarity<double, 2> to_pixels;
+  REQUIRE(netsketch::similarity_procrustes(mean, neutral, to_pixels) == Status::ok);
+  Face out(2, 68);
+  REQUIRE(to_pixels.apply(mean, out) == Status::ok);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline/expression_frames: collapsed, mirrored, teleported or garbage frames are never chosen") {
+  // Each bad frame is made from the frame that matches best (the mean neutral, or the neutral
+  // frame plus a label's mean change), so that without the plausibility check it would win: a
+  // teleported one always did, a collapsed or mirrored one on some tracks and labels.
+  using namespace netsketch_test;
+  const auto& examples = pipeline_database().examples();
+  const std::vector<std::string> labels = examples.labels();
+  for (const std::string name : shipped_tracks) {
+    CAPTURE(name);
+    const std::vector<Face> frames = track_frames(name);
+    const Eigen::Index neutral = netsketch::choose_neutral_frame(frames, examples);
+    REQUIRE(neutral >= 0);
+    const Face& neutral_frame = frames[static_cast<std::size_t>(neutral)];
+    const auto injected = [&](const Face& bad) {
+      std::vector<Face> with = frames;
+      with.push_back(bad);
+      return with;
+    };
+    const Eigen::Index bad_line = static_cast<Eigen::Index>(frames.size());
+    const Face ideal = ideal_neutral(neutral_frame);
+    for (const Face& bad : {collapsed_eyes(ideal), mirrored(ideal), teleported(ideal, 50)})
+      CHECK(netsketch::choose_neutral_frame(injected(bad), examples) == neutral);
+
+    const netsketch::SourceAlignment<double> source(neutral_frame);
+    const auto before = netsketch::choose_expression_frames(source, frames, examples, labels);
+    for (std::size_t l = 0; l < labels.size(); ++l) {
+      CAPTURE(labels[l]);
+      const Face change = mean_change_pixels(source, labels[l]);
+      const Face best = neutral_frame + change;
+      for (const Face& bad : {collapsed_eyes(best), mirrored(best), teleported(best, 50),
+                              Face(neutral_frame + 50 * change)}) {
+        const auto chosen = netsketch::choose_expression_frames(source, injected(bad), examples, labels);
+        CHECK(chosen[l].frame != bad_line);
+        CHECK(chosen[l].frame == before[l].frame);
+      }
+    }
+  }
 }

@@ -193,10 +193,10 @@ PairDirectory<Scalar> read_pair_directory(const std::filesystem::path& dir) {
 // --- the tools' --database spec --------------------------------------------------------------
 
 /// A parsed `--database` spec: `PATH` (a pair directory, or the ICT model file with the default
-/// settings) or `PATH,key=value,...` with keys `identities` (a positive integer, default 40),
-/// `seed` (an unsigned 64-bit integer, default 1), `identity_scale` (>= 0) and `jitter` (in
-/// [0, 1]; IctSettings::recipe_jitter), which ask for the ICT model. PATH ends at the first
-/// comma, so it cannot contain one.
+/// settings) or `PATH,key=value,...` with keys `identities` (an integer in [1,
+/// ict_max_identities], default 40), `seed` (an unsigned 64-bit integer, default 1),
+/// `identity_scale` (>= 0) and `jitter` (in [0, 1]; IctSettings::recipe_jitter), which ask for
+/// the ICT model. PATH ends at the first comma, so it cannot contain one.
 struct DatabaseSource {
   std::filesystem::path path;
   /// True when any key was given: PATH must then be an ICT model file.
@@ -252,8 +252,14 @@ inline DatabaseSource parse_database_source(const std::string& spec) {
     seen.push_back(key);
     source.ict_options = true;
     if (key == "identities") {
-      if (!detail::parse_number(value, source.identities) || source.identities < 1)
+      // Read wide, so that too many digits are named as too many identities, not as text.
+      long long n = 0;
+      if (!detail::parse_number(value, n) || n < 1)
         bad("identities: expected a positive integer, found " + detail::shown(value));
+      if (n > ict_max_identities)
+        bad("identities: expected at most " + std::to_string(ict_max_identities) +
+            " (ict_max_identities), found " + detail::shown(value));
+      source.identities = static_cast<int>(n);
     } else if (key == "seed") {
       if (!detail::parse_number(value, source.seed))
         bad("seed: expected an unsigned 64-bit integer, found " + detail::shown(value));

@@ -30,6 +30,12 @@ namespace netsketch {
 /// Landmarks per ICT model shape (the iBUG 68 layout).
 inline constexpr int ict_landmark_count = 68;
 
+/// The most identities generate_ict_pairs makes. With the six basic expressions an identity is
+/// six pairs, 13 KB of faces in double, so this cap is over a gigabyte before a database's own
+/// aligned copies: no honest database comes near it (NET needs its K nearest neighbours, tens of
+/// people), while a typo (a few extra digits) would otherwise end in an allocation failure.
+inline constexpr int ict_max_identities = 100000;
+
 /// The ICT-FaceKit landmark model, in model units (y up, the face looking along +z, the subject's
 /// right at -x). Every shape is 3 x 68. Identity modes and expression deltas are stored relative
 /// to the neutral face, so a face is `neutral + sum w_j identity_modes[j] + sum c_k delta_k`.
@@ -374,7 +380,8 @@ void check_ict_model(const IctModel<Scalar>& model) {
 /// depend on the seed only: not on how many identities are asked for, nor on the recipes or the
 /// jitter; a longer database extends a shorter one.
 ///
-/// Throws netsketch::invalid_argument for: a negative `identities`; settings out of their domain
+/// Throws netsketch::invalid_argument for: `identities` negative or above ict_max_identities;
+/// settings out of their domain
 /// (identity_scale < 0, recipe_jitter outside [0, 1], eye_distance <= 0, anything non-finite);
 /// a recipe with an empty or repeated label, no terms, a weight outside [0, 1] or a shape the
 /// model lacks (naming the missing shape); a model whose shapes are not 3 x 68; coincident outer
@@ -389,6 +396,9 @@ std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>&
   };
   if (identities < 0)
     bad("identities: expected a non-negative number, got " + std::to_string(identities));
+  if (identities > ict_max_identities)
+    bad("identities: expected at most " + std::to_string(ict_max_identities) +
+        " (ict_max_identities), got " + std::to_string(identities));
   if (!(settings.identity_scale >= 0.0) || !std::isfinite(settings.identity_scale))
     bad("identity_scale: expected a finite number >= 0, got " +
         std::to_string(settings.identity_scale));

@@ -2,19 +2,47 @@
 /// choose_expression_frames: which frames of a performance show the known expressions best.
 #pragma once
 
+#include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_set.hpp>
+#include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/source_alignment.hpp>
 
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace netsketch {
+
+namespace detail {
+
+/// The plausibility of a whole iBUG 68 track, for the choosers' short forms; empty when no frame
+/// can be judged from (every frame is then lost to the choice).
+template <typename Scalar>
+std::optional<FramePlausibility<Scalar>> ibug68_track_plausibility(
+    const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames, const char* who) {
+  const Layout layout = ibug68();
+  bool usable = false;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].cols() != layout.point_count)
+      raise_invalid_argument(std::string(who) + ": frame " + std::to_string(i) + ": expected " +
+                                 std::to_string(layout.point_count) +
+                                 " landmarks (iBUG 68; for another layout pass a "
+                                 "FramePlausibility built with it), got " +
+                                 std::to_string(frames[i].cols()),
+                             Status::size_mismatch);
+    usable = usable || FramePlausibility<Scalar>::usable_for_statistics(frames[i], layout);
+  }
+  if (!usable) return std::nullopt;
+  return FramePlausibility<Scalar>(frames, layout);
+}
+
+}  // namespace detail
 
 /// One known expression and the frame chosen to show it.
 struct ExpressionFrame {
@@ -30,17 +58,21 @@ struct ExpressionFrame {
 /// changes times min(1, |frame change| / |mean change|): the direction must match and the
 /// expression must be about as strong. Labels take frames greedily, best score first, and no
 /// frame serves two labels (two labels on one frame would make level 1's weights ambiguous); a
-/// label whose best remaining score is below `min_score` gets frame -1. Offline: allocates;
-/// throws netsketch::invalid_argument for a label without examples or frames of the wrong size.
+/// label whose best remaining score is below `min_score` gets frame -1. Only frames that
+/// `plausibility` judges plausible (and that can be aligned) are candidates: a collapsed,
+/// mirrored or teleported fit can match an expression's direction better than any real frame.
+/// Offline: allocates; throws netsketch::invalid_argument for a label without examples or frames
+/// of the wrong size.
 template <typename Scalar>
 std::vector<ExpressionFrame> choose_expression_frames(
     const SourceAlignment<Scalar>& source,
     const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
     const ExampleSet<Scalar>& examples, const std::vector<std::string>& labels,
-    double min_score = 0.3) {
+    const FramePlausibility<Scalar>& plausibility, double min_score = 0.3) {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   const Eigen::Index n = source.points();
   std::vector<Face> change;
+  std::vector<bool> candidate(frames_pixels.size(), false);
   for (std::size_t f = 0; f < frames_pixels.size(); ++f) {
     Face aligned(2, n);
     Similarity<Scalar, 2> head;
@@ -50,8 +82,8 @@ std::vector<ExpressionFrame> choose_expression_frames(
                                          std::to_string(n) + " landmarks, got " +
                                          std::to_string(frames_pixels[f].cols()),
                                      s);
-    change.push_back(s == Status::ok ? Face(aligned - source.neutral_canonical())
-                                     : Face::Zero(2, n));  // a lost face matches nothing
+    candidate[f] = s == Status::ok && plausibility.plausible(frames_pixels[f]);
+    change.push_back(candidate[f] ? Face(aligned - source.neutral_canonical()) : Face::Zero(2, n));
   }
   // scores[l][f]
   std::vector<std::vector<double>> scores(labels.size(), std::vector<double>(frames_pixels.size(), 0));
@@ -84,7 +116,8 @@ std::vector<ExpressionFrame> choose_expression_frames(
     for (std::size_t l = 0; l < labels.size(); ++l)
       if (!label_done[l])
         for (std::size_t f = 0; f < frames_pixels.size(); ++f)
-          if (!frame_used[f] && scores[l][f] > best) best = scores[l][f], best_l = l, best_f = f;
+          if (candidate[f] && !frame_used[f] && scores[l][f] > best)
+            best = scores[l][f], best_l = l, best_f = f;
     if (best == -2) break;
     label_done[best_l] = true;
     out[best_l].label = labels[best_l];
@@ -98,17 +131,37 @@ std::vector<ExpressionFrame> choose_expression_frames(
   return out;
 }
 
+/// The same for an iBUG 68 track, its plausibility judged against all its frames (O(frames)).
+/// Throws netsketch::invalid_argument also for a frame of another landmark count.
+template <typename Scalar>
+std::vector<ExpressionFrame> choose_expression_frames(
+    const SourceAlignment<Scalar>& source,
+    const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
+    const ExampleSet<Scalar>& examples, const std::vector<std::string>& labels,
+    double min_score = 0.3) {
+  const auto plausibility =
+      detail::ibug68_track_plausibility(frames_pixels, "choose_expression_frames");
+  if (plausibility)
+    return choose_expression_frames(source, frames_pixels, examples, labels, *plausibility,
+                                    min_score);
+  // No frame can be judged, so none is a candidate; the labels are still checked.
+  return choose_expression_frames(source, std::vector<Shape<Scalar, Eigen::Dynamic, 2>>{},
+                                  examples, labels, min_score);
+}
+
 }  // namespace netsketch
 
 namespace netsketch {
 
 /// The frame that looks most neutral: least Procrustes distance (a similarity fitted on all
 /// points) to the mean neutral face of the examples. Across one performance the identity is
-/// constant, so what the distance sees is mostly the expression. Returns -1 when no frame can be
-/// aligned. Offline: allocates.
+/// constant, so what the distance sees is mostly the expression. Only frames `plausibility`
+/// judges plausible are candidates. Returns -1 when no candidate can be aligned. Offline:
+/// allocates.
 template <typename Scalar>
 Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
-                                  const ExampleSet<Scalar>& examples) {
+                                  const ExampleSet<Scalar>& examples,
+                                  const FramePlausibility<Scalar>& plausibility) {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   if (examples.empty()) return -1;
   Face mean = Face::Zero(2, examples.points());
@@ -119,6 +172,7 @@ Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic
   Face aligned(2, examples.points());
   for (std::size_t f = 0; f < frames_pixels.size(); ++f) {
     if (frames_pixels[f].cols() != examples.points()) continue;
+    if (!plausibility.plausible(frames_pixels[f])) continue;
     Similarity<Scalar, 2> to_mean;
     if (similarity_procrustes(frames_pixels[f], mean, to_mean) != Status::ok) continue;
     if (to_mean.apply(frames_pixels[f], aligned) != Status::ok) continue;
@@ -126,6 +180,15 @@ Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic
     if (best < 0 || d < best_distance) best = static_cast<Eigen::Index>(f), best_distance = d;
   }
   return best;
+}
+
+/// The same for an iBUG 68 track, its plausibility judged against all its frames (O(frames)).
+/// Throws netsketch::invalid_argument for frames of another landmark count.
+template <typename Scalar>
+Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
+                                  const ExampleSet<Scalar>& examples) {
+  const auto plausibility = detail::ibug68_track_plausibility(frames_pixels, "choose_neutral_frame");
+  return plausibility ? choose_neutral_frame(frames_pixels, examples, *plausibility) : -1;
 }
 
 }  // namespace netsketch

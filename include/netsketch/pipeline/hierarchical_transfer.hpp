@@ -72,7 +72,9 @@ class HierarchicalTransfer {
 
   /// Per frame: the performer's landmarks (2 x n pixels; any Eigen expression, e.g. a Map of an
   /// interleaved float buffer) to the animated target. Returns not_initialized, size_mismatch
-  /// (input or output sizes), non_finite_input, or a level's status; `out` is unchanged unless ok.
+  /// (input or output sizes), non_finite_input, implausible_head_motion (with
+  /// reapply_head_motion, a head motion beyond TransferSettings::head_motion), or a level's
+  /// status; `out` is unchanged unless ok.
   /// Never allocates, never throws.
   template <typename DF>
   [[nodiscard]] Status step(const Eigen::MatrixBase<DF>& frame_pixels,
@@ -83,6 +85,8 @@ class HierarchicalTransfer {
       return Status::size_mismatch;
     Status s = context_->source.align(frame_pixels, frame_.source, frame_.head);
     if (s != Status::ok) return s;
+    if (context_->settings.reapply_head_motion && !context_->head_motion_plausible(frame_.head))
+      return Status::implausible_head_motion;
     s = run_levels(std::index_sequence_for<Levels...>{});
     if (s != Status::ok) return s;
     // Back to the target's pixels, optionally through the performer's head motion first.

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,23 @@ struct TransferInputs {
   std::vector<Face> source_expressions;         ///< ... and the performer's frame for each
   Face target_neutral;                          ///< the sketch's neutral feature points
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_points;  ///< stroke points (level 3), may be empty
+};
+
+/// The head motions a tracker really reports, relative to the source neutral frame's head. With
+/// TransferSettings::reapply_head_motion the head motion is put back on the target, so one frame
+/// a tracker teleported or blew up (a lost face it did not report) would throw the sketch far out
+/// of the picture; beyond these bounds step() calls the frame lost instead
+/// (Status::implausible_head_motion) and the output keeps the last good frame. Without
+/// reapply_head_motion the head motion never reaches the output and is not judged.
+struct HeadMotionBounds {
+  /// The frame's face size over the neutral's: a performer does not come four times nearer the
+  /// camera, or go four times farther, within one performance.
+  double min_scale = 0.25;
+  double max_scale = 4;
+  /// How far the point between the neutral's outer eye corners may move, in the neutral's eye
+  /// distances (outer corner to outer corner, about two thirds of a face's width): eight is about
+  /// five face widths, more than a close shot's frame leaves room for.
+  double max_shift = 8;
 };
 
 /// The method's knobs, with the defaults the tools use.
@@ -60,6 +78,7 @@ struct TransferSettings {
     return s;
   }();
   bool reapply_head_motion = false;    ///< put the performer's head motion back on the target
+  HeadMotionBounds head_motion;        ///< with reapply_head_motion: beyond them a frame is lost
   /// Level 3: eta of the sketch warp's thin-plate spline (Eq. 10, canonical units). 0 interpolates
   /// the feature points exactly, but where nearly coincident points move apart (dlib's closed
   /// inner lips when the mouth opens) the interpolant's gradient is huge and folds the strokes
@@ -86,6 +105,7 @@ struct TransferContext {
         curves(layout),
         sample_t(Curves::interior_parameters(checked_samples(s.curve_samples))) {
     check_shape("target neutral", in.target_neutral, layout.point_count);
+    check_head_motion_bounds(s.head_motion);
     if (in.expression_labels.size() != in.source_expressions.size())
       detail::raise_invalid_argument(
           "expression_labels: expected one per source expression frame (" +
@@ -113,6 +133,22 @@ struct TransferContext {
       check_shape("sketch points", in.sketch_points);
       (void)target_canonical.apply(in.sketch_points, sketch_canonical);
     }
+  }
+
+  /// Per frame: whether `head` (SourceAlignment::align's head motion, canonical) stays within
+  /// settings.head_motion: its scale, and how far it moves the point between the neutral's outer
+  /// eye corners, in eye distances. Never allocates, never throws.
+  bool head_motion_plausible(const Similarity<Scalar, 2>& head) const noexcept {
+    const HeadMotionBounds& b = settings.head_motion;
+    const double scale = static_cast<double>(head.scale());
+    if (!(scale >= b.min_scale && scale <= b.max_scale)) return false;
+    const Face& neutral = source.neutral_canonical();
+    const Eigen::Matrix<Scalar, 2, 1> right = neutral.col(layout.eye_corners[0]);
+    const Eigen::Matrix<Scalar, 2, 1> left = neutral.col(layout.eye_corners[1]);
+    const Eigen::Matrix<Scalar, 2, 1> centre = (right + left) / Scalar(2);
+    const Eigen::Matrix<Scalar, 2, 1> moved = head.scale() * (head.rotation() * centre) + head.translation();
+    const double shift = static_cast<double>((moved - centre).norm() / (left - right).norm());
+    return shift <= b.max_shift;  // false for NaN too
   }
 
   /// Curve samples of a face: `curve_samples` per arc, then both end points of every curve.
@@ -172,6 +208,19 @@ struct TransferContext {
       detail::raise_invalid_argument("database: expected example pairs, got none",
                                      Status::degenerate_input);
     return db;
+  }
+  static void check_head_motion_bounds(const HeadMotionBounds& b) {
+    const auto bad = [](const char* name, const char* expected, double got) {
+      detail::raise_invalid_argument(std::string("head_motion.") + name + ": expected " + expected +
+                                         ", got " + std::to_string(got),
+                                     Status::invalid_parameter);
+    };
+    // The neutral frame itself (scale 1, no shift) must be plausible.
+    if (!(b.min_scale > 0 && b.min_scale <= 1)) bad("min_scale", "a value in (0, 1]", b.min_scale);
+    if (!(b.max_scale >= 1 && std::isfinite(b.max_scale)))
+      bad("max_scale", "a finite value >= 1", b.max_scale);
+    if (!(b.max_shift > 0 && std::isfinite(b.max_shift)))
+      bad("max_shift", "a finite value > 0", b.max_shift);
   }
   static Eigen::Index checked_samples(Eigen::Index m) {
     if (m < 1)
