@@ -7,6 +7,9 @@
 // K = 10, lambda = 1 run beside them. Prints the MSE (Eq. 13) per noise level and draws the faces.
 //
 //   denoise_expression [--data DIR] [--target ID] [--k auto|N] [--lambda auto|L] [--seed S] --out DIR
+//
+// --k N: 1 to the pairs of the database (the target left out); --lambda L in [0, 1e6] (both
+// auto: cross-validated); --seed 0 to 2^64-1.
 #include "face_drawing.hpp"
 #include "options.hpp"
 
@@ -18,8 +21,10 @@
 #include <netsketch/model/net.hpp>
 #include <netsketch/model/parameter_selection.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <random>
 #include <string>
 
@@ -30,13 +35,18 @@ using Policy = netsketch::Offset<double>;
 int main(int argc, char** argv) try {
   examples::Options opt(argc, argv,
                         "denoise_expression [--data DIR] [--target ID] [--k auto|N] "
-                        "[--lambda auto|L] [--seed S] --out DIR");
+                        "[--lambda auto|L] [--seed S] --out DIR\n"
+                        "  --k: 1 to the database's pairs; --lambda in [0, 1e6]; --seed 0 to 2^64-1");
   const fs::path data = opt.data_dir();
   const fs::path out = opt.required("--out");
   const std::string target_id = opt.get("--target", "london/001");
   const std::string k_text = opt.get("--k", "auto"), lambda_text = opt.get("--lambda", "auto");
-  const auto seed = static_cast<unsigned>(opt.get_int("--seed", 1));
+  const std::uint64_t seed = opt.get_seed("--seed", 1);
   opt.finish();
+  // The ranges that do not need the database; --k's upper end does.
+  const long k = k_text == "auto" ? 0 : examples::parse_value<long>("--k (auto or an integer)", k_text, 1, 10000);
+  const double lambda =
+      lambda_text == "auto" ? 0 : examples::parse_value<double>("--lambda (auto or a number)", lambda_text, 0, 1e6);
 
   // Every London pair, aligned into the canonical frame with its neutral's transform.
   netsketch::ExampleDatabase<double> database;
@@ -48,9 +58,12 @@ int main(int argc, char** argv) try {
   const netsketch::ExampleSet<double> examples = database.examples().without_identity(target_id);
 
   // K and lambda: cross-validated inside the database (the target never takes part).
+  if (k > examples.size())
+    throw std::invalid_argument("--k: expected at most " + std::to_string(examples.size()) +
+                                " (the database's pairs, the target left out), got " + k_text);
   netsketch::SelectionSettings grid;
-  if (k_text != "auto") grid.k = {std::stol(k_text)};
-  if (lambda_text != "auto") grid.lambda = {std::stod(lambda_text)};
+  if (k_text != "auto") grid.k = {k};
+  if (lambda_text != "auto") grid.lambda = {lambda};
   netsketch::NETParameters chosen{grid.k.front(), grid.lambda.front()};
   if (grid.k.size() > 1 || grid.lambda.size() > 1) {
     const netsketch::Selection s = netsketch::select_parameters<Policy>(examples, grid);
@@ -104,6 +117,9 @@ int main(int argc, char** argv) try {
   svg.save(figure);
   std::printf("wrote %s (dashed: the real smile)\n", figure.string().c_str());
   return 0;
+} catch (const std::bad_alloc&) {
+  std::fprintf(stderr, "denoise_expression: out of memory while denoising\n");
+  return 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "denoise_expression: %s\n", e.what());
   return 1;

@@ -31,6 +31,14 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_batch_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_batch.cmake)
+  # Every option of both tools and of denoise_expression: refused values exit 1 naming the
+  # option (range, trailing characters, overflow, empty strings, out of memory).
+  add_test(NAME tool_options
+    COMMAND ${CMAKE_COMMAND} -DANIMATE=$<TARGET_FILE:netsketch-animate>
+            -DEVAL=$<TARGET_FILE:netsketch-eval> -DDENOISE=$<TARGET_FILE:denoise_expression>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/options_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_options.cmake)
+  set_tests_properties(tool_options PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   # An SVG sketch animates exactly like the .tem it was written from.
   add_test(NAME tool_animate_svg
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>

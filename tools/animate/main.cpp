@@ -13,6 +13,7 @@
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 
 #include <algorithm>
@@ -22,6 +23,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <new>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -46,19 +49,33 @@ const char* usage =
     "    [--database SRC ...] [--neutral-frame auto|N] [--expression-frames LABEL=F,...]\n"
     "    [--levels 1,2,3] [--deformation offset|tps] [--k auto|N] [--lambda auto|L]\n"
     "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--max-frames N] [--data DIR]\n"
-    "  SRC: a pair directory or an ICT model file with options (see netsketch-eval); default the\n"
-    "  London pairs plus 40 ICT identities x the six basic expressions. Frame numbers are the\n"
-    "  track's (video) frame indices. --expression-frames smiling=300,surprise=220 fixes level 1's\n"
-    "  known expressions; by default every label of the database gets the frame that best matches\n"
-    "  its mean expression change. --levels: 1, 1,2, 1,3 or 1,2,3. --deformation: level 2's F_i,\n"
-    "  offset (the default: a TPS cannot open dlib's coincident closed lips) or tps (the paper's).\n"
-    "  --sketch-smoothing: level 3's eta (TransferSettings::sketch_regularization); 0 follows\n"
-    "  the feature points exactly but folds strokes where closed lips open.\n"
+    "  SRC: a pair directory or an ICT model file with options (see netsketch-eval; identities 1\n"
+    "  to 100000); default the London pairs plus 40 ICT identities x the six basic expressions.\n"
+    "  Frame numbers are the track's (video) frame indices (0 to 2^63-1). --expression-frames\n"
+    "  smiling=300,surprise=220 fixes level 1's known expressions (labels of the database, each\n"
+    "  once, on distinct frames); by default every label of the database gets the frame that best\n"
+    "  matches its mean expression change, and the neutral frame is the one nearest the database's\n"
+    "  mean neutral face, both among the plausible frames only (no collapsed, mirrored or\n"
+    "  teleported fit). --levels: 1, 1,2, 1,3 or 1,2,3. --deformation: level 2's F_i, offset (the\n"
+    "  default: a TPS cannot open dlib's coincident closed lips) or tps (the paper's). --k N\n"
+    "  --lambda L: level 2's NET, N of each label's nearest pairs (1 to the pairs of the\n"
+    "  database's largest label; a label with fewer gives all its pairs), L in [0, 1e6]; give both\n"
+    "  or neither. --sketch-smoothing: level 3's eta (TransferSettings::sketch_regularization) in\n"
+    "  [0, 1e6]; 0 follows the feature points exactly but folds strokes where closed lips open.\n"
+    "  --reapply-head-motion 1 puts the performer's head motion on the sketch; a frame whose head\n"
+    "  is scaled beyond [1/4, 4] or moved more than 8 eye distances from the neutral frame's is\n"
+    "  then lost (the last good frame is repeated). --max-frames N (1 to 10^9): the first N track\n"
+    "  lines only.\n"
     "  Batch: repeat --track, and --sketch with its --landmarks (paired in order). Every track x\n"
     "  sketch is a job; the jobs run in parallel on all cores, each into\n"
     "  DIR/<track stem>__<sketch stem>/ (the files of a single job), with one row per job in\n"
     "  DIR/batch.csv. Every track gets its own automatic neutral and expression frames\n"
     "  (--neutral-frame and --expression-frames are frame numbers of a single track).";
+
+/// The options' ranges (see the usage text).
+using FrameIndex = netsketch::Track<double>::FrameIndex;
+constexpr long max_frames_limit = 1000000000;
+constexpr FrameIndex max_frame_number = std::numeric_limits<FrameIndex>::max();
 
 /// printf into a std::string.
 [[gnu::format(printf, 1, 2)]] std::string formatted(const char* format, ...) {
@@ -114,9 +131,12 @@ struct Request {
   std::vector<std::pair<fs::path, fs::path>> sketches;  // a sketch and its landmarks
   fs::path out;
   std::vector<std::string> sources;  // --database
-  std::string neutral, known, levels, deformation;
+  std::optional<FrameIndex> neutral;  // --neutral-frame N; none: auto
+  std::vector<std::pair<std::string, FrameIndex>> known;  // --expression-frames LABEL=N
+  std::string levels, deformation;
   netsketch::TransferSettings settings;
-  long max_frames = 0;
+  bool fixed_k = false;  // --k N --lambda L (else level 2 selects them)
+  long max_frames = 0;   // 0: every track line
 };
 
 /// One performance: the track's frames (up to --max-frames) and level 1's source examples (the
@@ -259,42 +279,59 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
   return o;
 }
 
-long to_long(const std::string& name, const std::string& text) {
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0')
-    throw std::invalid_argument(name + ": expected an integer, got '" + text + "'");
-  return v;
+/// A track's (video) frame number, as --neutral-frame and --expression-frames give it.
+FrameIndex frame_number(const std::string& name, const std::string& text) {
+  return examples::parse_value<FrameIndex>(name, text, 0, max_frame_number);
+}
+
+/// --expression-frames LABEL=F,...: each label once, each frame once (two labels on one frame
+/// would make level 1's weights ambiguous). The labels are checked against the database later.
+std::vector<std::pair<std::string, FrameIndex>> parse_known(const std::string& text) {
+  const std::string name = "--expression-frames";
+  std::vector<std::pair<std::string, FrameIndex>> known;
+  for (const std::string& item : examples::split_items(name, text)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument(name + ": expected LABEL=FRAME, got '" + item + "'");
+    const std::string label = item.substr(0, eq);
+    const FrameIndex frame = frame_number(name + " (" + label + ")", item.substr(eq + 1));
+    for (const auto& [l, f] : known) {
+      if (l == label) throw std::invalid_argument(name + ": label '" + label + "' is given twice");
+      if (f == frame)
+        throw std::invalid_argument(name + ": frame " + std::to_string(frame) +
+                                    " is given for both '" + l + "' and '" + label + "'");
+    }
+    known.emplace_back(label, frame);
+  }
+  return known;
 }
 
 /// --levels, --deformation, --k and --lambda, and what a batch refuses.
 void check_request(Request& r, const examples::Options& options, const std::string& k,
                    const std::string& lambda) {
-  if (r.levels != "1" && r.levels != "1,2" && r.levels != "1,3" && r.levels != "1,2,3")
-    throw std::invalid_argument("--levels: expected 1, 1,2, 1,3 or 1,2,3, got '" + r.levels + "'");
-  if (r.deformation != "offset" && r.deformation != "tps")
-    throw std::invalid_argument("--deformation: expected offset or tps, got '" + r.deformation + "'");
   if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
     throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
                                 " has no level 2");
-  const double eta = r.settings.sketch_regularization;
-  if (!std::isfinite(eta) || eta < 0)
-    throw std::invalid_argument("--sketch-smoothing: expected a finite value >= 0, got " +
-                                examples::short_number(eta));
   if (options.has("--sketch-smoothing") && r.levels.find('3') == std::string::npos)
     throw std::invalid_argument("--sketch-smoothing: level 3's warp, but --levels " + r.levels +
                                 " has no level 3");
-  if (r.tracks.size() > 1 && (r.neutral != "auto" || !r.known.empty()))
+  if (r.tracks.size() > 1 && (r.neutral || !r.known.empty()))
     throw std::invalid_argument(
-        std::string(r.neutral != "auto" ? "--neutral-frame" : "--expression-frames") +
+        std::string(r.neutral ? "--neutral-frame" : "--expression-frames") +
         ": frame numbers of one track, but " + std::to_string(r.tracks.size()) +
         " --track files are given (each track chooses its own frames)");
   if (k != "auto" || lambda != "auto") {
     if (k == "auto" || lambda == "auto")
       throw std::invalid_argument("--k and --lambda: give both or neither (auto selects both)");
+    if (r.levels.find('2') == std::string::npos)
+      throw std::invalid_argument("--k and --lambda: level 2's NET, but --levels " + r.levels +
+                                  " has no level 2");
+    r.fixed_k = true;
     r.settings.select_component_parameters = false;
-    r.settings.component.k = to_long("--k", k);
-    r.settings.component.lambda = eval::parse_list("--lambda", lambda).front();
+    r.settings.component.k =
+        examples::parse_value<long>("--k (auto or an integer)", k, 1, eval::ranges::max_k);
+    r.settings.component.lambda = examples::parse_value<double>("--lambda (auto or a number)",
+                                                                lambda, 0, eval::ranges::max_lambda);
   }
 }
 
@@ -313,15 +350,17 @@ Request parse(int argc, char** argv) {
   r.tracks.assign(tracks.begin(), tracks.end());
   for (std::size_t i = 0; i < sketches.size(); ++i) r.sketches.emplace_back(sketches[i], landmarks[i]);
   r.out = options.required("--out");
-  r.neutral = options.get("--neutral-frame", "auto");
-  r.known = options.get("--expression-frames", "");
-  r.levels = options.get("--levels", "1,2,3");
-  r.deformation = options.get("--deformation", "offset");
+  const std::string neutral = options.get("--neutral-frame", "auto");
+  if (neutral != "auto") r.neutral = frame_number("--neutral-frame (auto or a frame number)", neutral);
+  if (options.has("--expression-frames"))
+    r.known = parse_known(options.get("--expression-frames", ""));
+  r.levels = options.get_choice("--levels", "1,2,3", {"1", "1,2", "1,3", "1,2,3"});
+  r.deformation = options.get_choice("--deformation", "offset", {"offset", "tps"});
   const std::string k = options.get("--k", "auto"), lambda = options.get("--lambda", "auto");
-  r.settings.reapply_head_motion = options.get_int("--reapply-head-motion", 0) != 0;
-  r.settings.sketch_regularization =
-      options.get_double("--sketch-smoothing", r.settings.sketch_regularization);
-  r.max_frames = options.get_int("--max-frames", 0);
+  r.settings.reapply_head_motion = options.get_flag("--reapply-head-motion", false);
+  r.settings.sketch_regularization = options.get_double(
+      "--sketch-smoothing", r.settings.sketch_regularization, 0, eval::ranges::max_lambda);
+  r.max_frames = options.get_int("--max-frames", 0, 1, max_frames_limit);
   (void)options.get("--data", "");  // read by data_dir() below when no --database is given
   r.sources = options.get_all("--database");
   if (r.sources.empty()) {
@@ -338,8 +377,10 @@ Request parse(int argc, char** argv) {
 Database load_database(const std::vector<std::string>& specs) {
   Database db(netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points);
   for (const std::string& spec : specs)
-    for (const auto& pair : netsketch::read_database_source<double>(spec))
-      db.add(pair.identity, pair.label, pair.neutral, pair.expression);
+    examples::while_doing("loading --database '" + spec + "'", [&] {
+      for (const auto& pair : netsketch::read_database_source<double>(spec))
+        db.add(pair.identity, pair.label, pair.neutral, pair.expression);
+    });
   if (db.size() == 0) throw std::invalid_argument("--database: no example pair in the sources given");
   std::string labels;
   for (const auto& l : db.examples().labels()) labels += (labels.empty() ? "" : ", ") + l;
@@ -347,38 +388,89 @@ Database load_database(const std::vector<std::string>& specs) {
   return db;
 }
 
+/// The options that need the database: --expression-frames' labels must be among its labels,
+/// and a fixed --k must not exceed its largest label's pairs.
+void check_against_database(const Request& r, const Database& db) {
+  const std::vector<std::string> labels = db.examples().labels();
+  std::string listed;
+  for (const auto& l : labels) listed += (listed.empty() ? "" : ", ") + l;
+  for (const auto& [label, frame] : r.known)
+    if (std::find(labels.begin(), labels.end(), label) == labels.end())
+      throw std::invalid_argument("--expression-frames: '" + label +
+                                  "' is not a label of the database (it has: " + listed + ")");
+  if (!r.fixed_k) return;
+  Eigen::Index largest = 0;
+  std::string which;
+  for (const auto& l : labels)
+    if (const Eigen::Index n = db.examples().with_label(l).size(); n > largest) largest = n, which = l;
+  if (r.settings.component.k > largest)
+    throw std::invalid_argument("--k: expected at most " + std::to_string(largest) +
+                                " (the pairs of the database's largest label, '" + which +
+                                "'), got " + std::to_string(r.settings.component.k));
+}
+
 /// The line of video frame `number` among the frames read; throws naming the option.
 long line_of(const netsketch::Track<double>& track, const Performance& p, const std::string& name,
-             const std::string& number) {
-  const long n = to_long(name, number);
-  const Eigen::Index line = track.find(n);
+             FrameIndex number) {
+  const Eigen::Index line = track.find(number);
   if (line < 0)
-    throw std::invalid_argument(name + ": the track has no frame " + number +
+    throw std::invalid_argument(name + ": the track has no frame " + std::to_string(number) +
                                 " (frames without a face are absent)");
   if (static_cast<std::size_t>(line) >= p.frames.size())
-    throw std::invalid_argument(name + ": frame " + number + " is beyond --max-frames (the first " +
+    throw std::invalid_argument(name + ": frame " + std::to_string(number) +
+                                " is beyond --max-frames (the first " +
                                 std::to_string(p.frames.size()) + " track lines)");
   return static_cast<long>(line);
 }
 
-/// Level 1's source examples: the neutral frame and the known-expression frames, given or chosen.
+/// "12 (mirrored), 40 (far_pose), ... (7 in all)": the implausible frames, for the report.
+std::string implausible_frames(const Performance& p,
+                               const netsketch::FramePlausibility<double>& check) {
+  std::string list;
+  long count = 0;
+  for (std::size_t f = 0; f < p.frames.size(); ++f) {
+    const netsketch::FrameVerdict v = check.judge(p.frames[f]);
+    if (v == netsketch::FrameVerdict::plausible) continue;
+    if (++count <= 5)
+      list += (list.empty() ? "" : ", ") + std::to_string(p.numbers[f]) + " (" +
+              netsketch::to_string(v) + ")";
+  }
+  if (count > 5) list += ", ...";
+  return count == 0 ? "" : list + " (" + std::to_string(count) + " in all)";
+}
+
+/// Level 1's source examples: the neutral frame and the known-expression frames, given or chosen
+/// (among the plausible frames only).
 void choose_frames(Performance& p, const netsketch::Track<double>& track, const Request& r,
                    const netsketch::ExampleSet<double>& examples) {
-  const bool auto_neutral = r.neutral == "auto";
-  p.neutral_line = auto_neutral ? static_cast<long>(netsketch::choose_neutral_frame(p.frames, examples))
-                                : line_of(track, p, "--neutral-frame", r.neutral);
-  for (const std::string& item : eval::split(r.known)) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos)
-      throw std::invalid_argument("--expression-frames: expected LABEL=FRAME, got '" + item + "'");
-    const std::string label = item.substr(0, eq);
-    p.known.emplace_back(label, line_of(track, p, "--expression-frames", item.substr(eq + 1)));
+  const netsketch::FramePlausibility<double> plausibility = [&] {
+    try {
+      return netsketch::FramePlausibility<double>(p.frames);
+    } catch (const netsketch::invalid_argument& e) {
+      throw std::invalid_argument("--track: " + p.path.string() + ": " + e.what());
+    }
+  }();
+  const bool auto_neutral = !r.neutral;
+  const std::string implausible = implausible_frames(p, plausibility);
+  if (!implausible.empty() && (auto_neutral || r.known.empty()))
+    p.choice.push_back("implausible frames, never chosen: " + implausible);
+  if (auto_neutral) {
+    const Eigen::Index line = netsketch::choose_neutral_frame(p.frames, examples, plausibility);
+    if (line < 0)
+      throw std::invalid_argument("--track: " + p.path.string() +
+                                  " has no plausible frame to be the neutral one");
+    p.neutral_line = static_cast<long>(line);
+  } else {
+    p.neutral_line = line_of(track, p, "--neutral-frame", *r.neutral);
   }
+  for (const auto& [label, frame] : r.known)
+    p.known.emplace_back(label, line_of(track, p, "--expression-frames (" + label + ")", frame));
   const auto number = [&](long line) { return p.numbers[static_cast<std::size_t>(line)]; };
   if (r.known.empty()) {
     const netsketch::SourceAlignment<double> source(p.frames[static_cast<std::size_t>(p.neutral_line)]);
     const std::vector<std::string> labels = examples.labels();
-    for (const auto& c : netsketch::choose_expression_frames(source, p.frames, examples, labels)) {
+    for (const auto& c :
+         netsketch::choose_expression_frames(source, p.frames, examples, labels, plausibility)) {
       if (c.frame >= 0)
         p.known.emplace_back(c.label, static_cast<long>(c.frame));
       else
@@ -395,7 +487,8 @@ void choose_frames(Performance& p, const netsketch::Track<double>& track, const 
 
 Performance read_performance(const fs::path& path, const Request& r,
                              const netsketch::ExampleSet<double>& examples) {
-  const netsketch::Track<double> track = netsketch::read_track(path);
+  const netsketch::Track<double> track = examples::while_doing(
+      "reading --track " + path.string(), [&] { return netsketch::read_track(path); });
   if (track.empty()) throw std::invalid_argument("--track: " + path.string() + " has no frame");
   Performance p;
   p.path = path;
@@ -493,6 +586,7 @@ void run_batch(const std::vector<Job>& jobs, const Request& r) {
 int run(int argc, char** argv) {
   const Request r = parse(argc, argv);
   const Database db = load_database(r.sources);
+  check_against_database(r, db);
   std::vector<Performance> performances(r.tracks.size());
   eval::parallel_for(r.tracks.size(), [&](std::size_t i) {
     performances[i] = read_performance(r.tracks[i], r, db.examples());
@@ -514,6 +608,9 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
+  } catch (const std::bad_alloc&) {  // one not met by a while_doing that says what it was
+    std::fprintf(stderr, "netsketch-animate: error: out of memory while animating\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "netsketch-animate: error: %s\n", e.what());
     return 1;

@@ -19,7 +19,6 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -31,28 +30,46 @@ namespace fs = std::filesystem;
 using Face = netsketch::Shape<double>;
 using Set = netsketch::ExampleSet<double>;
 
-/// Comma-separated numbers ("0,2,4") or integers.
-inline std::vector<double> parse_list(const std::string& name, const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v))
-      throw std::invalid_argument(name + ": expected comma-separated numbers, got '" + text + "'");
-    out.push_back(v);
+/// The options' ranges, shown in the usage texts. Each is far beyond an honest use and far below
+/// where the value would overflow, exhaust memory or run for days.
+namespace ranges {
+/// NET's K: more than any database here has pairs (it is checked against the database too).
+inline constexpr long max_k = 10000;
+/// NET's lambda: far past the point where the regulariser outweighs every data term.
+inline constexpr double max_lambda = 1e6;
+/// Noise variance, px^2 of the 300 x 300 canonical frame: 10^4 is noise of 100 px, a third of it.
+inline constexpr double max_variance = 1e4;
+inline constexpr long max_trials = 10000;
+/// --limit, --cv-folds: counts of targets or identities (checked against the database too).
+inline constexpr long max_count = 1000000;
+}  // namespace ranges
+
+/// Comma-separated numbers ("0,2,4") in [min, max], each read whole.
+inline std::vector<double> parse_list(const std::string& name, const std::string& text, double min,
+                                      double max) {
+  return examples::parse_values<double>(name, text, min, max);
+}
+
+/// Comma-separated names, none empty; `allowed` (when given) lists the names that may appear.
+inline std::vector<std::string> split(const std::string& name, const std::string& text,
+                                      const std::vector<std::string>& allowed = {}) {
+  std::vector<std::string> out = examples::split_items(name, text);
+  for (const std::string& item : out) {
+    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), item) != allowed.end()) continue;
+    std::string listed;
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+      listed += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + allowed[i];
+    throw std::invalid_argument(name + ": expected " + listed + ", got '" + item + "'");
   }
-  if (out.empty()) throw std::invalid_argument(name + ": expected at least one number");
   return out;
 }
 
-inline std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
+/// The fewest pairs any identity leaves when it is left out of `set` (each target's database).
+inline Eigen::Index smallest_left_out(const netsketch::ExampleSet<double>& set) {
+  Eigen::Index smallest = set.size();
+  for (const std::string& id : set.identities())
+    smallest = std::min(smallest, set.size() - set.of_identity(id).size());
+  return smallest;
 }
 
 /// The pairs of every --database source (pair directories, ICT model files), aligned. With no
@@ -65,18 +82,19 @@ struct Database {
 };
 
 inline void add_source(Database& out, const std::string& spec) {
-  for (const auto& pair : netsketch::read_database_source<double>(spec))
-    out.db.add(pair.identity, pair.label, pair.neutral, pair.expression);
+  examples::while_doing("loading the database '" + spec + "'", [&] {
+    for (const auto& pair : netsketch::read_database_source<double>(spec))
+      out.db.add(pair.identity, pair.label, pair.neutral, pair.expression);
+  });
   out.sources.push_back(spec);
 }
 
 /// --align neutral (the paper: expression faces keep everything relative to their neutral's
 /// frame) or stable (head motion between the two photos removed on the stable points).
 inline netsketch::ExpressionAlignment parse_alignment(examples::Options& options) {
-  const std::string a = options.get("--align", "neutral");
-  if (a == "neutral") return netsketch::ExpressionAlignment::neutral_transform;
-  if (a == "stable") return netsketch::ExpressionAlignment::stable_points;
-  throw std::invalid_argument("--align: expected neutral or stable, got '" + a + "'");
+  return options.get_choice("--align", "neutral", {"neutral", "stable"}) == "neutral"
+             ? netsketch::ExpressionAlignment::neutral_transform
+             : netsketch::ExpressionAlignment::stable_points;
 }
 
 inline Database load_database(examples::Options& options, const std::string& name,
@@ -105,7 +123,7 @@ inline std::string choose_label(const Set& set, const std::string& requested) {
   return labels.front();
 }
 
-/// `count` evenly spaced items of `all` (all of them for count <= 0).
+/// `count` evenly spaced items of `all` (all of them for count 0 or count >= all.size()).
 template <typename T>
 std::vector<T> evenly_spaced(const std::vector<T>& all, long count) {
   if (count <= 0 || count >= static_cast<long>(all.size())) return all;
@@ -183,6 +201,7 @@ auto with_deformation(const std::string& name, F&& f) {
 /// that target's database.
 struct ParameterChoice {
   bool auto_k = true, auto_lambda = true;
+  bool folds_given = false;  // the default 20 folds shrink to a smaller database's identities
   long k = 0;
   double lambda = 0;
   netsketch::SelectionSettings cv;
@@ -201,24 +220,51 @@ struct ParameterChoice {
   }
 };
 
+/// --k auto|N, --lambda auto|L and the cross-validation options, each in its range.
 inline ParameterChoice parse_parameters(examples::Options& options) {
   ParameterChoice c;
   const std::string k = options.get("--k", "auto"), l = options.get("--lambda", "auto");
   if (k != "auto") {
     c.auto_k = false;
-    c.k = static_cast<long>(parse_list("--k", k).at(0));
-    if (c.k < 1) throw std::invalid_argument("--k: expected auto or an integer >= 1, got '" + k + "'");
+    c.k = examples::parse_value<long>("--k (auto or an integer)", k, 1, ranges::max_k);
   }
   if (l != "auto") {
     c.auto_lambda = false;
-    c.lambda = parse_list("--lambda", l).at(0);
-    if (c.lambda < 0) throw std::invalid_argument("--lambda: expected auto or a value >= 0, got '" + l + "'");
+    c.lambda = examples::parse_value<double>("--lambda (auto or a number)", l, 0, ranges::max_lambda);
   }
-  c.cv.variance = options.get_double("--cv-variance", 8.0);
-  c.cv.folds = options.get_int("--cv-folds", 20);
-  c.cv.trials = options.get_int("--cv-trials", 1);
-  c.cv.seed = static_cast<std::uint64_t>(options.get_int("--seed", 1)) + 7919u;
+  c.cv.variance = options.get_double("--cv-variance", 8.0, 0, ranges::max_variance);
+  c.folds_given = options.has("--cv-folds");
+  c.cv.folds = options.get_int("--cv-folds", 20, 0, ranges::max_count);
+  c.cv.trials = static_cast<int>(options.get_int("--cv-trials", 1, 1, ranges::max_trials));
+  c.cv.seed = options.get_seed("--seed", 1) + 7919u;  // another stream than the noise's
+  if (!c.automatic())
+    for (const char* name : {"--cv-variance", "--cv-folds", "--cv-trials"})
+      if (options.has(name))
+        throw std::invalid_argument(std::string(name) +
+                                    ": the cross-validation of K and lambda, but --k and --lambda "
+                                    "are both given");
   return c;
+}
+
+/// Whether any NET option (--k, --lambda, --cv-*) was given: a command whose NET is not run must
+/// refuse them rather than ignore them.
+inline bool net_options_given(const examples::Options& options) {
+  for (const char* name : {"--k", "--lambda", "--cv-variance", "--cv-folds", "--cv-trials"})
+    if (options.has(name)) return true;
+  return false;
+}
+
+/// A fixed K must fit the smallest database NET picks its neighbours from (`pairs`, described by
+/// `what`), and the cross-validation folds given the identities it can hold out.
+inline void check_parameters_fit(const ParameterChoice& c, Eigen::Index pairs, Eigen::Index identities,
+                                 const std::string& what) {
+  if (!c.auto_k && c.k > pairs)
+    throw std::invalid_argument("--k: expected at most " + std::to_string(pairs) + " (the pairs of " +
+                                what + "), got " + std::to_string(c.k));
+  if (c.automatic() && c.folds_given && c.cv.folds > identities)
+    throw std::invalid_argument("--cv-folds: expected 0 (every identity) to " +
+                                std::to_string(identities) + " (the identities of " + what +
+                                "), got " + std::to_string(c.cv.folds));
 }
 
 /// The K and lambda for one target: the fixed ones, or select_parameters on its database.

@@ -25,34 +25,42 @@ inline const char* detail_usage =
     "  Each target (left out) gets its brows (points 17-26) raised by --raise px in both its\n"
     "  neutral and its expression face; the database is --size random pairs of the others.\n"
     "  detail_kept = <reconstruction - original expression, detail> / |detail|^2: 1 keeps the\n"
-    "  raised brows, 0 loses them. brow_mse is the MSE over the brow points.";
+    "  raised brows, 0 loses them. brow_mse is the MSE over the brow points.\n"
+    "  Ranges: --size 2 to the pairs of a target's database; --k 1 to --size (default --size);\n"
+    "  --raise in (0, 100] px; --variance in [0, 10000] px^2; --lambda in [0, 1e6]; --trials 1 to\n"
+    "  10000; --limit 0 (all) to 1000000; --seed 0 to 2^64-1.";
 
 inline int detail_command(examples::Options& options) {
   const netsketch::ExpressionAlignment alignment = parse_alignment(options);
   const Database database = load_database(options, "--database", alignment);
   const std::string label = choose_label(database.db.examples(), options.get("--expression", ""));
-  const long size = options.get_int("--size", 10);
-  const double raise = options.get_double("--raise", 8.0);
-  const double variance = options.get_double("--variance", 4.0);
-  const int trials = options.get_int("--trials", 5);
-  const long k_option = options.get_int("--k", 0);
-  const double lambda = options.get_double("--lambda", 1.0);
-  const auto seed = static_cast<std::uint64_t>(options.get_int("--seed", 1));
-  const long limit = options.get_int("--limit", 0);
+  const long size = options.get_int("--size", 10, 2, ranges::max_count);
+  const double raise = options.get_double("--raise", 8.0, 0, 100);
+  if (raise == 0) throw std::invalid_argument("--raise: expected a number in (0, 100], got 0 (no detail to keep)");
+  const double variance = options.get_double("--variance", 4.0, 0, ranges::max_variance);
+  const int trials = static_cast<int>(options.get_int("--trials", 5, 1, ranges::max_trials));
+  const long k = options.get_int("--k", size, 1, size);
+  const double lambda = options.get_double("--lambda", 1.0, 0, ranges::max_lambda);
+  const std::uint64_t seed = options.get_seed("--seed", 1);
+  const long limit = options.get_int("--limit", 0, 0, ranges::max_count);
   const std::string csv_path = options.get("--out", "");
   const std::string figure_path = options.get("--figure", "");
   options.finish();
-  if (size < 2) throw std::invalid_argument("--size: expected >= 2");
-  if (trials < 1) throw std::invalid_argument("--trials: expected >= 1");
 
   const Set examples = database.db.examples().with_label(label);
   std::vector<Target> targets = make_targets(examples, Set{}, limit);
+  if (targets.empty()) throw std::invalid_argument("no target shows '" + label + "'");
+  Eigen::Index pairs = examples.size();
+  for (const Target& t : targets) pairs = std::min(pairs, t.database.size());
+  if (size > pairs)
+    throw std::invalid_argument("--size: expected at most " + std::to_string(pairs) +
+                                " (the pairs of the smallest target's database of '" + label +
+                                "'), got " + std::to_string(size));
   Face detail = Face::Zero(2, examples.points());
   for (int p = 17; p <= 26; ++p) detail(1, p) = -raise;  // y points down: raised brows
   const std::vector<std::string> models{"net", "mm", "asm", "input"};
   std::vector<std::array<double, 3>> sum(models.size(), {0.0, 0.0, 0.0});  // kept, brow, whole
   std::vector<Face> shown(models.size());
-  const long k = k_option > 0 ? k_option : size;
 
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const Target& target = targets[t];
@@ -60,10 +68,10 @@ inline int detail_command(examples::Options& options) {
     std::vector<Eigen::Index> order(static_cast<std::size_t>(target.database.size()));
     std::iota(order.begin(), order.end(), Eigen::Index(0));
     std::shuffle(order.begin(), order.end(), rng);
-    order.resize(static_cast<std::size_t>(std::min<Eigen::Index>(size, target.database.size())));
+    order.resize(static_cast<std::size_t>(size));  // checked: every target's database has them
     const Set small = target.database.subset(order);
     const Face neutral = target.neutral + detail, truth = target.expression + detail;
-    netsketch::NET<netsketch::Offset<double>> net(small, neutral, {std::min<long>(k, small.size()), lambda});
+    netsketch::NET<netsketch::Offset<double>> net(small, neutral, {k, lambda});
     netsketch::MorphableModel<double> mm(small);
     netsketch::ActiveShapeModel<double> asm_model(small);
     Face noisy(2, truth.cols()), out(2, truth.cols());
@@ -89,7 +97,7 @@ inline int detail_command(examples::Options& options) {
   const double n = static_cast<double>(targets.size()) * trials;
   std::printf("netsketch-eval detail: %zu targets, brows raised %g px, database of %ld pairs,\n"
               "  noise variance %g, NET k %ld lambda %g (offset F_i)\n\n",
-              targets.size(), raise, size, variance, std::min<long>(k, size), lambda);
+              targets.size(), raise, size, variance, k, lambda);
   std::printf("%-8s %12s %10s %10s\n", "model", "detail_kept", "brow_mse", "mse");
   for (std::size_t i = 0; i < models.size(); ++i)
     std::printf("%-8s %12.3f %10.3f %10.3f\n", models[i].c_str(), sum[i][0] / n, sum[i][1] / n, sum[i][2] / n);

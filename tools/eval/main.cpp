@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
 
 namespace {
@@ -53,6 +54,10 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "netsketch-eval: unknown command '%s'\nusage: %s\n", command.c_str(), usage);
     return 2;
+  } catch (const std::bad_alloc&) {  // one not met by a while_doing that says what it was
+    std::fprintf(stderr, "netsketch-eval %s: error: out of memory while running the experiment\n",
+                 command.c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "netsketch-eval %s: error: %s\n", command.c_str(), e.what());
     return 1;

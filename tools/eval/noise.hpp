@@ -24,9 +24,13 @@ inline const char* noise_usage =
     "    [--cv-variance 8] [--cv-folds 20] [--cv-trials 1] [--align neutral|stable] [--data DIR]\n"
     "    [--out results.csv] [--plot mse.svg]\n"
     "  SRC: a pair directory (DIR/neutral/ID.pts + DIR/<label>/ID.pts) or an ICT model file\n"
-    "  with options (ict_lm68.txt,identities=40,seed=1). Without --targets every database\n"
-    "  identity is a target in turn, left out of its own database. --limit N evaluates N\n"
-    "  evenly spaced targets. The model 'input' is the noisy face itself.";
+    "  with options (ict_lm68.txt,identities=40,seed=1; identities 1 to 100000). Without --targets\n"
+    "  every database identity is a target in turn, left out of its own database. --limit N\n"
+    "  evaluates N evenly spaced targets (0: all). The model 'input' is the noisy face itself.\n"
+    "  Ranges: --variances and --cv-variance in [0, 10000] (px^2); --k 1 to 10000 and at most the\n"
+    "  pairs of a target's database; --lambda in [0, 1e6]; --trials, --cv-trials 1 to 10000;\n"
+    "  --limit 0 to 1000000; --cv-folds 0 (every identity) to the identities of a target's\n"
+    "  database; --seed 0 to 2^64-1.";
 
 struct NoiseResult {
   std::vector<std::string> models;
@@ -111,26 +115,31 @@ inline int noise_command(examples::Options& options) {
   Database target_source(alignment);
   for (const std::string& spec : options.get_all("--targets")) add_source(target_source, spec);
   const std::string label = choose_label(database.db.examples(), options.get("--expression", ""));
-  const std::vector<double> variances =
-      parse_list("--variances", options.get("--variances", "0,2,4,6,8,10,12,14,16"));
-  const std::vector<std::string> models = split(options.get("--models", "net,mm,asm"));
-  for (const std::string& m : models)
-    if (m != "net" && m != "mm" && m != "asm" && m != "input")
-      throw std::invalid_argument("--models: expected net, mm, asm or input, got '" + m + "'");
-  const std::string deformation = options.get("--deformation", "offset");
+  const std::vector<double> variances = parse_list(
+      "--variances", options.get("--variances", "0,2,4,6,8,10,12,14,16"), 0, ranges::max_variance);
+  const std::vector<std::string> models =
+      split("--models", options.get("--models", "net,mm,asm"), {"net", "mm", "asm", "input"});
+  const std::string deformation =
+      options.get_choice("--deformation", "offset", {"offset", "tps", "rbf", "parabola"});
   const ParameterChoice choice = parse_parameters(options);
-  const int trials = options.get_int("--trials", 5);
-  const auto seed = static_cast<std::uint64_t>(options.get_int("--seed", 1));
-  const long limit = options.get_int("--limit", 0);
+  if (net_options_given(options) && std::find(models.begin(), models.end(), "net") == models.end())
+    throw std::invalid_argument("--k, --lambda, --cv-*: NET's, but --models has no net");
+  const int trials = static_cast<int>(options.get_int("--trials", 5, 1, ranges::max_trials));
+  const std::uint64_t seed = options.get_seed("--seed", 1);
+  const long limit = options.get_int("--limit", 0, 0, ranges::max_count);
   const std::string csv_path = options.get("--out", "");
   const std::string plot_path = options.get("--plot", "");
   options.finish();
-  if (trials < 1) throw std::invalid_argument("--trials: expected >= 1");
 
   const Set examples = database.db.examples().with_label(label);
   const std::vector<Target> targets =
       make_targets(examples, target_source.db.examples().with_label(label), limit);
   if (targets.empty()) throw std::invalid_argument("no target shows '" + label + "'");
+  Eigen::Index pairs = examples.size(), identities = examples.size();
+  for (const Target& t : targets)
+    pairs = std::min(pairs, t.database.size()),
+    identities = std::min(identities, static_cast<Eigen::Index>(t.database.identities().size()));
+  check_parameters_fit(choice, pairs, identities, "the smallest target's database of '" + label + "'");
   const bool loo = target_source.sources.empty();
   std::printf("netsketch-eval noise: %zu targets (%s), expression '%s', %lld database pairs,\n"
               "  F_i = %s, %s (cross-validation at variance %g over %lld folds), %d trials\n",
@@ -140,9 +149,11 @@ inline int noise_command(examples::Options& options) {
               static_cast<long long>(choice.cv.folds), trials);
   std::fflush(stdout);
 
-  const NoiseResult result = with_deformation(deformation, [&](auto* policy, const auto& make) {
-    using Policy = std::remove_pointer_t<decltype(policy)>;
-    return run_noise<Policy>(targets, models, variances, trials, seed, choice, make);
+  const NoiseResult result = examples::while_doing("running the noise experiment", [&] {
+    return with_deformation(deformation, [&](auto* policy, const auto& make) {
+      using Policy = std::remove_pointer_t<decltype(policy)>;
+      return run_noise<Policy>(targets, models, variances, trials, seed, choice, make);
+    });
   });
   const std::string k_text = tally(result.chosen_k), l_text = tally(result.chosen_lambda);
   std::printf("NET parameters: k = %s; lambda = %s\n\n", k_text.c_str(), l_text.c_str());

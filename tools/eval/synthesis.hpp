@@ -20,7 +20,8 @@ inline const char* synthesis_usage =
     "    [--out synthesis.csv] [--figure synthesis.svg]\n"
     "  For every target (left out of its database) the expression is synthesised from the\n"
     "  target's neutral face alone with K neighbours, and compared with its real expression.\n"
-    "  'neutral' is the MSE of doing nothing (the neutral face itself).";
+    "  'neutral' is the MSE of doing nothing (the neutral face itself).\n"
+    "  Ranges: --ks integers from 1 to the pairs of a target's database; --limit 0 (all) to 1000000.";
 
 inline int synthesis_command(examples::Options& options) {
   const netsketch::ExpressionAlignment alignment = parse_alignment(options);
@@ -28,13 +29,11 @@ inline int synthesis_command(examples::Options& options) {
   Database target_source(alignment);
   for (const std::string& spec : options.get_all("--targets")) add_source(target_source, spec);
   const std::string label = choose_label(database.db.examples(), options.get("--expression", ""));
-  std::vector<long> ks;
-  for (double k : parse_list("--ks", options.get("--ks", "1,10"))) {
-    if (k < 1) throw std::invalid_argument("--ks: expected integers >= 1");
-    ks.push_back(static_cast<long>(k));
-  }
-  const std::string deformation = options.get("--deformation", "offset");
-  const long limit = options.get_int("--limit", 0);
+  const std::vector<long> ks =
+      examples::parse_values<long>("--ks", options.get("--ks", "1,10"), 1, ranges::max_k);
+  const std::string deformation =
+      options.get_choice("--deformation", "offset", {"offset", "tps", "rbf", "parabola"});
+  const long limit = options.get_int("--limit", 0, 0, ranges::max_count);
   const std::string csv_path = options.get("--out", "");
   const std::string figure_path = options.get("--figure", "");
   options.finish();
@@ -43,20 +42,28 @@ inline int synthesis_command(examples::Options& options) {
   const std::vector<Target> targets =
       make_targets(examples, target_source.db.examples().with_label(label), limit);
   if (targets.empty()) throw std::invalid_argument("no target shows '" + label + "'");
+  Eigen::Index pairs = examples.size();
+  for (const Target& t : targets) pairs = std::min(pairs, t.database.size());
+  for (long k : ks)
+    if (k > pairs)
+      throw std::invalid_argument("--ks: expected at most " + std::to_string(pairs) +
+                                  " (the pairs of the smallest target's database of '" + label +
+                                  "'), got " + std::to_string(k));
   // [target][k] synthesised faces and errors.
   std::vector<std::vector<Face>> faces(targets.size(), std::vector<Face>(ks.size()));
   std::vector<std::vector<double>> mse(targets.size(), std::vector<double>(ks.size()));
-  with_deformation(deformation, [&](auto* policy, const auto& make) {
-    using Policy = std::remove_pointer_t<decltype(policy)>;
-    parallel_for(targets.size(), [&](std::size_t t) {
-      for (std::size_t j = 0; j < ks.size(); ++j) {
-        const long k = std::min<long>(ks[j], static_cast<long>(targets[t].database.size()));
-        const netsketch::NET<Policy> net(targets[t].database, targets[t].neutral, {k, 0.0}, make);
-        faces[t][j] = net.synthesize();
-        mse[t][j] = netsketch::mean_squared_error(faces[t][j], targets[t].expression);
-      }
+  examples::while_doing("running the synthesis experiment", [&] {
+    return with_deformation(deformation, [&](auto* policy, const auto& make) {
+      using Policy = std::remove_pointer_t<decltype(policy)>;
+      parallel_for(targets.size(), [&](std::size_t t) {
+        for (std::size_t j = 0; j < ks.size(); ++j) {
+          const netsketch::NET<Policy> net(targets[t].database, targets[t].neutral, {ks[j], 0.0}, make);
+          faces[t][j] = net.synthesize();
+          mse[t][j] = netsketch::mean_squared_error(faces[t][j], targets[t].expression);
+        }
+      });
+      return 0;
     });
-    return 0;
   });
 
   double neutral_mse = 0;

@@ -311,7 +311,10 @@ inline const char* transfer_usage_common =
     "  by one random other person's pair of that expression (the source), whose expression gets the\n"
     "  noise. --limit N: N evenly spaced targets per expression. --k/--lambda: blanz_net's NET.\n"
     "  --figure: four targets' sketches as each method animates them (sketches from --sketches,\n"
-    "  default DATA/london/sketch: ID.tem with ../neutral/ID.pts).";
+    "  default DATA/london/sketch: ID.tem with ../neutral/ID.pts).\n"
+    "  Ranges: --variances in [0, 10000] (px^2); --trials 1 to 10000; --seed 0 to 2^64-1; --limit\n"
+    "  0 (all) to 1000000; --match-points 2 to the layout's points; --k 1 to the pairs of a target's\n"
+    "  label, --lambda in [0, 1e6].";
 
 /// The --expressions to run: all the database's labels, or the named ones (each once).
 inline std::vector<std::string> parse_expressions(const Set& examples, const std::string& wanted) {
@@ -320,7 +323,7 @@ inline std::vector<std::string> parse_expressions(const Set& examples, const std
   std::string listed;
   for (const auto& l : known) listed += (listed.empty() ? "" : ", ") + l;
   std::vector<std::string> out;
-  for (const std::string& l : split(wanted)) {
+  for (const std::string& l : split("--expressions", wanted)) {
     if (std::find(known.begin(), known.end(), l) == known.end())
       throw std::invalid_argument("--expressions: '" + l + "' is not in the database (it has: " + listed + ")");
     if (std::find(out.begin(), out.end(), l) != out.end())
@@ -328,6 +331,22 @@ inline std::vector<std::string> parse_expressions(const Set& examples, const std
     out.push_back(l);
   }
   return out;
+}
+
+/// blanz_net's fixed K must fit the smallest database it meets: a label's pairs without the
+/// target's own.
+inline void check_net_fits(const TransferRun& run) {
+  const Set& all = run.database.db.examples();
+  Eigen::Index pairs = all.size(), identities = all.size();
+  std::string smallest;
+  for (const std::string& label : run.labels) {
+    const Set of_label = all.with_label(label);
+    const Eigen::Index left = smallest_left_out(of_label);
+    if (left < pairs) pairs = left, smallest = label;
+    identities = std::min(identities, static_cast<Eigen::Index>(of_label.identities().size()) - 1);
+  }
+  check_parameters_fit(run.options.net, pairs, identities,
+                       "'" + smallest + "' without the target's own, blanz_net's database");
 }
 
 /// Parses the options both commands share; `plots` says whether --plot is accepted. Everything
@@ -341,30 +360,31 @@ inline TransferRun parse_transfer(examples::Options& options, const std::string&
              (options.data_dir() / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
   for (const std::string& spec : specs) add_source(run.database, spec);
   run.labels = parse_expressions(run.database.db.examples(), options.get("--expressions", ""));
-  run.options.methods = split(options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth,neutral"));
-  for (const std::string& m : run.options.methods)
-    if (!find_transfer_method(m))
-      throw std::invalid_argument("--methods: expected proposed, blanz, blanz_asm, blanz_net, truth or neutral, got '" + m + "'");
-  run.options.variances = parse_list("--variances", options.get("--variances", default_variances));
-  for (double v : run.options.variances)
-    if (v < 0) throw std::invalid_argument("--variances: expected values >= 0, got " + examples::short_number(v));
-  run.options.trials = static_cast<int>(options.get_int("--trials", 3));
-  if (run.options.trials < 1) throw std::invalid_argument("--trials: expected >= 1, got " + std::to_string(run.options.trials));
-  run.options.seed = static_cast<std::uint64_t>(options.get_int("--seed", 1));
+  std::vector<std::string> method_names;
+  for (const TransferMethod& m : transfer_methods) method_names.push_back(m.name);
+  run.options.methods =
+      split("--methods", options.get("--methods", "proposed,blanz,blanz_asm,blanz_net,truth,neutral"),
+            method_names);
+  run.options.variances = parse_list("--variances", options.get("--variances", default_variances), 0,
+                                     ranges::max_variance);
+  run.options.trials = static_cast<int>(options.get_int("--trials", 3, 1, ranges::max_trials));
+  run.options.seed = options.get_seed("--seed", 1);
   run.options.net = parse_parameters(options);
-  run.limit = options.get_int("--limit", 0);
-  if (run.limit < 0) throw std::invalid_argument("--limit: expected 0 (all) or more, got " + std::to_string(run.limit));
-  run.match_points = options.get_int("--match-points", 20);
+  const auto& methods = run.options.methods;
+  if (net_options_given(options) && std::find(methods.begin(), methods.end(), "blanz_net") == methods.end())
+    throw std::invalid_argument("--k, --lambda, --cv-*: blanz_net's NET, but --methods has no blanz_net");
+  check_net_fits(run);
+  run.limit = options.get_int("--limit", 0, 0, ranges::max_count);
   const Eigen::Index n = run.database.db.layout().point_count;
-  if (run.match_points < 2 || run.match_points > n)
-    throw std::invalid_argument("--match-points: expected 2 to " + std::to_string(n) + ", got " +
-                                std::to_string(run.match_points));
+  run.match_points = options.get_int("--match-points", 20, 2, static_cast<long>(n));
   run.csv_path = options.get("--out", "");
   run.plot_path = options.get("--plot", "");
   if (!plots && !run.plot_path.empty())
     throw std::invalid_argument("--plot: this command writes no plot (netsketch-eval sdr does)");
   run.figure_path = options.get("--figure", "");
   const std::string sketches = options.get("--sketches", "");
+  if (!sketches.empty() && run.figure_path.empty())
+    throw std::invalid_argument("--sketches: the sketches --figure draws, but no --figure is given");
   if (!run.figure_path.empty()) {
     run.sketch_dir = sketches.empty() ? options.data_dir() / "london" / "sketch" : fs::path(sketches);
     if (!fs::is_directory(run.sketch_dir))
