@@ -25,21 +25,25 @@ std::vector<Face> frames_of(const char* file, int copies = 1) {
 void check_chunked_choice(const std::vector<Face>& frames) {
   const auto& examples = netsketch_test::pipeline_database().examples();
   const std::vector<std::string> labels = examples.labels();
-  const Eigen::Index whole_neutral = netsketch::choose_neutral_frame(frames, examples);
+  // One plausibility check for the whole track, as netsketch-animate makes it.
+  const netsketch::FramePlausibility<double> plausibility(frames);
+  const Eigen::Index whole_neutral = netsketch::choose_neutral_frame(frames, examples, plausibility);
   REQUIRE(whole_neutral >= 0);
   const netsketch::SourceAlignment<double> source(frames[std::size_t(whole_neutral)]);
-  const auto whole = netsketch::choose_expression_frames(source, frames, examples, labels);
+  const auto whole =
+      netsketch::choose_expression_frames(source, frames, examples, labels, plausibility);
   for (std::size_t chunk : {std::size_t(1), std::size_t(5), std::size_t(64), std::size_t(1000),
                             animate::choice_chunk_frames}) {
     CAPTURE(chunk);
-    animate::NeutralChoice neutral(examples, chunk);
+    animate::NeutralChoice neutral(examples, plausibility, chunk);
     for (std::size_t f = 0; f < frames.size(); ++f) neutral.add(long(f), 1000 + long(f), frames[f]);
     const animate::ChosenFrame n = neutral.choose();
     CHECK(n.line == whole_neutral);
     CHECK(n.number == 1000 + whole_neutral);
     CHECK(n.face == frames[std::size_t(whole_neutral)]);
 
-    animate::ExpressionChoice expressions(frames[std::size_t(whole_neutral)], examples, labels, chunk);
+    animate::ExpressionChoice expressions(frames[std::size_t(whole_neutral)], examples, labels,
+                                          plausibility, chunk);
     for (std::size_t f = 0; f < frames.size(); ++f) expressions.add(long(f), 1000 + long(f), frames[f]);
     const std::vector<animate::ChosenFrame> chunked = expressions.choose();
     REQUIRE(chunked.size() == whole.size());

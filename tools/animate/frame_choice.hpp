@@ -2,11 +2,14 @@
 /// The automatic neutral and expression frames of a track too long to hold: the library's
 /// choose_neutral_frame and choose_expression_frames, unchanged, fed a chunk of frames at a time
 /// with only the candidates that can still win carried from chunk to chunk. Both pick exactly the
-/// frames they would pick from the whole track, in memory of one chunk.
+/// frames they would pick from the whole track, in memory of one chunk. Both judge frames with
+/// one FramePlausibility made for the whole track (never from a chunk: a chunk's statistics are
+/// not the track's), so an implausible frame is never chosen.
 #pragma once
 
 #include <netsketch/model/example_set.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/source_alignment.hpp>
 
 #include <algorithm>
@@ -50,9 +53,10 @@ struct ChosenFrame {
 /// and wins the ties it would win in the whole track.
 class NeutralChoice {
  public:
-  explicit NeutralChoice(const netsketch::ExampleSet<double>& examples,
-                         std::size_t chunk_frames = choice_chunk_frames)
-      : examples_(examples), chunk_frames_(chunk_frames) {}
+  NeutralChoice(const netsketch::ExampleSet<double>& examples,
+                const netsketch::FramePlausibility<double>& plausibility,
+                std::size_t chunk_frames = choice_chunk_frames)
+      : examples_(examples), plausibility_(plausibility), chunk_frames_(chunk_frames) {}
 
   void add(long line, long number, Face face) {
     chunk_.add(line, number, std::move(face));
@@ -70,13 +74,14 @@ class NeutralChoice {
 
  private:
   void reduce() {
-    const Eigen::Index best = netsketch::choose_neutral_frame(chunk_.faces, examples_);
+    const Eigen::Index best = netsketch::choose_neutral_frame(chunk_.faces, examples_, plausibility_);
     LinedFrames kept;
     if (best >= 0) kept.add(chunk_, std::size_t(best));
     chunk_ = std::move(kept);
   }
 
   const netsketch::ExampleSet<double>& examples_;
+  const netsketch::FramePlausibility<double>& plausibility_;
   std::size_t chunk_frames_;
   LinedFrames chunk_;
 };
@@ -90,8 +95,10 @@ class NeutralChoice {
 class ExpressionChoice {
  public:
   ExpressionChoice(const Face& neutral, const netsketch::ExampleSet<double>& examples,
-                   std::vector<std::string> labels, std::size_t chunk_frames = choice_chunk_frames)
-      : source_(neutral), examples_(examples), labels_(std::move(labels)),
+                   std::vector<std::string> labels,
+                   const netsketch::FramePlausibility<double>& plausibility,
+                   std::size_t chunk_frames = choice_chunk_frames)
+      : source_(neutral), examples_(examples), plausibility_(plausibility), labels_(std::move(labels)),
         chunk_frames_(chunk_frames), candidates_(labels_.size()) {}
 
   void add(long line, long number, Face face) {
@@ -104,7 +111,7 @@ class ExpressionChoice {
     reduce();
     const LinedFrames all = union_of_candidates();
     std::vector<ChosenFrame> out;
-    for (const auto& c : netsketch::choose_expression_frames(source_, all.faces, examples_, labels_)) {
+    for (const auto& c : netsketch::choose_expression_frames(source_, all.faces, examples_, labels_, plausibility_)) {
       ChosenFrame chosen;
       chosen.label = c.label;
       chosen.score = c.score;
@@ -128,7 +135,8 @@ class ExpressionChoice {
       const std::vector<std::string> copies(labels_.size(), labels_[l]);
       LinedFrames best;
       for (const auto& c : netsketch::choose_expression_frames(
-               source_, pool.faces, examples_, copies, -std::numeric_limits<double>::infinity()))
+               source_, pool.faces, examples_, copies, plausibility_,
+               -std::numeric_limits<double>::infinity()))
         if (c.frame >= 0) best.add(pool, std::size_t(c.frame));
       candidates_[l] = in_track_order(std::move(best));
     }
@@ -158,6 +166,7 @@ class ExpressionChoice {
 
   netsketch::SourceAlignment<double> source_;
   const netsketch::ExampleSet<double>& examples_;
+  const netsketch::FramePlausibility<double>& plausibility_;
   std::vector<std::string> labels_;
   std::size_t chunk_frames_;
   std::vector<LinedFrames> candidates_;  // per label, at most L, in track order
