@@ -10,6 +10,14 @@ target_link_libraries(netsketch-animate PRIVATE netsketch::netsketch Threads::Th
 target_compile_definitions(netsketch-animate PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
 netsketch_warnings(netsketch-animate)
 
+# Under AddressSanitizer an address-space limit (ulimit -v) stops the program before main (its
+# shadow memory is terabytes of address space): the memory tests say so to their scripts.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(NETSKETCH_ASAN 1)
+else()
+  set(NETSKETCH_ASAN 0)
+endif()
+
 if(NETSKETCH_BUILD_TESTS)
   # End to end on a subset of the real London pairs: the CSV and plot must appear, and at
   # variance 16 NET must beat the morphable model and the noisy input (checked in the script).
@@ -37,7 +45,7 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DANIMATE=$<TARGET_FILE:netsketch-animate>
             -DEVAL=$<TARGET_FILE:netsketch-eval> -DDENOISE=$<TARGET_FILE:denoise_expression>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/options_out
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_options.cmake)
+            -DASAN=${NETSKETCH_ASAN} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_options.cmake)
   set_tests_properties(tool_options PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   # An SVG sketch animates exactly like the .tem it was written from.
   add_test(NAME tool_animate_svg
@@ -61,7 +69,7 @@ if(NETSKETCH_BUILD_TESTS)
   add_test(NAME tool_animate_long
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_long_out
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_long.cmake)
+            -DASAN=${NETSKETCH_ASAN} -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_long.cmake)
   # 550 MB of track and 50 MB of landmarks on disk, both cores busy: alone, with room.
   set_tests_properties(tool_animate_long PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
 endif()

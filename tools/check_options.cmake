@@ -205,8 +205,14 @@ endif()
 
 # --- out of memory is named -------------------------------------------------------------------
 # The largest database allowed, in an address space too small for it: the error says what ran out.
-check(1 "out of memory while loading --database '${ict},identities=100000'"
-      "ulimit -v 600000 && exec" ${A} --database ${ict},identities=100000)
+# Not under AddressSanitizer (-DASAN=1): an address-space limit stops it before main, and its
+# allocator reports running out of memory itself instead of throwing std::bad_alloc.
+if(NOT ASAN)
+  check(1 "out of memory while loading --database '${ict},identities=100000'"
+        "ulimit -v 600000 && exec" ${A} --database ${ict},identities=100000)
+else()
+  message("out-of-memory case not run under AddressSanitizer (checked in the optimised build)")
+endif()
 
 get_property(cases GLOBAL PROPERTY option_cases)
 get_property(failures GLOBAL PROPERTY option_failures)

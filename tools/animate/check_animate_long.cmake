@@ -17,8 +17,15 @@ execute_process(
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cannot generate ${track} (${rc})")
 endif()
+# The memory cap: the address space (ulimit -v), or under AddressSanitizer (-DASAN=1), whose
+# shadow memory needs terabytes of address space, its own resident-memory cap.
+if(ASAN)
+  set(cap "export ASAN_OPTIONS=\"$ASAN_OPTIONS:hard_rss_limit_mb=1500\"")
+else()
+  set(cap "ulimit -v 1500000")
+endif()
 execute_process(
-  COMMAND bash -c "ulimit -v 1500000; exec \"$0\" \"$@\"" ${EXE} --track ${track}
+  COMMAND bash -c "${cap}; exec \"$0\" \"$@\"" ${EXE} --track ${track}
           --sketch ${DATA}/london/sketch/001.tem --landmarks ${DATA}/london/neutral/001.pts
           --data ${DATA} --levels 1 --frame-step 50 --frame-svgs none --out ${OUT}/run
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
