@@ -1,8 +1,10 @@
-# ctest: a run in which no frame can be animated. London sketch 001 with one stroke point moved
-# to x = 1e300: level 3's warp of that point is not finite, so every step fails (and the old
-# tool exited 0 with the still neutral sketch). The run must exit non-zero saying that no frame
-# could be animated, and leave no DONE and no landmarks.csv. (Failed steps among good ones are
-# only reported: the other tests' real tracks animate with 0 failed steps.)
+# ctest: a sketch that no frame could animate. London sketch 001 with one stroke point moved to
+# x = 1e300: the old tool read it, every step failed (level 3's warp of that point is not
+# finite) and it exited 0 with the still neutral sketch. The .tem reader now refuses it where it
+# is read (netsketch::max_coordinate): the run must exit non-zero naming the file, the line and
+# the limit, and leave no DONE and no landmarks.csv. (The tool's own rule for a run whose steps
+# all fail, exit 1 "no frame could be animated", is not reached by any input the readers accept
+# that we know of: the neutral and known-expression frames are always animated and succeed.)
 file(REMOVE_RECURSE ${OUT})
 file(STRINGS ${DATA}/london/sketch/001.tem lines)
 list(GET lines 1 point)
@@ -20,12 +22,12 @@ message("rc ${rc}\n${out}${err}")
 if(rc EQUAL 0)
   message(FATAL_ERROR "exit 0 although no frame could be animated")
 endif()
-if(NOT err MATCHES "error: no frame could be animated: all 20 steps failed \\(the first: frame 0: ")
-  message(FATAL_ERROR "the error does not say that no frame could be animated")
+if(NOT err MATCHES "error: [^\n]*far.tem:2: point 0: x is '1e300', outside \\[-1e\\+06, 1e\\+06\\] px")
+  message(FATAL_ERROR "the error does not name the file, the line and the coordinate limit")
 endif()
 foreach(f DONE landmarks.csv animation.html)
   if(EXISTS ${OUT}/run/${f})
     message(FATAL_ERROR "${f} written by a run that animated nothing")
   endif()
 endforeach()
-message("no good step: exit ${rc} with the reason, no DONE")
+message("a sketch no frame could animate: exit ${rc} naming far.tem:2, no DONE")

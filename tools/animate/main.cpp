@@ -553,7 +553,7 @@ void require_regular_file(const fs::path& path) {
 
 /// A frame an option names by its number, looked for in the first pass.
 struct WantedFrame {
-  const char* option;
+  std::string option;  // the option and, for an expression frame, its label
   long number;
   SourceFrame* into;
   bool found = false;
@@ -570,7 +570,8 @@ std::vector<WantedFrame> wanted_frames(Performance& p, const Request& r) {
   }
   std::vector<WantedFrame> wanted;
   if (r.neutral) wanted.push_back({"--neutral-frame", p.neutral.number, &p.neutral});
-  for (SourceFrame& k : p.known) wanted.push_back({"--expression-frames", k.number, &k});
+  for (SourceFrame& k : p.known)
+    wanted.push_back({"--expression-frames (" + k.label + ")", k.number, &k});
   return wanted;
 }
 
@@ -647,7 +648,7 @@ void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<do
     for (WantedFrame& w : wanted)
       if (!w.found && w.number == number) {
         if (line >= limit)
-          throw std::invalid_argument(std::string(w.option) + ": frame " + std::to_string(number) +
+          throw std::invalid_argument(w.option + ": frame " + std::to_string(number) +
                                       " is beyond --max-frames (the first " + std::to_string(limit) +
                                       " track lines)");
         w.found = true, --missing;
@@ -665,7 +666,7 @@ void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<do
   if (p.frame_count == 0) throw std::invalid_argument("--track: " + p.path.string() + " has no frame");
   for (const WantedFrame& w : wanted)
     if (!w.found)
-      throw std::invalid_argument(std::string(w.option) + ": the track has no frame " +
+      throw std::invalid_argument(w.option + ": the track has no frame " +
                                   std::to_string(w.number) + " (frames without a face are absent)");
   if (neutral) {
     animate::ChosenFrame c = neutral->choose();
