@@ -9,10 +9,18 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(NETSKETCH_TOP_LEVEL OFF)
 endif()
-option(NETSKETCH_BUILD_TESTS "Build the doctest suite" ${NETSKETCH_TOP_LEVEL})
+option(NETSKETCH_BUILD_TESTS "Build the tests (ctest)" ${NETSKETCH_TOP_LEVEL})
+# Which tests: the doctest suite (netsketch_tests), and the rest (the no-malloc executable, the
+# tools', examples' and packaging tests). scripts/test.sh builds the suite under the sanitizers
+# in one tree and the rest optimised in another, so each is compiled once (docs/ci.md).
+option(NETSKETCH_TEST_SUITE "With the tests: the doctest suite" ON)
+option(NETSKETCH_TEST_SUITE_ONLY "With the tests: only the doctest suite" OFF)
 option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_PRECOMPILED_HEADERS "Precompile Eigen and doctest for the test executables" ON)
+# Test files that instantiate the same templates compile together (tests/CMakeLists.txt): about a
+# quarter less compile time in a full build; OFF rebuilds only the edited test file.
+option(NETSKETCH_UNITY_TESTS "Compile related test files as one translation unit" ON)
 option(NETSKETCH_WERROR "Treat warnings as errors on netsketch's own targets" ${NETSKETCH_TOP_LEVEL})
 set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH
     "The real face data (see docs/data.md): the repository's own copy unless told otherwise")

@@ -1,45 +1,61 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
-# One test executable; one source file per public header (tests/<dir>/<header>.cpp).
-file(GLOB_RECURSE NETSKETCH_TEST_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/deformation/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
-target_link_libraries(netsketch_tests PRIVATE netsketch::netsketch doctest::doctest)
-target_include_directories(netsketch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(netsketch_tests PRIVATE
-  NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
-netsketch_warnings(netsketch_tests)
-doctest_discover_tests(netsketch_tests)
+set(netsketch_test_targets "")  # the test executables this tree builds (options: ../CMakeLists.txt)
 
-# The per-frame paths must not allocate. Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is an
-# eigen_assert, silent under NDEBUG, so this executable makes eigen_assert throw and also counts
-# every global operator new.
-# More per-module no-malloc cases live in tests/no_malloc/*.cpp (each includes no_malloc_guard.hpp
-# first); the counting operator new is defined once, in no_malloc.cpp.
-file(GLOB NETSKETCH_NO_MALLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/*.cpp)
-add_executable(netsketch_no_malloc no_malloc.cpp ${NETSKETCH_NO_MALLOC_SOURCES})
-target_link_libraries(netsketch_no_malloc PRIVATE netsketch::netsketch doctest::doctest)
-target_include_directories(netsketch_no_malloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(netsketch_no_malloc PRIVATE
-  NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
-netsketch_warnings(netsketch_no_malloc)
-# GCC sees malloc/free inside our replacement operator new/delete and warns about the pairing.
-target_compile_options(netsketch_no_malloc PRIVATE
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
-add_test(NAME no_malloc COMMAND netsketch_no_malloc)
+if(NETSKETCH_TEST_SUITE)
+  # One test executable; one source file per public header (tests/<dir>/<header>.cpp).
+  set(netsketch_suite_dirs core io deformation model pipeline tools)
+  set(NETSKETCH_TEST_SOURCES "")
+  foreach(dir ${netsketch_suite_dirs})
+    file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    list(APPEND NETSKETCH_TEST_SOURCES ${dir_sources})
+  endforeach()
+  add_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
+  target_link_libraries(netsketch_tests PRIVATE netsketch::netsketch doctest::doctest)
+  target_include_directories(netsketch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(netsketch_tests PRIVATE
+    NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(netsketch_tests)
+  # One ctest per directory (suite_core, suite_io, ...), each running that directory's test cases
+  # in one process: a process per test case cost CI a fifth more (each loads the sanitizer
+  # runtime and the real data again). doctest reports each failing case by name in the output;
+  # netsketch_tests -tc="name" runs one case.
+  foreach(dir ${netsketch_suite_dirs})
+    add_test(NAME suite_${dir} COMMAND netsketch_tests --source-file=*/tests/${dir}/*)
+  endforeach()
+  # Every test case is in one of those directories: the counts must add up.
+  add_test(NAME suite_all_cases_registered
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_tests> "-DDIRS=${netsketch_suite_dirs}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_suite_dirs.cmake)
+  list(APPEND netsketch_test_targets netsketch_tests)
+endif()
+
+if(NOT NETSKETCH_TEST_SUITE_ONLY)
+  # The per-frame paths must not allocate. Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is an
+  # eigen_assert, silent under NDEBUG, so this executable makes eigen_assert throw and also counts
+  # every global operator new.
+  # More per-module no-malloc cases live in tests/no_malloc/*.cpp (each includes no_malloc_guard.hpp
+  # first); the counting operator new is defined once, in no_malloc.cpp.
+  file(GLOB NETSKETCH_NO_MALLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/*.cpp)
+  add_executable(netsketch_no_malloc no_malloc.cpp ${NETSKETCH_NO_MALLOC_SOURCES})
+  target_link_libraries(netsketch_no_malloc PRIVATE netsketch::netsketch doctest::doctest)
+  target_include_directories(netsketch_no_malloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(netsketch_no_malloc PRIVATE
+    NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(netsketch_no_malloc)
+  # GCC sees malloc/free inside our replacement operator new/delete and warns about the pairing.
+  target_compile_options(netsketch_no_malloc PRIVATE
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+  add_test(NAME no_malloc COMMAND netsketch_no_malloc)
+  list(APPEND netsketch_test_targets netsketch_no_malloc)
+endif()
 
 # Tests build optimised (thousands of random problems) but keep every assert, ours and Eigen's.
 # In an optimised build (Release: -O3) they build at -O2: about a third less compile time on these
 # template-heavy files (docs/ci.md), still optimised; the tools, examples and benchmarks keep the
 # build type's own level, as users build them.
-foreach(t netsketch_tests netsketch_no_malloc)
+foreach(t ${netsketch_test_targets})
   target_compile_options(${t} PRIVATE -UNDEBUG $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O2>)
 endforeach()
 
@@ -49,27 +65,67 @@ endforeach()
 if(NETSKETCH_PRECOMPILED_HEADERS)
   set(netsketch_common_headers <Eigen/Core> <Eigen/Dense> <doctest/doctest.h> <algorithm> <cmath>
       <limits> <random> <string> <vector>)
-  target_precompile_headers(netsketch_tests PRIVATE ${netsketch_common_headers})
   set_source_files_properties(test_main.cpp no_malloc.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-  target_precompile_headers(netsketch_no_malloc PRIVATE
-    "${CMAKE_CURRENT_SOURCE_DIR}/no_malloc_guard.hpp" ${netsketch_common_headers})
+  if(TARGET netsketch_tests)
+    target_precompile_headers(netsketch_tests PRIVATE ${netsketch_common_headers})
+  endif()
+  if(TARGET netsketch_no_malloc)
+    target_precompile_headers(netsketch_no_malloc PRIVATE
+      "${CMAKE_CURRENT_SOURCE_DIR}/no_malloc_guard.hpp" ${netsketch_common_headers})
+  endif()
 endif()
 
-# Packaging: a consumer through find_package() after install, and one through add_subdirectory().
-foreach(mode find_package add_subdirectory)
-  add_test(NAME consumer_${mode}
-    COMMAND ${CMAKE_COMMAND}
-      -DMODE=${mode}
-      -DNETSKETCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-      -DNETSKETCH_BINARY_DIR=${PROJECT_BINARY_DIR}
-      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
-      -DCXX=${CMAKE_CXX_COMPILER}
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumers/run_consumer.cmake)
-  set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
-endforeach()
+# Unity groups (NETSKETCH_UNITY_TESTS): files that instantiate the same heavy templates for the
+# same scalars compile as one translation unit, so each instantiation is compiled once per group,
+# not once per file (docs/ci.md has the measurement). Groups stay small enough for both cores to
+# stay busy. A file's own helpers therefore carry names unique in its group. A file in no group
+# below compiles alone.
+if(NETSKETCH_UNITY_TESTS)
+  set(netsketch_unity_groups
+    "core_alignment:core/alignment.cpp,core/layout.cpp"
+    "core_simplex:core/simplex_qp.cpp,core/simplex_least_squares.cpp"
+    "deformation_rbf:deformation/radial_basis.cpp,deformation/thin_plate_spline.cpp"
+    "deformation_parabola:deformation/parabola.cpp,deformation/parabola_offset.cpp,deformation/offset.cpp,deformation/concepts.cpp"
+    "model_net:model/net.cpp,model/parameter_selection.cpp,model/example_database.cpp,model/face_matching.cpp,model/evaluation.cpp"
+    "model_shape:model/active_shape_model.cpp,model/morphable_model.cpp,model/displacement_transfer.cpp"
+    "pipeline:pipeline/hierarchical_transfer.cpp,pipeline/correspondence_spline.cpp,pipeline/frame_plausibility.cpp,pipeline/sketch.cpp,tools/frame_choice.cpp"
+    "io:io/csv.cpp,io/example_pairs.cpp,io/ict.cpp,io/pts.cpp,io/sketch_io.cpp,io/svg.cpp,io/tem.cpp,io/text_io.cpp,io/track.cpp,io/utf8.cpp"
+    "no_malloc_models:no_malloc/net.cpp,no_malloc/models.cpp,no_malloc/parabola.cpp,no_malloc/deformation.cpp"
+    "no_malloc_pipeline:no_malloc/pipeline.cpp,no_malloc/sketch.cpp")
+  foreach(t ${netsketch_test_targets})
+    set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  endforeach()
+  foreach(group ${netsketch_unity_groups})
+    string(REPLACE ":" ";" parts "${group}")
+    list(GET parts 0 name)
+    list(GET parts 1 files)
+    string(REPLACE "," ";" files "${files}")
+    foreach(f ${files})
+      if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+        message(FATAL_ERROR "tests/CMakeLists.txt: unity group ${name}: no file ${f}")
+      endif()
+      set_source_files_properties(${f} PROPERTIES UNITY_GROUP ${name})
+    endforeach()
+  endforeach()
+endif()
 
-# The repository's data/ against the reference copy it was taken from (skipped without it).
-add_test(NAME data_matches_reference
-  COMMAND ${CMAKE_COMMAND} -DDATA=${NETSKETCH_DATA_DIR} -DREFERENCE=${NETSKETCH_REFERENCE_DATA_DIR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/data/check_reference.cmake)
-set_tests_properties(data_matches_reference PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+if(NOT NETSKETCH_TEST_SUITE_ONLY)
+  # Packaging: a consumer through find_package() after install, and one through add_subdirectory().
+  foreach(mode find_package add_subdirectory)
+    add_test(NAME consumer_${mode}
+      COMMAND ${CMAKE_COMMAND}
+        -DMODE=${mode}
+        -DNETSKETCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DNETSKETCH_BINARY_DIR=${PROJECT_BINARY_DIR}
+        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
+        -DCXX=${CMAKE_CXX_COMPILER}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/consumers/run_consumer.cmake)
+    set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
+  endforeach()
+
+    # The repository's data/ against the reference copy it was taken from (skipped without it).
+  add_test(NAME data_matches_reference
+    COMMAND ${CMAKE_COMMAND} -DDATA=${NETSKETCH_DATA_DIR} -DREFERENCE=${NETSKETCH_REFERENCE_DATA_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/data/check_reference.cmake)
+  set_tests_properties(data_matches_reference PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()

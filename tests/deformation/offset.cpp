@@ -16,26 +16,26 @@ namespace {
 using netsketch::Status;
 using Points = Eigen::Matrix<double, 2, Eigen::Dynamic>;
 
-Points face(const std::string& set, const std::string& id) {
+Points offset_face(const std::string& set, const std::string& id) {
   return netsketch::read_pts<double>(
       netsketch_test::require_data("london/" + set + "/" + id + ".pts"));
 }
 
 template <typename Scalar_, int N_>
-struct Config {
+struct OffsetConfig {
   using Scalar = Scalar_;
   static constexpr int N = N_;
 };
 }  // namespace
 
 TEST_CASE_TEMPLATE("offset: identity when target == source, and the displacement transfers", C,
-                   Config<double, 68>, Config<double, Eigen::Dynamic>, Config<float, 68>,
-                   Config<float, Eigen::Dynamic>) {
+                   OffsetConfig<double, 68>, OffsetConfig<double, Eigen::Dynamic>, OffsetConfig<float, 68>,
+                   OffsetConfig<float, Eigen::Dynamic>) {
   using S = typename C::Scalar;
   using Shape = netsketch::Shape<S, C::N>;
-  const Shape neutral = face("neutral", "001").cast<S>();
-  const Shape smile = face("smiling", "001").cast<S>();
-  const Shape other = face("neutral", "002").cast<S>();
+  const Shape neutral = offset_face("neutral", "001").cast<S>();
+  const Shape smile = offset_face("smiling", "001").cast<S>();
+  const Shape other = offset_face("neutral", "002").cast<S>();
   const netsketch::Offset<S, C::N> offset(neutral);
   CHECK(offset.size() == 68);
   auto ws = offset.make_workspace();
@@ -59,7 +59,7 @@ TEST_CASE_TEMPLATE("offset: identity when target == source, and the displacement
 }
 
 TEST_CASE("offset: errors") {
-  const Points neutral = face("neutral", "001");
+  const Points neutral = offset_face("neutral", "001");
   Points bad = neutral;
   bad(1, 5) = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH_AS(netsketch::Offset<double>{bad}, "source: landmark 5 is not finite",

@@ -28,16 +28,16 @@ using netsketch::Status;
 using Points = Eigen::Matrix<double, 2, Eigen::Dynamic>;
 
 template <typename Scalar_, int N_>
-struct Config {
+struct TpsConfig {
   using Scalar = Scalar_;
   static constexpr int N = N_;
 };
-using D68 = Config<double, 68>;
-using DDyn = Config<double, Eigen::Dynamic>;
-using F68 = Config<float, 68>;
-using FDyn = Config<float, Eigen::Dynamic>;
+using D68 = TpsConfig<double, 68>;
+using DDyn = TpsConfig<double, Eigen::Dynamic>;
+using F68 = TpsConfig<float, 68>;
+using FDyn = TpsConfig<float, Eigen::Dynamic>;
 
-Points face(const std::string& id, const char* set = "neutral") {
+Points tps_face(const std::string& id, const char* set = "neutral") {
   return netsketch::read_pts<double>(
       netsketch_test::require_data(std::string("london/") + set + "/" + id + ".pts"));
 }
@@ -77,13 +77,13 @@ Points noisy(const Points& p, double sigma, unsigned seed) {
   return p + Points::NullaryExpr(p.rows(), p.cols(), [&] { return sigma * n01(rng); });
 }
 
-Points random_points(Eigen::Index m, double lo, double hi, unsigned seed) {
+Points tps_random_points(Eigen::Index m, double lo, double hi, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(lo, hi);
   return Points::NullaryExpr(2, m, [&] { return u(rng); });
 }
 
-double extent(const Points& p) {
+double tps_extent(const Points& p) {
   return (p.rowwise().maxCoeff() - p.rowwise().minCoeff()).maxCoeff();
 }
 
@@ -134,7 +134,7 @@ double tolerance() {
 
 // Fits and applies, requiring ok, in the config's precision; returns double for comparisons.
 template <typename C, typename Tps>
-Points warp(const Tps& tps, const Points& target, const Points& query) {
+Points tps_warp(const Tps& tps, const Points& target, const Points& query) {
   using S = typename C::Scalar;
   auto ws = tps.make_workspace();
   REQUIRE(tps.fit(target.cast<S>(), ws) == Status::ok);
@@ -145,7 +145,7 @@ Points warp(const Tps& tps, const Points& target, const Points& query) {
 
 template <typename C>
 Points source_for() {  // 68 landmarks for fixed N; a 24-point subset for Dynamic
-  const Points f = face("001");
+  const Points f = tps_face("001");
   if (C::N == 68) return f;
   Points s(2, 24);
   for (Eigen::Index i = 0; i < 24; ++i) s.col(i) = f.col((i * 67) / 23);
@@ -162,14 +162,14 @@ static_assert(netsketch::assert_deformation<netsketch::ThinPlateSpline<float>>()
 TEST_CASE_TEMPLATE("thin_plate_spline: identity when target == source", C, D68, DDyn, F68, FDyn) {
   using S = typename C::Scalar;
   const Points src = source_for<C>();
-  const Points query = random_points(200, 300, 1100, 1);
+  const Points query = tps_random_points(200, 300, 1100, 1);
   for (double eta : {0.0, 10.0}) {
     const netsketch::ThinPlateSpline<S, C::N> tps(src.cast<S>(), eta);
-    const Points out = warp<C>(tps, src, query);
-    CHECK((out - query).cwiseAbs().maxCoeff() <= tolerance<S>() * extent(src));
+    const Points out = tps_warp<C>(tps, src, query);
+    CHECK((out - query).cwiseAbs().maxCoeff() <= tolerance<S>() * tps_extent(src));
     auto ws = tps.make_workspace();
     REQUIRE(tps.fit(src.cast<S>(), ws) == Status::ok);
-    CHECK(std::abs(double(tps.bending_energy(ws))) <= 1e-6 * extent(src) * extent(src));
+    CHECK(std::abs(double(tps.bending_energy(ws))) <= 1e-6 * tps_extent(src) * tps_extent(src));
   }
 }
 
@@ -180,8 +180,8 @@ TEST_CASE_TEMPLATE("thin_plate_spline: interpolates exactly at eta = 0", C, D68,
   const netsketch::ThinPlateSpline<S, C::N> tps(src.cast<S>());
   CHECK(tps.size() == src.cols());
   CHECK(tps.centre_count() == src.cols());
-  const Points out = warp<C>(tps, tgt, src);
-  CHECK((out - tgt).cwiseAbs().maxCoeff() <= 5 * tolerance<S>() * extent(src));
+  const Points out = tps_warp<C>(tps, tgt, src);
+  CHECK((out - tgt).cwiseAbs().maxCoeff() <= 5 * tolerance<S>() * tps_extent(src));
 }
 
 TEST_CASE_TEMPLATE("thin_plate_spline: reproduces any affine map for every eta", C, D68, DDyn, F68,
@@ -192,12 +192,12 @@ TEST_CASE_TEMPLATE("thin_plate_spline: reproduces any affine map for every eta",
   a << 1.2, -0.3, 0.25, 0.8;
   const Eigen::Vector2d t(-40, 75);
   const Points tgt = (a * src).colwise() + t;
-  const Points query = random_points(300, 0, 1400, 3);
+  const Points query = tps_random_points(300, 0, 1400, 3);
   const Points expected = (a * query).colwise() + t;
   for (double eta : {0.0, 1.0, 1e4}) {
     const netsketch::ThinPlateSpline<S, C::N> tps(src.cast<S>(), eta);
-    const Points out = warp<C>(tps, tgt, query);
-    CHECK((out - expected).cwiseAbs().maxCoeff() <= 5 * tolerance<S>() * extent(src));
+    const Points out = tps_warp<C>(tps, tgt, query);
+    CHECK((out - expected).cwiseAbs().maxCoeff() <= 5 * tolerance<S>() * tps_extent(src));
   }
 }
 
@@ -206,7 +206,7 @@ TEST_CASE_TEMPLATE("thin_plate_spline: equivariant under translation, rotation a
   using S = typename C::Scalar;
   const Points src = source_for<C>();
   const Points tgt = noisy(src, 12, 4);
-  const Points query = random_points(150, 300, 1100, 5);
+  const Points query = tps_random_points(150, 300, 1100, 5);
   const double angle = 0.4, s = 1.7;
   Eigen::Matrix2d r;
   r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
@@ -217,14 +217,14 @@ TEST_CASE_TEMPLATE("thin_plate_spline: equivariant under translation, rotation a
   for (double eta : {0.0, 50.0}) {
     const netsketch::ThinPlateSpline<S, C::N> tps(src.cast<S>(), eta);
     const netsketch::ThinPlateSpline<S, C::N> moved(move(src).template cast<S>(), eta * s * s);
-    const Points a = move(warp<C>(tps, tgt, query));
-    const Points b = warp<C>(moved, move(tgt), move(query));
-    CHECK((a - b).cwiseAbs().maxCoeff() <= 10 * tolerance<S>() * s * extent(src));
+    const Points a = move(tps_warp<C>(tps, tgt, query));
+    const Points b = tps_warp<C>(moved, move(tgt), move(query));
+    CHECK((a - b).cwiseAbs().maxCoeff() <= 10 * tolerance<S>() * s * tps_extent(src));
   }
 }
 
 TEST_CASE("thin_plate_spline: regularisation monotonically smooths") {
-  const Points src = face("001");
+  const Points src = tps_face("001");
   const Points tgt = noisy(src, 20, 6);
   double previous_energy = std::numeric_limits<double>::infinity();
   double previous_residual = -1;
@@ -251,8 +251,8 @@ TEST_CASE("thin_plate_spline: regularisation monotonically smooths") {
 }
 
 TEST_CASE("thin_plate_spline: bending energy is w^T K w of the reference solution") {
-  const Points src = face("002");
-  const Points tgt = face("003");
+  const Points src = tps_face("002");
+  const Points tgt = tps_face("003");
   for (double eta : {0.0, 25.0}) {
     const ReferenceTps ref(src, tgt, eta);
     long double e = 0;
@@ -272,20 +272,20 @@ TEST_CASE("thin_plate_spline: agrees with an independent long-double solver to 1
   const auto ids = neutral_ids();
   int compared = 0;
   for (std::size_t k = 0; k + 1 < ids.size() && compared < 12; ++k) {
-    const Points src = face(ids[k]);
+    const Points src = tps_face(ids[k]);
     if (has_coincident(src)) continue;
-    const Points tgt = face(ids[k + 1]);
-    const Points query = random_points(100, 300, 1100, unsigned(k));
+    const Points tgt = tps_face(ids[k + 1]);
+    const Points query = tps_random_points(100, 300, 1100, unsigned(k));
     for (double eta : {0.0, 0.5, 100.0}) {
       const ReferenceTps ref(src, tgt, eta);
       const netsketch::ThinPlateSpline<double> tps(src, eta);
-      const Points ours = warp<DDyn>(tps, tgt, query);
+      const Points ours = tps_warp<DDyn>(tps, tgt, query);
       const Points theirs = ref(query);
       CAPTURE(ids[k]);
       CAPTURE(eta);
-      CHECK((ours - theirs).cwiseAbs().maxCoeff() <= 1e-9 * extent(theirs));
-      const Points at_source = warp<DDyn>(tps, tgt, src);
-      CHECK((at_source - ref(src)).cwiseAbs().maxCoeff() <= 1e-9 * extent(src));
+      CHECK((ours - theirs).cwiseAbs().maxCoeff() <= 1e-9 * tps_extent(theirs));
+      const Points at_source = tps_warp<DDyn>(tps, tgt, src);
+      CHECK((at_source - ref(src)).cwiseAbs().maxCoeff() <= 1e-9 * tps_extent(src));
     }
     ++compared;
   }
@@ -293,8 +293,8 @@ TEST_CASE("thin_plate_spline: agrees with an independent long-double solver to 1
 }
 
 TEST_CASE("thin_plate_spline: precomputed evaluator equals direct apply") {
-  const Points src = face("005");
-  const Points tgt = face("006");
+  const Points src = tps_face("005");
+  const Points tgt = tps_face("006");
   const Points query = read_tem_points(netsketch_test::require_data("london/sketch/005.tem"));
   REQUIRE(query.cols() == 189);
   for (double eta : {0.0, 3.0}) {
@@ -302,10 +302,10 @@ TEST_CASE("thin_plate_spline: precomputed evaluator equals direct apply") {
     const auto ev = tps.make_evaluator(query);
     CHECK(ev.size() == 189);
     CHECK(ev.source_size() == 68);
-    const Points direct = warp<D68>(tps, tgt, query);
+    const Points direct = tps_warp<D68>(tps, tgt, query);
     Points fast(2, 189);
     REQUIRE(ev.apply(tgt, fast) == Status::ok);
-    CHECK((fast - direct).cwiseAbs().maxCoeff() <= 1e-9 * extent(direct));
+    CHECK((fast - direct).cwiseAbs().maxCoeff() <= 1e-9 * tps_extent(direct));
     auto ws = tps.make_workspace();
     Points through_ws = Points::Zero(2, 189);
     CHECK(ev.apply(ws, through_ws) == Status::not_initialized);
@@ -320,9 +320,9 @@ TEST_CASE("thin_plate_spline: precomputed evaluator equals direct apply") {
     const auto ev = tpsf.make_evaluator(q);
     Eigen::MatrixXf big = Eigen::MatrixXf::Constant(4, m + 2, -1);
     REQUIRE(ev.apply(tgt.cast<float>(), big.block(1, 1, 2, m)) == Status::ok);
-    const Points direct = warp<FDyn>(tpsf, tgt, q);
+    const Points direct = tps_warp<FDyn>(tpsf, tgt, q);
     CHECK((big.block(1, 1, 2, m).cast<double>() - direct).cwiseAbs().maxCoeff() <=
-          1e-4 * extent(src));
+          1e-4 * tps_extent(src));
     CHECK(big.row(0).maxCoeff() == -1);
     CHECK(big.col(0).maxCoeff() == -1);
   }
@@ -348,7 +348,7 @@ TEST_CASE("thin_plate_spline: rejects degenerate and non-finite sources with cle
   CHECK(netsketch::ThinPlateSpline<double>::validate(tri) == Status::ok);
   expect(Points(2, 0), 0, Status::degenerate_input, "source: expected at least 3 landmarks, got 0");
   expect(tri.leftCols(2), 0, Status::degenerate_input, "expected at least 3 landmarks, got 2");
-  Points nan = face("001");
+  Points nan = tps_face("001");
   nan(1, 12) = std::numeric_limits<double>::quiet_NaN();
   expect(nan, 0, Status::non_finite_input, "source: landmark 12 is not finite");
   Points line(2, 10);
@@ -358,21 +358,21 @@ TEST_CASE("thin_plate_spline: rejects degenerate and non-finite sources with cle
   same << 1, 1, 1, 4, 4, 2, 2, 2, 6, 6;
   expect(same, 0, Status::degenerate_input,
          "expected at least 3 distinct landmarks, got 2 (coincident landmarks count once)");
-  expect(face("001"), -1, Status::invalid_parameter,
+  expect(tps_face("001"), -1, Status::invalid_parameter,
          "regularization: expected a finite value >= 0");
-  expect(face("001"), std::numeric_limits<double>::infinity(), Status::invalid_parameter,
+  expect(tps_face("001"), std::numeric_limits<double>::infinity(), Status::invalid_parameter,
          "regularization");
   // Fixed N: the count is part of the type.
-  CHECK(netsketch::ThinPlateSpline<double, 68>::validate(face("001").leftCols(67)) ==
+  CHECK(netsketch::ThinPlateSpline<double, 68>::validate(tps_face("001").leftCols(67)) ==
         Status::size_mismatch);
-  CHECK_THROWS_WITH_AS((netsketch::ThinPlateSpline<double, 68>(face("001").leftCols(67))),
+  CHECK_THROWS_WITH_AS((netsketch::ThinPlateSpline<double, 68>(tps_face("001").leftCols(67))),
                        "source: expected 68 landmarks, got 67", netsketch::invalid_argument);
-  CHECK_THROWS_WITH_AS(netsketch::ThinPlateSpline<double>(face("001")).make_evaluator(nan),
+  CHECK_THROWS_WITH_AS(netsketch::ThinPlateSpline<double>(tps_face("001")).make_evaluator(nan),
                        "query: landmark 12 is not finite", netsketch::invalid_argument);
 }
 
 TEST_CASE("thin_plate_spline: per-frame errors leave the outputs untouched") {
-  const Points src = face("001");
+  const Points src = tps_face("001");
   const netsketch::ThinPlateSpline<double, 68> tps(src);
   auto ws = tps.make_workspace();
   Points out = Points::Constant(2, 5, 7);
@@ -404,17 +404,17 @@ TEST_CASE("thin_plate_spline: per-frame errors leave the outputs untouched") {
 
 TEST_CASE("thin_plate_spline: real faces with coincident inner-lip points work at eta = 0") {
   const auto ids = neutral_ids();
-  const Points other = face("001");
+  const Points other = tps_face("001");
   int found = 0;
   for (const auto& id : ids) {
-    const Points src = face(id);
+    const Points src = tps_face(id);
     if (!has_coincident(src)) continue;
     ++found;
     CAPTURE(id);
     REQUIRE(netsketch::ThinPlateSpline<double, 68>::validate(src) == Status::ok);
     const netsketch::ThinPlateSpline<double, 68> tps(src);
     CHECK(tps.centre_count() < 68);
-    const Points out = warp<D68>(tps, other, src);
+    const Points out = tps_warp<D68>(tps, other, src);
     // Each landmark lands on the average target of the landmarks that share its position.
     for (Eigen::Index i = 0; i < 68; ++i) {
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -425,18 +425,18 @@ TEST_CASE("thin_plate_spline: real faces with coincident inner-lip points work a
           ++count;
         }
       mean /= count;
-      CHECK((out.col(i) - mean).cwiseAbs().maxCoeff() <= 1e-8 * extent(src));
+      CHECK((out.col(i) - mean).cwiseAbs().maxCoeff() <= 1e-8 * tps_extent(src));
     }
     // eta > 0: the merged spline IS the spline of the unmerged points (weighted data term).
     const double eta = 2.0;
     const netsketch::ThinPlateSpline<double, 68> smooth(src, eta);
-    const Points query = random_points(60, 300, 1100, 8);
-    const Points ours = warp<D68>(smooth, other, query);
+    const Points query = tps_random_points(60, 300, 1100, 8);
+    const Points ours = tps_warp<D68>(smooth, other, query);
     CHECK((ours - ReferenceTps(src, other, eta)(query)).cwiseAbs().maxCoeff() <=
-          1e-9 * extent(src));
+          1e-9 * tps_extent(src));
     // eta = 0 is the limit of the unmerged smoothing spline.
     const Points limit = ReferenceTps(src, other, 1e-7)(query);
-    CHECK((warp<D68>(tps, other, query) - limit).cwiseAbs().maxCoeff() <= 1e-5 * extent(src));
+    CHECK((tps_warp<D68>(tps, other, query) - limit).cwiseAbs().maxCoeff() <= 1e-5 * tps_extent(src));
     // float works too.
     const netsketch::ThinPlateSpline<float, 68> tpsf(src.cast<float>());
     CHECK(tpsf.centre_count() == tps.centre_count());
@@ -448,17 +448,17 @@ TEST_CASE("thin_plate_spline: a London sketch warped onto another face stays ins
   const auto ids = neutral_ids();
   int pairs = 0;
   for (std::size_t k = 0; k + 1 < ids.size(); k += 3) {
-    const Points src = face(ids[k]);
-    const Points tgt = face(ids[k + 1]);
+    const Points src = tps_face(ids[k]);
+    const Points tgt = tps_face(ids[k + 1]);
     const Points sketch =
         read_tem_points(netsketch_test::require_data("london/sketch/" + ids[k] + ".tem"));
     REQUIRE(sketch.cols() == 189);
     const netsketch::ThinPlateSpline<double, 68> tps(src);
-    const Points warped = warp<D68>(tps, tgt, sketch);
+    const Points warped = tps_warp<D68>(tps, tgt, sketch);
     const auto ev = tps.make_evaluator(sketch);
     Points fast(2, 189);
     REQUIRE(ev.apply(tgt, fast) == Status::ok);
-    CHECK((fast - warped).cwiseAbs().maxCoeff() <= 1e-9 * extent(tgt));
+    CHECK((fast - warped).cwiseAbs().maxCoeff() <= 1e-9 * tps_extent(tgt));
     // The template also draws the hairline, ears and neck, outside the landmarks' box in the
     // source itself, where a TPS extrapolates. So: every inner sketch point (inside the SOURCE's
     // landmark box: eyes, brows, nose, mouth, jaw) must land inside the TARGET's landmark box

@@ -61,7 +61,7 @@ class TempDir {
 };
 
 // read_pair_directory(dir) must throw a parse_error for `file` at `line` containing `fragment`.
-void expect_error(const fs::path& dir, const fs::path& file, long line,
+void pairs_expect_error(const fs::path& dir, const fs::path& file, long line,
                   const std::string& fragment) {
   netsketch_test::expect_parse_error(
       file.string(), [&] { (void)netsketch::read_pair_directory(dir); }, line, fragment,
@@ -136,7 +136,7 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("neutral/001.pts");
     t.face("smiling/001.pts");
     t.face("smiling/007.pts");
-    expect_error(t.path(), t.path() / "smiling" / "007.pts", 0,
+    pairs_expect_error(t.path(), t.path() / "smiling" / "007.pts", 0,
                  "expression face of identity '007' (label 'smiling') without a neutral face: "
                  "expected " + (t.path() / "neutral" / "007.pts").string());
   }
@@ -145,27 +145,27 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("neutral/001.pts");
     t.face("smiling/001.pts");
     t.file("smiling/notes.txt", "hello");
-    expect_error(t.path(), t.path() / "smiling" / "notes.txt", 0,
+    pairs_expect_error(t.path(), t.path() / "smiling" / "notes.txt", 0,
                  "expected only ID.pts files in a face set directory (hidden files are ignored), "
                  "found a file that is not .pts");
     fs::remove(t.path() / "smiling" / "notes.txt");
     t.file("smiling/001.PTS", "");
-    expect_error(t.path(), t.path() / "smiling" / "001.PTS", 0, "a file that is not .pts");
+    pairs_expect_error(t.path(), t.path() / "smiling" / "001.PTS", 0, "a file that is not .pts");
     fs::remove(t.path() / "smiling" / "001.PTS");
     t.face("neutral/more/002.pts");
-    expect_error(t.path(), t.path() / "neutral" / "more", 0, "found a directory");
+    pairs_expect_error(t.path(), t.path() / "neutral" / "more", 0, "found a directory");
   }
   SUBCASE("no neutral/ directory, or no directory at all") {
     const TempDir t("pairs_no_neutral");
     t.face("smiling/001.pts");
-    expect_error(t.path(), t.path() / "neutral", 0,
+    pairs_expect_error(t.path(), t.path() / "neutral", 0,
                  "expected the directory of neutral faces (neutral/ID.pts), found none");
     const fs::path missing = t.path() / "nowhere";
-    expect_error(missing, missing, 0,
+    pairs_expect_error(missing, missing, 0,
                  "expected a directory of example pairs (neutral/ID.pts and <label>/ID.pts), "
                  "found nothing");
     const fs::path file = t.path() / "smiling" / "001.pts";
-    expect_error(file, file, 0, "found a file");
+    pairs_expect_error(file, file, 0, "found a file");
   }
   SUBCASE("faces with different point counts") {
     const TempDir t("pairs_counts");
@@ -173,7 +173,7 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("neutral/002.pts", 0.0, 3);
     t.face("smiling/001.pts", 0.0, 3);
     t.face("smiling/002.pts", 0.0, 4);
-    expect_error(t.path(), t.path() / "smiling" / "002.pts", 0,
+    pairs_expect_error(t.path(), t.path() / "smiling" / "002.pts", 0,
                  "expected 3 points like the other faces (" +
                      (t.path() / "neutral" / "001.pts").string() + "), found 4");
   }
@@ -181,7 +181,7 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     const TempDir t("pairs_bad_pts");
     t.face("neutral/001.pts");
     t.file("smiling/001.pts", "version: 1\nn_points: 2\n{\n1 2\n3 x\n}\n");
-    expect_error(t.path(), t.path() / "smiling" / "001.pts", 5,
+    pairs_expect_error(t.path(), t.path() / "smiling" / "001.pts", 5,
                  "point 1: expected a number for y, found 'x'");
   }
 }

@@ -42,7 +42,7 @@ std::string row(const std::string& name, double offset = 0.0, int values = 204) 
   return s + "\n";
 }
 
-void expect_error(const std::string& content, long line, const std::string& fragment) {
+void ict_expect_error(const std::string& content, long line, const std::string& fragment) {
   const TempFile f("bad_ict.txt", content);
   netsketch_test::expect_parse_error(
       f.path().string(), [&] { (void)netsketch::read_ict_model(f.path()); }, line, fragment,
@@ -414,48 +414,48 @@ TEST_CASE("io/ict: malformed model files name the file, the line and the problem
   const std::string neutral = row("generic_neutral_mesh");
   const std::string id0 = row("identity000", 1.0);
   SUBCASE("a row with the wrong number of values") {
-    expect_error(neutral + id0 + row("jawOpen", 0.0, 203), 3,
+    ict_expect_error(neutral + id0 + row("jawOpen", 0.0, 203), 3,
                  "row 'jawOpen': expected 204 values (68 landmarks x, y, z) after the name, "
                  "found 203");
-    expect_error(neutral + row("identity000", 0.0, 205), 2,
+    ict_expect_error(neutral + row("identity000", 0.0, 205), 2,
                  "row 'identity000': expected 204 values (68 landmarks x, y, z) after the name, "
                  "found 205");
-    expect_error("jawOpen\n", 1, "row 'jawOpen': expected 204 values");
+    ict_expect_error("jawOpen\n", 1, "row 'jawOpen': expected 204 values");
   }
   SUBCASE("a bad name") {
-    expect_error(neutral + row("1.5"), 2, "expected a shape name (letters, digits, '_') at the "
+    ict_expect_error(neutral + row("1.5"), 2, "expected a shape name (letters, digits, '_') at the "
                                           "start of the row, found '1.5'");
-    expect_error(row("jaw-open"), 1, "found 'jaw-open'");
-    expect_error(neutral + row("identityX"), 2,
+    ict_expect_error(row("jaw-open"), 1, "found 'jaw-open'");
+    ict_expect_error(neutral + row("identityX"), 2,
                  "row 'identityX': expected an identity mode name 'identity<number>'");
-    expect_error(neutral + row("identity99999999999"), 2,
+    ict_expect_error(neutral + row("identity99999999999"), 2,
                  "row 'identity99999999999': identity index out of range");
   }
   SUBCASE("a bad value") {
     std::string r = row("jawOpen");
     r.replace(r.find(" 2.000000 "), 10, " abc ");  // value 4: y1
-    expect_error(neutral + id0 + r, 3, "row 'jawOpen': y1: expected a number, found 'abc'");
+    ict_expect_error(neutral + id0 + r, 3, "row 'jawOpen': y1: expected a number, found 'abc'");
     r = row("jawOpen");
     r.replace(r.find(" 4.000000 "), 10, " nan ");  // value 8: z2
-    expect_error(neutral + id0 + r, 3, "row 'jawOpen': z2 is not finite ('nan')");
+    ict_expect_error(neutral + id0 + r, 3, "row 'jawOpen': z2 is not finite ('nan')");
   }
   SUBCASE("duplicates") {
-    expect_error(neutral + id0 + row("jawOpen") + "\n" + row("jawOpen"), 5,
+    ict_expect_error(neutral + id0 + row("jawOpen") + "\n" + row("jawOpen"), 5,
                  "row 'jawOpen': duplicate name (first on line 3)");
-    expect_error(neutral + id0 + neutral, 3, "row 'generic_neutral_mesh': duplicate name (first "
+    ict_expect_error(neutral + id0 + neutral, 3, "row 'generic_neutral_mesh': duplicate name (first "
                                              "on line 1)");
-    expect_error(neutral + id0 + row("identity0"), 3,
+    ict_expect_error(neutral + id0 + row("identity0"), 3,
                  "row 'identity0': identity mode 0 again (first 'identity000' on line 2)");
   }
   SUBCASE("missing rows (a whole-file problem: line 0)") {
-    expect_error(id0 + row("jawOpen"), 0,
+    ict_expect_error(id0 + row("jawOpen"), 0,
                  "no 'generic_neutral_mesh' row (the neutral face) in the model");
-    expect_error(neutral + row("jawOpen"), 0, "no identity rows ('identity000', ...) in the model");
-    expect_error("", 0, "no 'generic_neutral_mesh' row");
-    expect_error(neutral + id0 + row("identity002") + row("identity003"), 0,
+    ict_expect_error(neutral + row("jawOpen"), 0, "no identity rows ('identity000', ...) in the model");
+    ict_expect_error("", 0, "no 'generic_neutral_mesh' row");
+    ict_expect_error(neutral + id0 + row("identity002") + row("identity003"), 0,
                  "identity modes: index 1 is missing (3 identity rows must be numbered 0 to 2 "
                  "without gaps)");
-    expect_error(neutral + row("identity001"), 0, "identity modes: index 0 is missing");
+    ict_expect_error(neutral + row("identity001"), 0, "identity modes: index 0 is missing");
   }
   SUBCASE("a difference from the neutral that overflows") {
     std::string n = "generic_neutral_mesh", r = "identity000";
@@ -463,7 +463,7 @@ TEST_CASE("io/ict: malformed model files name the file, the line and the problem
       n += " 1.7e308";
       r += " -1.7e308";
     }
-    expect_error(n + "\n" + r + "\n", 2,
+    ict_expect_error(n + "\n" + r + "\n", 2,
                  "row 'identity000': its difference from generic_neutral_mesh (line 1) is not "
                  "finite: the values are too large");
   }
@@ -494,7 +494,7 @@ TEST_CASE("io/ict: a read error is reported as one, never taken for the end of t
 }
 
 TEST_CASE("io/ict: a line longer than max_line_length, and a directory, are refused") {
-  expect_error(row("generic_neutral_mesh") + "identity000" + std::string(1048577, ' ') + "1\n", 2,
+  ict_expect_error(row("generic_neutral_mesh") + "identity000" + std::string(1048577, ' ') + "1\n", 2,
                "expected a line of at most 1048576 bytes (netsketch::max_line_length)");
   const fs::path dir = fs::temp_directory_path() / ("netsketch_test_" + netsketch_test::run_tag() +
                                                     "_dir_ict");

@@ -29,7 +29,7 @@ using netsketch_test::TempFile;
 // Reads `content` from a temp file and requires a parse_error at `line` whose message names the
 // file and contains `fragment`.
 template <int N = Eigen::Dynamic>
-void expect_error(const std::string& content, long line, const std::string& fragment) {
+void pts_expect_error(const std::string& content, long line, const std::string& fragment) {
   const TempFile f("bad.pts", content);
   netsketch_test::expect_parse_error(
       f.path().string(), [&] { (void)netsketch::read_pts<double, N>(f.path()); }, line, fragment, content);
@@ -136,63 +136,63 @@ TEST_CASE("pts: tolerated variations: CRLF, trailing spaces, blank lines after t
 }
 
 TEST_CASE("pts: malformed files name the file, the line and the problem") {
-  SUBCASE("empty file") { expect_error("", 1, "expected 'version: 1', found end of file"); }
+  SUBCASE("empty file") { pts_expect_error("", 1, "expected 'version: 1', found end of file"); }
   SUBCASE("missing header") {
-    expect_error("n_points: 1\n{\n1 2\n}\n", 1, "expected 'version: 1', found 'n_points: 1'");
+    pts_expect_error("n_points: 1\n{\n1 2\n}\n", 1, "expected 'version: 1', found 'n_points: 1'");
   }
   SUBCASE("wrong version") {
-    expect_error("version: 2\nn_points: 1\n{\n1 2\n}\n", 1, "found 'version: 2'");
+    pts_expect_error("version: 2\nn_points: 1\n{\n1 2\n}\n", 1, "found 'version: 2'");
   }
   SUBCASE("missing n_points line") {
-    expect_error("version: 1\n{\n1 2\n}\n", 2, "expected 'n_points: <count>', found '{'");
+    pts_expect_error("version: 1\n{\n1 2\n}\n", 2, "expected 'n_points: <count>', found '{'");
   }
   SUBCASE("n_points not a number") {
-    expect_error("version: 1\nn_points: abc\n{\n}\n", 2,
+    pts_expect_error("version: 1\nn_points: abc\n{\n}\n", 2,
                  "n_points: expected a positive integer, found 'abc'");
   }
   SUBCASE("n_points zero, negative, fractional, missing") {
-    expect_error("version: 1\nn_points: 0\n{\n}\n", 2, "expected a positive integer, found '0'");
-    expect_error("version: 1\nn_points: -3\n{\n}\n", 2, "expected a positive integer, found '-3'");
-    expect_error("version: 1\nn_points: 6.5\n{\n}\n", 2,
+    pts_expect_error("version: 1\nn_points: 0\n{\n}\n", 2, "expected a positive integer, found '0'");
+    pts_expect_error("version: 1\nn_points: -3\n{\n}\n", 2, "expected a positive integer, found '-3'");
+    pts_expect_error("version: 1\nn_points: 6.5\n{\n}\n", 2,
                  "expected a positive integer, found '6.5'");
-    expect_error("version: 1\nn_points:\n{\n}\n", 2, "expected a positive integer, found nothing");
-    expect_error("version: 1\nn_points: 99999999999999999999999\n{\n}\n", 2,
+    pts_expect_error("version: 1\nn_points:\n{\n}\n", 2, "expected a positive integer, found nothing");
+    pts_expect_error("version: 1\nn_points: 99999999999999999999999\n{\n}\n", 2,
                  "expected a positive integer");
   }
   SUBCASE("n_points other than the fixed size asked for") {
-    expect_error<68>(header(2) + "1 2\n3 4\n}\n", 2, "n_points: expected 68");
+    pts_expect_error<68>(header(2) + "1 2\n3 4\n}\n", 2, "n_points: expected 68");
   }
   SUBCASE("missing opening brace") {
-    expect_error("version: 1\nn_points: 1\n1 2\n}\n", 3, "expected '{', found '1 2'");
+    pts_expect_error("version: 1\nn_points: 1\n1 2\n}\n", 3, "expected '{', found '1 2'");
   }
   SUBCASE("truncated file: fewer point lines than n_points") {
-    expect_error(header(3) + "1 2\n3 4\n", 6,
+    pts_expect_error(header(3) + "1 2\n3 4\n", 6,
                  "expected point 2 of 3 as 'x y', found end of file (truncated file?)");
-    expect_error(header(3) + "1 2\n3 4\n}\n", 6, "expected 3 points (n_points), found '}' after 2");
+    pts_expect_error(header(3) + "1 2\n3 4\n}\n", 6, "expected 3 points (n_points), found '}' after 2");
   }
   SUBCASE("non-numeric coordinate") {
-    expect_error(header(2) + "1 2\n3 abc\n}\n", 5, "point 1: expected a number for y, found 'abc'");
-    expect_error(header(2) + "1,5 2\n3 4\n}\n", 4, "point 0: expected a number for x, found '1,5'");
-    expect_error(header(2) + "1 2\n3 4x\n}\n", 5, "found '4x'");
+    pts_expect_error(header(2) + "1 2\n3 abc\n}\n", 5, "point 1: expected a number for y, found 'abc'");
+    pts_expect_error(header(2) + "1,5 2\n3 4\n}\n", 4, "point 0: expected a number for x, found '1,5'");
+    pts_expect_error(header(2) + "1 2\n3 4x\n}\n", 5, "found '4x'");
   }
   SUBCASE("NaN or infinite coordinate") {
-    expect_error(header(2) + "nan 2\n3 4\n}\n", 4, "point 0: x is not finite ('nan')");
-    expect_error(header(2) + "1 2\n3 -inf\n}\n", 5, "point 1: y is not finite ('-inf')");
-    expect_error(header(1) + "1e999 2\n}\n", 4, "point 0: expected a number for x, found '1e999'");
+    pts_expect_error(header(2) + "nan 2\n3 4\n}\n", 4, "point 0: x is not finite ('nan')");
+    pts_expect_error(header(2) + "1 2\n3 -inf\n}\n", 5, "point 1: y is not finite ('-inf')");
+    pts_expect_error(header(1) + "1e999 2\n}\n", 4, "point 0: expected a number for x, found '1e999'");
   }
   SUBCASE("extra or missing tokens on a point line") {
-    expect_error(header(2) + "1 2 3\n3 4\n}\n", 4,
+    pts_expect_error(header(2) + "1 2 3\n3 4\n}\n", 4,
                  "point 0: expected 'x y', found an extra token '3'");
-    expect_error(header(2) + "1 2\n7\n}\n", 5, "point 1: expected 'x y', found only '7'");
-    expect_error(header(2) + "1 2\n\n3 4\n}\n", 5, "point 1: expected 'x y', found an empty line");
+    pts_expect_error(header(2) + "1 2\n7\n}\n", 5, "point 1: expected 'x y', found only '7'");
+    pts_expect_error(header(2) + "1 2\n\n3 4\n}\n", 5, "point 1: expected 'x y', found an empty line");
   }
   SUBCASE("missing closing brace") {
-    expect_error(header(2) + "1 2\n3 4\n", 6, "expected '}' after 2 points, found end of file");
-    expect_error(header(2) + "1 2\n3 4\n5 6\n}\n", 6,
+    pts_expect_error(header(2) + "1 2\n3 4\n", 6, "expected '}' after 2 points, found end of file");
+    pts_expect_error(header(2) + "1 2\n3 4\n5 6\n}\n", 6,
                  "expected '}' after 2 points (n_points), found '5 6'");
   }
   SUBCASE("text after the closing brace") {
-    expect_error(header(1) + "1 2\n}\n\njunk\n", 7, "expected end of file after '}', found 'junk'");
+    pts_expect_error(header(1) + "1 2\n}\n\njunk\n", 7, "expected end of file after '}', found 'junk'");
   }
 }
 
@@ -247,9 +247,9 @@ TEST_CASE("pts: a line longer than max_line_length is refused, naming its file a
 }
 
 TEST_CASE("pts: a finite coordinate beyond max_coordinate (1e6 px) is refused where it is read") {
-  expect_error(header(2) + "1 2\n1e308 4\n}\n", 5,
+  pts_expect_error(header(2) + "1 2\n1e308 4\n}\n", 5,
                "point 1: x is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
-  expect_error(header(1) + "1 -1000000.5\n}\n", 4, "point 0: y is '-1000000.5', outside");
+  pts_expect_error(header(1) + "1 -1000000.5\n}\n", 4, "point 0: y is '-1000000.5', outside");
   // The limit itself is a coordinate; the float reader refuses the same.
   std::istringstream at_limit(header(1) + "1e6 -1000000\n}\n");
   CHECK(netsketch::read_pts(at_limit, "m").cwiseAbs().maxCoeff() == 1e6);

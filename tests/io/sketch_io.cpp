@@ -43,7 +43,7 @@ std::string doc(const std::string& body) {
   return "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 100 100\">" + body + "</svg>";
 }
 
-void expect_error(const std::string& content, long line, const std::string& fragment) {
+void sketch_expect_error(const std::string& content, long line, const std::string& fragment) {
   netsketch_test::expect_parse_error(
       "face.svg", [&] { (void)parse(content); }, line, fragment, content);
 }
@@ -71,7 +71,7 @@ Eigen::Vector2d quadratic_at(const Eigen::Vector2d& p0, const Eigen::Vector2d& q
   return u * u * p0 + 2 * u * t * q + t * t * p1;
 }
 
-std::string file_text(const fs::path& p) {
+std::string sketch_file_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
@@ -447,13 +447,13 @@ TEST_CASE(
 
 TEST_CASE("io/sketch_io: malformed path data names the file, the line, the element") {
   // The example of the documentation: line 12.
-  expect_error(
+  sketch_expect_error(
       "<svg viewBox=\"0 0 10 10\">\n\n\n\n\n\n\n\n\n\n\n"
       "<path id=\"brow\" d=\"M 1 2 C 3 4 x\"/></svg>",
       12, "<path id=\"brow\">: expected a number after 'C', found 'x'");
   const auto path_error = [](const std::string& d, const std::string& fragment) {
     CAPTURE(d);
-    expect_error(doc("\n<path d=\"" + d + "\"/>"), 2, "<path>: " + fragment);
+    sketch_expect_error(doc("\n<path d=\"" + d + "\"/>"), 2, "<path>: " + fragment);
   };
   path_error("", "expected path data ('M' or 'm' first), found nothing");
   path_error("  ", "expected path data ('M' or 'm' first), found nothing");
@@ -480,15 +480,15 @@ TEST_CASE("io/sketch_io: malformed path data names the file, the line, the eleme
   path_error("M nan 2", "expected a number after 'M', found 'n'");
   path_error("M 1 2 L 0x10 3", "expected a number after 'L', found 'x'");
   // A path over several lines: the line of the offending character.
-  expect_error(doc("\n<path id=\"long\"\n d=\"M 1 2\n L 3 4\n C 5 6 7 8 9 ?\"/>"), 5,
+  sketch_expect_error(doc("\n<path id=\"long\"\n d=\"M 1 2\n L 3 4\n C 5 6 7 8 9 ?\"/>"), 5,
                "<path id=\"long\">: expected a number after 'C', found '?'");
-  expect_error(doc("\n<path id=\"p\"/>"), 2, "<path id=\"p\">: expected a 'd' attribute");
+  sketch_expect_error(doc("\n<path id=\"p\"/>"), 2, "<path id=\"p\">: expected a 'd' attribute");
 }
 
 TEST_CASE("io/sketch_io: malformed points, lengths, transforms and styles") {
   const auto element_error = [](const std::string& element, const std::string& fragment) {
     CAPTURE(element);
-    expect_error(doc("\n\n" + element), 3, fragment);
+    sketch_expect_error(doc("\n\n" + element), 3, fragment);
   };
   element_error("<polyline points=\"1 2 3\"/>",
                 "<polyline>: points: expected pairs of numbers 'x,y', found an odd count (3)");
@@ -562,7 +562,7 @@ TEST_CASE("io/sketch_io: malformed points, lengths, transforms and styles") {
 TEST_CASE("io/sketch_io: unsupported elements and misplaced content are named with their line") {
   const auto element_error = [](const std::string& body, long line, const std::string& fragment) {
     CAPTURE(body);
-    expect_error(doc(body), line, fragment);
+    sketch_expect_error(doc(body), line, fragment);
   };
   const std::string unsupported =
       ": unsupported element (a line sketch is drawn with <path>, <polyline>, <polygon> and "
@@ -586,82 +586,82 @@ TEST_CASE("io/sketch_io: unsupported elements and misplaced content are named wi
 }
 
 TEST_CASE("io/sketch_io: the root element and the canvas") {
-  expect_error("", 1, "expected the root element <svg>, found end of file (empty file)");
-  expect_error("  \n\n", 3, "expected the root element <svg>, found end of file");
-  expect_error("<?xml version=\"1.0\"?>\n<html/>", 2,
+  sketch_expect_error("", 1, "expected the root element <svg>, found end of file (empty file)");
+  sketch_expect_error("  \n\n", 3, "expected the root element <svg>, found end of file");
+  sketch_expect_error("<?xml version=\"1.0\"?>\n<html/>", 2,
                "expected the root element <svg>, found <html>");
-  expect_error("hello <svg/>", 1, "expected the root element <svg>, found text 'hello'");
-  expect_error("</svg>", 1, "expected the root element <svg>, found </svg>");
-  expect_error("<svg>\n<path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("hello <svg/>", 1, "expected the root element <svg>, found text 'hello'");
+  sketch_expect_error("</svg>", 1, "expected the root element <svg>, found </svg>");
+  sketch_expect_error("<svg>\n<path d=\"M 0 0\"/></svg>", 1,
                "<svg>: expected a viewBox, or width and height (the canvas)");
-  expect_error("<svg width=\"10\"><path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("<svg width=\"10\"><path d=\"M 0 0\"/></svg>", 1,
                "<svg>: expected a viewBox, or width and height");
-  expect_error("<svg width=\"210mm\" height=\"10\"><path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("<svg width=\"210mm\" height=\"10\"><path d=\"M 0 0\"/></svg>", 1,
                "<svg>: width: expected a number (user units, optionally 'px'), found '210mm'");
-  expect_error("<svg width=\"10\" height=\"0\"><path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("<svg width=\"10\" height=\"0\"><path d=\"M 0 0\"/></svg>", 1,
                "<svg>: height: expected a number > 0");
-  expect_error("<svg viewBox=\"0 0 10\"><path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("<svg viewBox=\"0 0 10\"><path d=\"M 0 0\"/></svg>", 1,
                "<svg>: viewBox: expected 4 numbers 'min-x min-y width height', found 3 numbers");
-  expect_error("<svg viewBox=\"0 0 10 10 5\"/>", 1, "viewBox: expected 4 numbers");
-  expect_error("<svg viewBox=\"0 0 10 x\"/>", 1,
+  sketch_expect_error("<svg viewBox=\"0 0 10 10 5\"/>", 1, "viewBox: expected 4 numbers");
+  sketch_expect_error("<svg viewBox=\"0 0 10 x\"/>", 1,
                "viewBox: expected 4 numbers 'min-x min-y "
                "width height', found 'x'");
-  expect_error("<svg viewBox=\"0 0 -10 10\"/>", 1,
+  sketch_expect_error("<svg viewBox=\"0 0 -10 10\"/>", 1,
                "<svg>: viewBox: expected a width and height > 0, found '0 0 -10 10'");
-  expect_error("<svg viewBox=\"0 0 10 10\" transform=\"scale(2)\"/>", 1,
+  sketch_expect_error("<svg viewBox=\"0 0 10 10\" transform=\"scale(2)\"/>", 1,
                "<svg>: transform on <svg> is not supported (put it on a <g>)");
-  expect_error("<svg viewBox=\"0 0 10 10\"/>", 1,
+  sketch_expect_error("<svg viewBox=\"0 0 10 10\"/>", 1,
                "expected at least one <path>, <polyline>, <polygon> or <line>, found an empty "
                "<svg/>");
-  expect_error("<svg viewBox=\"0 0 10 10\">\n<title>t</title>\n<g></g>\n</svg>", 4,
+  sketch_expect_error("<svg viewBox=\"0 0 10 10\">\n<title>t</title>\n<g></g>\n</svg>", 4,
                "expected at least one <path>, <polyline>, <polygon> or <line> (the sketch's "
                "strokes), found none");
-  expect_error(doc("<path d=\"M 0 0\"/>") + "\n<path/>", 2,
+  sketch_expect_error(doc("<path d=\"M 0 0\"/>") + "\n<path/>", 2,
                "expected end of file after </svg>, found <path>");
-  expect_error(doc("<path d=\"M 0 0\"/>") + "\nx", 2,
+  sketch_expect_error(doc("<path d=\"M 0 0\"/>") + "\nx", 2,
                "expected end of file after </svg>, found text 'x'");
 }
 
 TEST_CASE("io/sketch_io: malformed or truncated XML") {
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<g>\n<path d=\"M 0 0\"/>\n", 4,
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<g>\n<path d=\"M 0 0\"/>\n", 4,
                "expected </g> (closing <g> from line 2), found end of file (truncated file?)");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<g>\n<path d=\"M 0 0\"/>\n</svg>", 4,
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<g>\n<path d=\"M 0 0\"/>\n</svg>", 4,
                "expected </g> (closing <g> from line 2), found </svg>");
-  expect_error(doc("\n<path d=\"M 0 0\""), 2,
+  sketch_expect_error(doc("\n<path d=\"M 0 0\""), 2,
                "<path>: expected an attribute name, '>' or '/>', found '<'");
-  expect_error(doc("\n<path d=\"M 0 0\" /x>"), 2, "<path>: expected '/>', found '/'");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<path d=\"M 0 0", 2,
+  sketch_expect_error(doc("\n<path d=\"M 0 0\" /x>"), 2, "<path>: expected '/>', found '/'");
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<path d=\"M 0 0", 2,
                "<path>: unterminated value of attribute 'd' (expected a closing \")");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<path d=\"M 0 0\"", 2,
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<path d=\"M 0 0\"", 2,
                "<path>: expected '>' or '/>', found end of file (truncated file?)");
-  expect_error(doc("\n<path d=M/>"), 2,
+  sketch_expect_error(doc("\n<path d=M/>"), 2,
                "<path>: expected a quoted value (\" or ') for attribute 'd', found 'M'");
-  expect_error(doc("\n<path d />"), 2, "<path>: expected '=' after attribute 'd', found '/'");
-  expect_error(doc("\n<path d=\"M 0 0\"d=\"M 1 1\"/>"), 2,
+  sketch_expect_error(doc("\n<path d />"), 2, "<path>: expected '=' after attribute 'd', found '/'");
+  sketch_expect_error(doc("\n<path d=\"M 0 0\"d=\"M 1 1\"/>"), 2,
                "<path>: expected a space before attribute 'd'");
-  expect_error(doc("\n<path d=\"M 0 0\" d='M 1 1'/>"), 2, "<path>: duplicate attribute 'd'");
-  expect_error(doc("\n<path id=\"a<b\" d=\"M 0 0\"/>"), 2,
+  sketch_expect_error(doc("\n<path d=\"M 0 0\" d='M 1 1'/>"), 2, "<path>: duplicate attribute 'd'");
+  sketch_expect_error(doc("\n<path id=\"a<b\" d=\"M 0 0\"/>"), 2,
                "<path>: '<' in the value of attribute 'id' (write &lt;)");
-  expect_error(doc("\n<path id=\"&nbsp;\" d=\"M 0 0\"/>"), 2,
+  sketch_expect_error(doc("\n<path id=\"&nbsp;\" d=\"M 0 0\"/>"), 2,
                "<path>: unknown entity '&nbsp;' in attribute 'id'");
-  expect_error(doc("\n<path id=\"&#0;\" d=\"M 0 0\"/>"), 2, "unknown entity '&#0;'");
-  expect_error(doc("\n<path id=\"&#xD800;\" d=\"M 0 0\"/>"), 2, "unknown entity '&#xD800;'");
-  expect_error(doc("\n<path id=\"a & b\" d=\"M 0 0\"/>"), 2, "unknown entity");
-  expect_error(doc("\n< path/>"), 2, "expected an element name after '<', found ' '");
-  expect_error(doc("\n<1path/>"), 2, "expected an element name after '<', found '1'");
-  expect_error(doc("<g></g >\n</g x>"), 2, "</g>: expected '>', found 'x'");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<!-- open", 2,
+  sketch_expect_error(doc("\n<path id=\"&#0;\" d=\"M 0 0\"/>"), 2, "unknown entity '&#0;'");
+  sketch_expect_error(doc("\n<path id=\"&#xD800;\" d=\"M 0 0\"/>"), 2, "unknown entity '&#xD800;'");
+  sketch_expect_error(doc("\n<path id=\"a & b\" d=\"M 0 0\"/>"), 2, "unknown entity");
+  sketch_expect_error(doc("\n< path/>"), 2, "expected an element name after '<', found ' '");
+  sketch_expect_error(doc("\n<1path/>"), 2, "expected an element name after '<', found '1'");
+  sketch_expect_error(doc("<g></g >\n</g x>"), 2, "</g>: expected '>', found 'x'");
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<!-- open", 2,
                "unterminated comment: expected '-->', found end of file");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<![CDATA[ open", 2,
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<![CDATA[ open", 2,
                "unterminated CDATA section: expected ']]>', found end of file");
-  expect_error("<?xml version=\"1.0\"", 1,
+  sketch_expect_error("<?xml version=\"1.0\"", 1,
                "unterminated processing instruction: expected '?>', found end of file");
-  expect_error("<!DOCTYPE svg [\n<!ENTITY a \"b\">]>", 1,
+  sketch_expect_error("<!DOCTYPE svg [\n<!ENTITY a \"b\">]>", 1,
                "a DOCTYPE with an internal subset (entity declarations) is not supported");
-  expect_error("<!DOCTYPE svg", 1, "unterminated DOCTYPE: expected '>', found end of file");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<!DOCTYPE svg>", 2,
+  sketch_expect_error("<!DOCTYPE svg", 1, "unterminated DOCTYPE: expected '>', found end of file");
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<!DOCTYPE svg>", 2,
                "a DOCTYPE is only allowed before the first element");
-  expect_error("<svg viewBox=\"0 0 1 1\">\n<!ELEMENT x>", 2, "unsupported markup '<!ELEMENT x>'");
+  sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<!ELEMENT x>", 2, "unsupported markup '<!ELEMENT x>'");
 }
 
 TEST_CASE("io/sketch_io: every proper prefix of a written London SVG is refused") {
@@ -725,7 +725,7 @@ TEST_CASE_TEMPLATE("io/sketch_io: write then read a real London sketch gives the
     for (std::size_t i = 0; i < s.strokes.size(); ++i)
       CHECK(back.strokes[i].name == s.strokes[i].name);
     // The writer's text reads and writes back identically.
-    CHECK(netsketch::sketch_svg(back, o) == file_text(f.path()));
+    CHECK(netsketch::sketch_svg(back, o) == sketch_file_text(f.path()));
   }
   SUBCASE("layers, colours, widths, curves: strokes come back in layer order") {
     for (std::size_t i = 0; i < s.strokes.size(); ++i) {
@@ -873,7 +873,7 @@ TEST_CASE("io/sketch_io: a 1e308 landmark is refused naming the .pts and its lin
 TEST_CASE("io/sketch_io: an SVG point beyond max_coordinate is refused, also after transforms") {
   const auto element_error = [](const std::string& element, const std::string& fragment) {
     CAPTURE(element);
-    expect_error(doc("\n\n" + element), 3, fragment);
+    sketch_expect_error(doc("\n\n" + element), 3, fragment);
   };
   element_error("<path d=\"M 1e308 0\"/>",
                 "<path>: point 0 is (1e+308, 0) after relative coordinates and transforms, "
@@ -888,9 +888,9 @@ TEST_CASE("io/sketch_io: an SVG point beyond max_coordinate is refused, also aft
   element_error("<g transform=\"translate(0 999999)\"><path d=\"M 0 2\"/></g>",
                 "<path>: point 0 is (0, 1000001)");
   // The canvas too: its size is in the same pixels.
-  expect_error("<svg viewBox=\"0 0 1e308 10\">\n<path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("<svg viewBox=\"0 0 1e308 10\">\n<path d=\"M 0 0\"/></svg>", 1,
                "<svg>: viewBox: the canvas '0 0 1e308 10' is outside [-1e+06, 1e+06] px");
-  expect_error("<svg width=\"10\" height=\"2e6px\">\n<path d=\"M 0 0\"/></svg>", 1,
+  sketch_expect_error("<svg width=\"10\" height=\"2e6px\">\n<path d=\"M 0 0\"/></svg>", 1,
                "<svg>: height: '2e6px' is outside");
   // The limit itself is a coordinate.
   const Sketch<> at_limit =
@@ -902,8 +902,8 @@ TEST_CASE("io/sketch_io: bytes that are not UTF-8 or not XML are refused with li
           "offset") {
   const auto expect_bad = [](const std::string& text, long line, const std::string& fragment,
                              std::size_t offset) {
-    expect_error(text, line, fragment);
-    expect_error(text, line, " at byte offset " + std::to_string(offset) + " of the file");
+    sketch_expect_error(text, line, fragment);
+    sketch_expect_error(text, line, " at byte offset " + std::to_string(offset) + " of the file");
   };
   std::string text = doc("\n\n<path id=\"ey\xFF" "e\" d=\"M 0 0\"/>");
   expect_bad(text, 3,
@@ -930,10 +930,10 @@ TEST_CASE("io/sketch_io: bytes that are not UTF-8 or not XML are refused with li
              "<path>: the value of attribute 'stroke': U+0001 is not allowed in XML (a control "
              "character or a non-character)",
              text.find('\x01'));
-  expect_error(doc("\n<path id=\"&#x1;\" d=\"M 0 0\"/>"), 2,
+  sketch_expect_error(doc("\n<path id=\"&#x1;\" d=\"M 0 0\"/>"), 2,
                "<path>: the character reference '&#x1;' in attribute 'id' is not an XML "
                "character");
-  expect_error(doc("\n<path id=\"&#xFFFE;\" d=\"M 0 0\"/>"), 2, "is not an XML character");
+  sketch_expect_error(doc("\n<path id=\"&#xFFFE;\" d=\"M 0 0\"/>"), 2, "is not an XML character");
   // UTF-8 proper reads, and the name keeps it.
   const Sketch<> ok = parse(doc("<path id=\"sourcil \xC3\xA9 \xF0\x9D\x84\x9E\" d=\"M 0 0\"/>"));
   CHECK(ok.strokes[0].name == "sourcil \xC3\xA9 \xF0\x9D\x84\x9E");

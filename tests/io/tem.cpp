@@ -30,13 +30,13 @@ using netsketch::Template;
 using netsketch::TemplateLine;
 using netsketch_test::TempFile;
 
-void expect_error(const std::string& content, long line, const std::string& fragment) {
+void tem_expect_error(const std::string& content, long line, const std::string& fragment) {
   const TempFile f("bad.tem", content);
   netsketch_test::expect_parse_error(
       f.path().string(), [&] { (void)netsketch::read_tem(f.path()); }, line, fragment, content);
 }
 
-std::string file_text(const fs::path& p) {
+std::string tem_file_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
@@ -145,7 +145,7 @@ TEST_CASE("io/tem: write then read is exact") {
       const Template<> t = netsketch::read_tem(f);
       std::ostringstream out;
       netsketch::write_tem(out, t);
-      CHECK(out.str() == file_text(f));
+      CHECK(out.str() == tem_file_text(f));
     }
     const Template<> t = netsketch::read_tem(netsketch_test::require_data("london/sketch/042.tem"));
     const TempFile f("roundtrip.tem");
@@ -226,7 +226,7 @@ TEST_CASE("io/tem: tolerated variations: CRLF, spaces or tabs, trailing blanks, 
 
 TEST_CASE("io/tem: every proper prefix of a real file is refused where it ends") {
   const auto path = netsketch_test::require_data("london/sketch/001.tem");
-  const std::string text = file_text(path);
+  const std::string text = tem_file_text(path);
   std::vector<std::size_t> line_ends;
   for (std::size_t i = 0; i < text.size(); ++i)
     if (text[i] == '\n') line_ends.push_back(i + 1);
@@ -256,84 +256,84 @@ TEST_CASE("io/tem: every proper prefix of a real file is refused where it ends")
 
 TEST_CASE("io/tem: malformed files name the file, the line and the problem") {
   SUBCASE("empty file or bad point count") {
-    expect_error("", 1, "expected the point count (a positive integer), found end of file "
+    tem_expect_error("", 1, "expected the point count (a positive integer), found end of file "
                         "(empty file)");
-    expect_error("abc\n", 1, "point count: expected a positive integer, found 'abc'");
-    expect_error("0\n0\n", 1, "point count: expected a positive integer, found '0'");
-    expect_error("-3\n", 1, "point count: expected a positive integer, found '-3'");
-    expect_error("2.5\n", 1, "point count: expected a positive integer, found '2.5'");
-    expect_error("99999999999\n", 1, "point count: expected a positive integer");
-    expect_error("3 4\n", 1,
+    tem_expect_error("abc\n", 1, "point count: expected a positive integer, found 'abc'");
+    tem_expect_error("0\n0\n", 1, "point count: expected a positive integer, found '0'");
+    tem_expect_error("-3\n", 1, "point count: expected a positive integer, found '-3'");
+    tem_expect_error("2.5\n", 1, "point count: expected a positive integer, found '2.5'");
+    tem_expect_error("99999999999\n", 1, "point count: expected a positive integer");
+    tem_expect_error("3 4\n", 1,
                  "point count: expected one number (a positive integer), found '3 4'");
-    expect_error("\n3\n", 1,
+    tem_expect_error("\n3\n", 1,
                  "point count: expected one number (a positive integer), found an empty line");
   }
   SUBCASE("truncated or malformed points") {
-    expect_error("3\n1 2\n3 4\n", 4,
+    tem_expect_error("3\n1 2\n3 4\n", 4,
                  "expected point 2 of 3 as 'x y', found end of file (truncated file?)");
-    expect_error("3\n1 2\n3 abc\n5 6\n0\n", 3, "point 1: expected a number for y, found 'abc'");
-    expect_error("3\n1,5 2\n", 2, "point 0: expected a number for x, found '1,5'");
-    expect_error("3\nnan 2\n", 2, "point 0: x is not finite ('nan')");
-    expect_error("3\n1 2\n3 -inf\n", 3, "point 1: y is not finite ('-inf')");
-    expect_error("3\n1e999 2\n", 2, "point 0: expected a number for x, found '1e999'");
-    expect_error("3\n1 2 3\n", 2, "point 0: expected 'x y', found an extra token '3'");
-    expect_error("3\n1 2\n\n", 3, "point 1: expected 'x y', found an empty line");
+    tem_expect_error("3\n1 2\n3 abc\n5 6\n0\n", 3, "point 1: expected a number for y, found 'abc'");
+    tem_expect_error("3\n1,5 2\n", 2, "point 0: expected a number for x, found '1,5'");
+    tem_expect_error("3\nnan 2\n", 2, "point 0: x is not finite ('nan')");
+    tem_expect_error("3\n1 2\n3 -inf\n", 3, "point 1: y is not finite ('-inf')");
+    tem_expect_error("3\n1e999 2\n", 2, "point 0: expected a number for x, found '1e999'");
+    tem_expect_error("3\n1 2 3\n", 2, "point 0: expected 'x y', found an extra token '3'");
+    tem_expect_error("3\n1 2\n\n", 3, "point 1: expected 'x y', found an empty line");
     // Fewer points than declared: the line count is taken for a point.
-    expect_error("3\n1 2\n3 4\n1\n0\n1\n0\n", 4,
+    tem_expect_error("3\n1 2\n3 4\n1\n0\n1\n0\n", 4,
                  "point 2: expected 'x y', found only '1' (fewer points than the declared 3?)");
   }
   SUBCASE("bad line count") {
-    expect_error(points3, 5,
+    tem_expect_error(points3, 5,
                  "expected the line count (a non-negative integer), found end of file "
                  "(truncated file?)");
-    expect_error(points3 + "-1\n", 5, "line count: expected a non-negative integer, found '-1'");
-    expect_error(points3 + "two\n", 5, "line count: expected a non-negative integer, found 'two'");
+    tem_expect_error(points3 + "-1\n", 5, "line count: expected a non-negative integer, found '-1'");
+    tem_expect_error(points3 + "two\n", 5, "line count: expected a non-negative integer, found 'two'");
     // More points than declared: a point is taken for the line count.
-    expect_error(points3 + "7 8\n2\n", 5,
+    tem_expect_error(points3 + "7 8\n2\n", 5,
                  "line count: expected one number (a non-negative integer), found '7 8' (more "
                  "points than the declared 3?)");
   }
   SUBCASE("bad open/closed flag") {
-    expect_error(points3 + "1\n2\n1\n0\n", 6,
+    tem_expect_error(points3 + "1\n2\n1\n0\n", 6,
                  "line 0 of 1: expected the open/closed flag (0 or 1), found '2'");
-    expect_error(points3 + "1\n00\n1\n0\n", 6,
+    tem_expect_error(points3 + "1\n00\n1\n0\n", 6,
                  "expected the open/closed flag (0 or 1), found '00'");
-    expect_error(points3 + "1\n0 1\n1\n0\n", 6,
+    tem_expect_error(points3 + "1\n0 1\n1\n0\n", 6,
                  "expected the open/closed flag (0 or 1), found '0 1'");
-    expect_error(points3 + "2\n0\n2\n0 1\n", 9,
+    tem_expect_error(points3 + "2\n0\n2\n0 1\n", 9,
                  "expected the open/closed flag (0 or 1) of line 1 of 2, found end of file "
                  "(truncated file?)");
   }
   SUBCASE("bad per-line point count") {
-    expect_error(points3 + "1\n0\n0\n\n", 7,
+    tem_expect_error(points3 + "1\n0\n0\n\n", 7,
                  "line 0 of 1: point count: expected a positive integer, found '0'");
-    expect_error(points3 + "1\n0\nx\n0\n", 7,
+    tem_expect_error(points3 + "1\n0\nx\n0\n", 7,
                  "line 0 of 1: point count: expected a positive integer, found 'x'");
-    expect_error(points3 + "1\n1\n", 7,
+    tem_expect_error(points3 + "1\n1\n", 7,
                  "expected the point count of line 0 of 1, found end of file");
   }
   SUBCASE("index count differs from the declared count") {
-    expect_error(points3 + "1\n0\n3\n0 1\n", 8,
+    tem_expect_error(points3 + "1\n0\n3\n0 1\n", 8,
                  "line 0 of 1: expected 3 point indices (its declared count), found 2");
-    expect_error(points3 + "1\n0\n2\n0 1 2\n", 8,
+    tem_expect_error(points3 + "1\n0\n2\n0 1 2\n", 8,
                  "line 0 of 1: expected 2 point indices (its declared count), found 3");
-    expect_error(points3 + "1\n0\n2\n\n", 8,
+    tem_expect_error(points3 + "1\n0\n2\n\n", 8,
                  "expected 2 point indices (its declared count), found 0");
-    expect_error(points3 + "1\n0\n2\n", 8,
+    tem_expect_error(points3 + "1\n0\n2\n", 8,
                  "expected the 2 point indices of line 0 of 1, found end of file");
   }
   SUBCASE("index out of range or not an integer") {
-    expect_error(points3 + "2\n0\n2\n0 1\n0\n2\n2 3\n", 11,
+    tem_expect_error(points3 + "2\n0\n2\n0 1\n0\n2\n2 3\n", 11,
                  "line 1 of 2: index 3 is outside [0, 3) (the point count)");
-    expect_error(points3 + "1\n0\n2\n-1 0\n", 8, "index -1 is outside [0, 3)");
-    expect_error(points3 + "1\n0\n2\n0 1.5\n", 8,
+    tem_expect_error(points3 + "1\n0\n2\n-1 0\n", 8, "index -1 is outside [0, 3)");
+    tem_expect_error(points3 + "1\n0\n2\n0 1.5\n", 8,
                  "line 0 of 1: expected an integer point index, found '1.5'");
-    expect_error(points3 + "1\n0\n1\n99999999999\n", 8,
+    tem_expect_error(points3 + "1\n0\n1\n99999999999\n", 8,
                  "expected an integer point index, found '99999999999'");
   }
   SUBCASE("text after the last line") {
-    expect_error(good + "\njunk\n", 13, "expected end of file after 2 lines, found 'junk'");
-    expect_error(points3 + "0\n0\n", 6, "expected end of file after 0 lines, found '0'");
+    tem_expect_error(good + "\njunk\n", 13, "expected end of file after 2 lines, found 'junk'");
+    tem_expect_error(points3 + "0\n0\n", 6, "expected end of file after 0 lines, found '0'");
   }
 }
 
@@ -369,15 +369,15 @@ TEST_CASE("io/tem: a read error is reported as one, never taken for the end of t
 }
 
 TEST_CASE("io/tem: a line longer than max_line_length is refused, naming its file and line") {
-  expect_error("3\n1 2\n" + std::string(1048577, '1') + " 4\n5 6\n0\n", 3,
+  tem_expect_error("3\n1 2\n" + std::string(1048577, '1') + " 4\n5 6\n0\n", 3,
                "expected a line of at most 1048576 bytes (netsketch::max_line_length), found a "
                "longer one");
 }
 
 TEST_CASE("io/tem: a finite coordinate beyond max_coordinate (1e6 px) is refused when read") {
-  expect_error("3\n1 2\n3 1e308\n5 6\n0\n", 3,
+  tem_expect_error("3\n1 2\n3 1e308\n5 6\n0\n", 3,
                "point 1: y is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
-  expect_error("1\n-1000001 0\n0\n", 2, "point 0: x is '-1000001', outside");
+  tem_expect_error("1\n-1000001 0\n0\n", 2, "point 0: x is '-1000001', outside");
   std::istringstream at_limit("1\n1e6 -1e6\n0\n");
   CHECK(netsketch::read_tem(at_limit, "m").points.cwiseAbs().minCoeff() == 1e6);
 }

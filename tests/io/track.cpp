@@ -32,7 +32,7 @@ void read_all(netsketch::TrackReader<>& reader) {
 
 // Reads `content` from a temp file, whole and frame by frame, and requires the same parse_error
 // from both at `line`, its message starting with "file:line: " and containing `fragment`.
-void expect_error(const std::string& content, long line, const std::string& fragment,
+void track_expect_error(const std::string& content, long line, const std::string& fragment,
                   Eigen::Index landmarks = 68) {
   const TempFile f("bad.lm68.txt", content);
   netsketch_test::expect_parse_error(
@@ -192,50 +192,50 @@ TEST_CASE("track: malformed lines name the file, the line and the problem") {
     std::string short_line = line(1);
     short_line = short_line.substr(0, short_line.rfind(' '));         // drop y67
     short_line = short_line.substr(0, short_line.rfind(' ')) + "\n";  // and x67
-    expect_error(line(0) + short_line, 2, "expected 137 numbers (frame + 68 x,y pairs), got 135");
-    expect_error(line(0) + line(1) + "2 1 2\n", 3,
+    track_expect_error(line(0) + short_line, 2, "expected 137 numbers (frame + 68 x,y pairs), got 135");
+    track_expect_error(line(0) + line(1) + "2 1 2\n", 3,
                  "expected 137 numbers (frame + 68 x,y pairs), got 3");
-    expect_error(line(0), 1, "expected 7 numbers (frame + 3 x,y pairs), got 137", 3);
+    track_expect_error(line(0), 1, "expected 7 numbers (frame + 3 x,y pairs), got 137", 3);
   }
   SUBCASE("the inferred count is enforced on later lines") {
-    expect_error(line(0, 3) + line(1, 3) + line(2, 4), 3,
+    track_expect_error(line(0, 3) + line(1, 3) + line(2, 4), 3,
                  "expected 7 numbers (frame + 3 x,y pairs), got 9",
                  netsketch::infer_landmark_count);
-    expect_error("0 1 2 3\n", 1,
+    track_expect_error("0 1 2 3\n", 1,
                  "expected an odd number of numbers (frame + x,y pairs) to infer the landmark "
                  "count, got 4",
                  netsketch::infer_landmark_count);
-    expect_error("\n7\n", 2, "to infer the landmark count, got 1", netsketch::infer_landmark_count);
+    track_expect_error("\n7\n", 2, "to infer the landmark count, got 1", netsketch::infer_landmark_count);
   }
   SUBCASE("frames not strictly increasing") {
-    expect_error(line(0) + line(7) + "\n" + line(5), 4,
+    track_expect_error(line(0) + line(7) + "\n" + line(5), 4,
                  "frame 5 does not come after frame 7 (line 2): frame indices must be strictly "
                  "increasing");
-    expect_error(line(3) + line(3), 2, "frame 3 does not come after frame 3 (line 1)");
+    track_expect_error(line(3) + line(3), 2, "frame 3 does not come after frame 3 (line 1)");
   }
   SUBCASE("frame index not a non-negative integer") {
     std::string l = line(0);
-    expect_error("1.5" + l.substr(1), 1,
+    track_expect_error("1.5" + l.substr(1), 1,
                  "expected a non-negative integer frame index, found '1.5'");
-    expect_error("-2" + l.substr(1), 1, "expected a non-negative integer frame index, found '-2'");
-    expect_error("f0" + l.substr(1), 1, "expected a non-negative integer frame index, found 'f0'");
+    track_expect_error("-2" + l.substr(1), 1, "expected a non-negative integer frame index, found '-2'");
+    track_expect_error("f0" + l.substr(1), 1, "expected a non-negative integer frame index, found 'f0'");
   }
   SUBCASE("non-numeric coordinate") {
     std::string l = line(1);
     const auto at = l.find(" 1024 ");  // x12 of frame 1 (coordinate index 24)
     REQUIRE(at != std::string::npos);
     l.replace(at, 6, " abc ");
-    expect_error(line(0) + l, 2, "x12: expected a number, found 'abc'");
+    track_expect_error(line(0) + l, 2, "x12: expected a number, found 'abc'");
   }
   SUBCASE("NaN or infinite coordinate") {
     std::string l = line(2);
     const auto at = l.find(" 2007 ");  // y3 of frame 2 (coordinate index 7)
     REQUIRE(at != std::string::npos);
     l.replace(at, 6, " nan ");
-    expect_error(line(0) + line(1) + l, 3, "y3 is not finite ('nan')");
+    track_expect_error(line(0) + line(1) + l, 3, "y3 is not finite ('nan')");
     l = line(0);
     l.replace(l.rfind(' '), std::string::npos, " inf\n");
-    expect_error(l, 1, "y67 is not finite ('inf')");
+    track_expect_error(l, 1, "y67 is not finite ('inf')");
   }
 }
 
@@ -246,10 +246,10 @@ TEST_CASE("track: a finite coordinate beyond max_coordinate is refused where it 
   const auto at = l.find(" 1007 ");  // y3 of frame 1
   REQUIRE(at != std::string::npos);
   l.replace(at, 6, " 1e308 ");
-  expect_error(line(0) + l, 2, "y3 = '1e308' is outside [-1e+06, 1e+06] px");
+  track_expect_error(line(0) + l, 2, "y3 = '1e308' is outside [-1e+06, 1e+06] px");
   l = line(0);
   l.replace(l.find(' '), 2, " -1000001");  // x0
-  expect_error(l, 1, "x0 = '-1000001");
+  track_expect_error(l, 1, "x0 = '-1000001");
   // The limit itself is accepted.
   l = line(0);
   l.replace(l.find(' '), 2, " 1e6");

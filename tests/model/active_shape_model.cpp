@@ -35,12 +35,12 @@ using LDVector = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
 using Settings = netsketch::ActiveShapeModelSettings;
 
 template <typename S>
-using Points = Eigen::Matrix<S, 2, Eigen::Dynamic>;
+using AsmPoints = Eigen::Matrix<S, 2, Eigen::Dynamic>;
 
 constexpr double no_clamp = std::numeric_limits<double>::infinity();
 
 template <typename S>
-double pixel_tol() {
+double asm_pixel_tol() {
   return std::is_same<S, float>::value ? 2e-3 : 1e-9;
 }
 
@@ -115,7 +115,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: modes are orthonormal, sorted, and
     CHECK(double(model.total_variance()) ==
           doctest::Approx(double(oracle.variances.sum())).epsilon(tol));
     CHECK(double((model.mean().template cast<long double>() - oracle.mean).cwiseAbs().maxCoeff()) <=
-          pixel_tol<S>());
+          asm_pixel_tol<S>());
   }
 }
 
@@ -165,8 +165,8 @@ TEST_CASE_TEMPLATE("model/active_shape_model: the mean face is reproduced exactl
   std::mt19937 rng(3);
   const MatrixXd E = spectral_examples(rng, 40, 15, 10);
   ActiveShapeModel<S> model(E);
-  const Points<S> mean = as_shape<S>(model.mean());
-  Points<S> out(2, 20);
+  const AsmPoints<S> mean = as_shape<S>(model.mean());
+  AsmPoints<S> out(2, 20);
   REQUIRE(model.reconstruct(mean, out) == Status::ok);
   CHECK(out == mean);
   CHECK(model.coefficients() == Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(model.mode_count()));
@@ -187,21 +187,21 @@ TEST_CASE_TEMPLATE("model/active_shape_model: without clamping a face gets its P
     for (Index j = 0; j < 30; ++j) {
       const double noise = j % 2 ? 3.0 : 0.0;  // training faces, and faces off the model
       const VectorXd s = E.col(j) + VectorXd::NullaryExpr(d, [&] { return noise * n01(rng); });
-      const Points<S> frame = as_shape<S>(s);
-      Points<S> out(2, d / 2);
+      const AsmPoints<S> frame = as_shape<S>(s);
+      AsmPoints<S> out(2, d / 2);
       REQUIRE(model.reconstruct(frame, out) == Status::ok);
       const LDVector r = flat_ld(frame) - oracle.mean;
       const LDVector projection = oracle.mean + P * (P.transpose() * r);
-      CHECK(double((flat_ld(out) - projection).cwiseAbs().maxCoeff()) <= 10 * pixel_tol<S>());
+      CHECK(double((flat_ld(out) - projection).cwiseAbs().maxCoeff()) <= 10 * asm_pixel_tol<S>());
       CHECK(model.clamped_count() == 0);
     }
     // Keeping every mode, a training face is reproduced exactly.
     ActiveShapeModel<S> all(E, Settings{1.0, no_clamp});
     for (Index j = 0; j < 30; ++j) {
-      const Points<S> frame = as_shape<S>(VectorXd(E.col(j)));
-      Points<S> out(2, d / 2);
+      const AsmPoints<S> frame = as_shape<S>(VectorXd(E.col(j)));
+      AsmPoints<S> out(2, d / 2);
       REQUIRE(all.reconstruct(frame, out) == Status::ok);
-      CHECK(double((flat_ld(out) - flat_ld(frame)).cwiseAbs().maxCoeff()) <= 10 * pixel_tol<S>());
+      CHECK(double((flat_ld(out) - flat_ld(frame)).cwiseAbs().maxCoeff()) <= 10 * asm_pixel_tol<S>());
     }
   }
 }
@@ -221,7 +221,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: coefficients are clamped to the bo
 
   // 100 sd along mode 0 and -40 sd along mode 2: lands on the box's corner (3, 0, -3) sd.
   const VectorXd far = mu + 100 * sd(0) * phi.col(0) - 40 * sd(2) * phi.col(2);
-  Points<S> out(2, 20);
+  AsmPoints<S> out(2, 20);
   REQUIRE(model.reconstruct(as_shape<S>(far), out) == Status::ok);
   CHECK(model.clamped_count() == 2);
   const VectorXd b = model.coefficients().template cast<double>();
@@ -229,7 +229,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: coefficients are clamped to the bo
   CHECK(b(2) == doctest::Approx(-3 * sd(2)).epsilon(tol));
   CHECK(std::abs(b(1)) <= 1e-3 * sd(0));
   CHECK(double((flat_ld(out) - (mu + phi * b).cast<long double>()).cwiseAbs().maxCoeff()) <=
-        10 * pixel_tol<S>());
+        10 * asm_pixel_tol<S>());
 
   // Every coefficient of any input stays in the box, and out is the mean plus the modes.
   int clamped = 0;
@@ -240,7 +240,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: coefficients are clamped to the bo
     for (Index j = 0; j < k; ++j) CHECK(std::abs(c(j)) <= 3 * sd(j) * (1 + tol));
     clamped += int(model.clamped_count());
     CHECK(double((flat_ld(out) - (mu + phi * c).cast<long double>()).cwiseAbs().maxCoeff()) <=
-          10 * pixel_tol<S>());
+          10 * asm_pixel_tol<S>());
   }
   CHECK(clamped > 0);  // the inputs really left the box
   // A smaller box clamps harder.
@@ -253,14 +253,14 @@ TEST_CASE("model/active_shape_model: one example, or identical examples, keep no
   ActiveShapeModel<double> one(MatrixXd::Constant(6, 1, 4.0));
   CHECK(one.mode_count() == 0);
   CHECK(one.total_variance() == 0);
-  Points<double> out(2, 3);
-  REQUIRE(one.reconstruct(Points<double>::Constant(2, 3, 100.0), out) == Status::ok);
-  CHECK(out == Points<double>::Constant(2, 3, 4.0));
+  AsmPoints<double> out(2, 3);
+  REQUIRE(one.reconstruct(AsmPoints<double>::Constant(2, 3, 100.0), out) == Status::ok);
+  CHECK(out == AsmPoints<double>::Constant(2, 3, 4.0));
   ActiveShapeModel<float> same(MatrixXd::Constant(6, 5, 7.0), Settings{1.0, 3.0});
   CHECK(same.mode_count() == 0);
-  Points<float> outf(2, 3);
-  REQUIRE(same.reconstruct(Points<float>::Constant(2, 3, -3.0f), outf) == Status::ok);
-  CHECK(outf == Points<float>::Constant(2, 3, 7.0f));
+  AsmPoints<float> outf(2, 3);
+  REQUIRE(same.reconstruct(AsmPoints<float>::Constant(2, 3, -3.0f), outf) == Status::ok);
+  CHECK(outf == AsmPoints<float>::Constant(2, 3, 7.0f));
 }
 
 TEST_CASE("model/active_shape_model: real London smiles") {
@@ -302,8 +302,8 @@ TEST_CASE("model/active_shape_model: real London smiles") {
       const auto training = smiles.without_identity(id);
       ActiveShapeModel<double> model(training);
       netsketch::MorphableModel<double> mm(training);
-      const Points<double> truth = smiles.of_identity(id).expression(0);
-      Points<double> noisy = truth, a(2, 68), m(2, 68);
+      const AsmPoints<double> truth = smiles.of_identity(id).expression(0);
+      AsmPoints<double> noisy = truth, a(2, 68), m(2, 68);
       REQUIRE(model.reconstruct(truth, a) == Status::ok);
       REQUIRE(mm.reconstruct(truth, m) == Status::ok);
       const double ea = netsketch::mean_squared_error(a, truth);
@@ -336,8 +336,8 @@ TEST_CASE_TEMPLATE("model/active_shape_model: outputs into Maps and blocks, and 
   std::mt19937 rng(7);
   const MatrixXd E = spectral_examples(rng, 20, 12, 6);
   ActiveShapeModel<S> model(E);
-  const Points<S> s = as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5)));
-  Points<S> expected(2, 10);
+  const AsmPoints<S> s = as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5)));
+  AsmPoints<S> expected(2, 10);
   REQUIRE(model.reconstruct(s, expected) == Status::ok);
   S buffer[20];
   REQUIRE(model.reconstruct(s, netsketch::map_interleaved(buffer, 10)) == Status::ok);
@@ -346,7 +346,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: outputs into Maps and blocks, and 
   REQUIRE(model.reconstruct(s, big.block(1, 2, 2, 10)) == Status::ok);
   CHECK(big.block(1, 2, 2, 10) == expected);
   CHECK(big.row(3) == Eigen::Matrix<S, 1, 12>::Constant(-1));
-  Points<S> in_place = s;
+  AsmPoints<S> in_place = s;
   REQUIRE(model.reconstruct(in_place, in_place) == Status::ok);
   CHECK(in_place == expected);
 }
@@ -396,21 +396,21 @@ TEST_CASE("model/active_shape_model: invalid examples and settings are rejected,
 TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the coefficients "
                    "untouched", S, float, double) {
   ActiveShapeModel<S> empty;
-  Points<S> out = Points<S>::Constant(2, 10, 9);
+  AsmPoints<S> out = AsmPoints<S>::Constant(2, 10, 9);
   CHECK(empty.reconstruct(out, out) == Status::not_initialized);
 
   std::mt19937 rng(8);
   const MatrixXd E = spectral_examples(rng, 20, 12, 6);
   ActiveShapeModel<S> model(E, Settings{0.95, no_clamp});
-  Points<S> scratch(2, 10);
-  const Points<S> good = as_shape<S>(VectorXd(E.col(1)));
+  AsmPoints<S> scratch(2, 10);
+  const AsmPoints<S> good = as_shape<S>(VectorXd(E.col(1)));
   REQUIRE(model.reconstruct(good, scratch) == Status::ok);
   const auto coefficients = model.coefficients();
-  Points<S> nan = good;
+  AsmPoints<S> nan = good;
   nan(0, 3) = std::numeric_limits<S>::quiet_NaN();
   CHECK(model.reconstruct(nan, out) == Status::non_finite_input);
   CHECK(model.reconstruct(good.leftCols(9), out) == Status::size_mismatch);
-  Points<S> small(2, 9);
+  AsmPoints<S> small(2, 9);
   CHECK(model.reconstruct(good, small) == Status::size_mismatch);
   Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, 10);
   CHECK(model.reconstruct(three, out) == Status::size_mismatch);
@@ -418,11 +418,11 @@ TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the
   // Unclamped, finite input so large along mode 0 that the projection overflows.
   VectorXd u = model.modes().col(0).template cast<double>();
   u /= u.cwiseAbs().maxCoeff();
-  const Points<S> huge = as_shape<S>(VectorXd(model.mean().template cast<double>() +
+  const AsmPoints<S> huge = as_shape<S>(VectorXd(model.mean().template cast<double>() +
                                               0.99 * double(std::numeric_limits<S>::max()) * u));
   REQUIRE(netsketch::all_finite(huge));
   CHECK(model.reconstruct(huge, out) == Status::overflow);
-  CHECK(out == Points<S>::Constant(2, 10, 9));
+  CHECK(out == AsmPoints<S>::Constant(2, 10, 9));
   CHECK(model.coefficients() == coefficients);
 }
 
@@ -438,9 +438,9 @@ TEST_CASE_TEMPLATE("model/active_shape_model: identical real faces keep no mode 
     ActiveShapeModel<S> model(E, Settings{1.0, 3.0});
     CAPTURE(i);
     CHECK(model.mode_count() == 0);
-    Points<S> out(2, 68);
+    AsmPoints<S> out(2, 68);
     REQUIRE(model.reconstruct(smiles.expression(i + 1).template cast<S>(), out) == Status::ok);
-    CHECK((out.template cast<double>() - smiles.expression(i)).cwiseAbs().maxCoeff() <= pixel_tol<S>());
+    CHECK((out.template cast<double>() - smiles.expression(i)).cwiseAbs().maxCoeff() <= asm_pixel_tol<S>());
   }
   // A real, tiny variance (0.01 px on one coordinate of one example) is still a mode.
   MatrixXd E = netsketch::as_flat(smiles.expression(0)).replicate(1, 5);

@@ -20,7 +20,7 @@ using netsketch::DisplacementTransfer;
 using netsketch::Status;
 using netsketch_test::message_of;
 template <typename S>
-using Points = Eigen::Matrix<S, 2, Eigen::Dynamic>;
+using BlanzPoints = Eigen::Matrix<S, 2, Eigen::Dynamic>;
 }  // namespace
 
 TEST_CASE_TEMPLATE("model/displacement_transfer: the closed form on real London faces", S, float,
@@ -32,11 +32,11 @@ TEST_CASE_TEMPLATE("model/displacement_transfer: the closed form on real London 
     // Source: one identity's aligned neutral and smile; target: the next identity's neutral.
     const auto source = smiles.of_identity(ids[i]);
     const auto target = smiles.of_identity(ids[i + 1]);
-    const Points<S> sn = source.neutral(0).cast<S>(), se = source.expression(0).cast<S>();
-    const Points<S> tn = target.neutral(0).cast<S>();
+    const BlanzPoints<S> sn = source.neutral(0).cast<S>(), se = source.expression(0).cast<S>();
+    const BlanzPoints<S> tn = target.neutral(0).cast<S>();
     const DisplacementTransfer<S> blanz(tn, sn);
     CHECK(blanz.points() == 68);
-    Points<S> out(2, 68);
+    BlanzPoints<S> out(2, 68);
     REQUIRE(blanz.reconstruct(se, out) == Status::ok);
     // Per landmark, in long double: target neutral plus the source's displacement.
     for (Eigen::Index j = 0; j < 68; ++j)
@@ -53,7 +53,7 @@ TEST_CASE_TEMPLATE("model/displacement_transfer: the closed form on real London 
     // The Offset policy learned on the source and applied to the target: the same transfer.
     const netsketch::Offset<S> offset(sn);
     auto ws = offset.make_workspace();
-    Points<S> by_offset(2, 68);
+    BlanzPoints<S> by_offset(2, 68);
     REQUIRE(offset.fit(se, ws) == Status::ok);
     REQUIRE(offset.apply(ws, tn, by_offset) == Status::ok);
     REQUIRE(blanz.reconstruct(se, out) == Status::ok);
@@ -68,7 +68,7 @@ TEST_CASE("model/displacement_transfer: transferring an identity's smile onto it
   for (const std::string& id : {std::string("001"), std::string("173")}) {
     const auto pair = smiles.of_identity(id);
     const DisplacementTransfer<double> blanz(pair.neutral(0), pair.neutral(0));
-    Points<double> out(2, 68);
+    BlanzPoints<double> out(2, 68);
     REQUIRE(blanz.reconstruct(pair.expression(0), out) == Status::ok);
     CHECK(netsketch::mean_squared_error(out, pair.expression(0)) <= 1e-20);
   }
@@ -76,10 +76,10 @@ TEST_CASE("model/displacement_transfer: transferring an identity's smile onto it
 
 TEST_CASE_TEMPLATE("model/displacement_transfer: outputs into Maps and blocks, and in place", S,
                    float, double) {
-  const Points<S> tn = Points<S>::Random(2, 10) * S(100), sn = Points<S>::Random(2, 10) * S(100);
-  const Points<S> se = sn + Points<S>::Constant(2, 10, S(2));
+  const BlanzPoints<S> tn = BlanzPoints<S>::Random(2, 10) * S(100), sn = BlanzPoints<S>::Random(2, 10) * S(100);
+  const BlanzPoints<S> se = sn + BlanzPoints<S>::Constant(2, 10, S(2));
   const DisplacementTransfer<S> blanz(tn, sn);
-  Points<S> expected(2, 10);
+  BlanzPoints<S> expected(2, 10);
   REQUIRE(blanz.reconstruct(se, expected) == Status::ok);
   S buffer[20];
   REQUIRE(blanz.reconstruct(se, netsketch::map_interleaved(buffer, 10)) == Status::ok);
@@ -88,14 +88,14 @@ TEST_CASE_TEMPLATE("model/displacement_transfer: outputs into Maps and blocks, a
   REQUIRE(blanz.reconstruct(se, big.block(1, 2, 2, 10)) == Status::ok);
   CHECK(big.block(1, 2, 2, 10) == expected);
   CHECK(big.col(0) == Eigen::Matrix<S, 4, 1>::Constant(-1));
-  Points<S> in_place = se;
+  BlanzPoints<S> in_place = se;
   REQUIRE(blanz.reconstruct(in_place, in_place) == Status::ok);
   CHECK(in_place == expected);
 }
 
 TEST_CASE("model/displacement_transfer: invalid neutral faces are rejected, naming them") {
-  const Points<double> face = Points<double>::Random(2, 68);
-  Points<double> nan = face;
+  const BlanzPoints<double> face = BlanzPoints<double>::Random(2, 68);
+  BlanzPoints<double> nan = face;
   nan(1, 7) = std::numeric_limits<double>::quiet_NaN();
   const Eigen::MatrixXd three = Eigen::MatrixXd::Zero(3, 68);  // (a fixed 3-row type does not compile)
   CHECK(message_of([&] { DisplacementTransfer<double> b(nan, face); }, Status::non_finite_input) ==
@@ -108,38 +108,38 @@ TEST_CASE("model/displacement_transfer: invalid neutral faces are rejected, nami
         "target_neutral: expected 2 coordinates per landmark, got 3");
   CHECK(message_of([&] { DisplacementTransfer<double> b(face, three); }, Status::size_mismatch) ==
         "source_neutral: expected 2 coordinates per landmark, got 3");
-  CHECK(message_of([&] { DisplacementTransfer<double> b(Points<double>(2, 0), Points<double>(2, 0)); },
+  CHECK(message_of([&] { DisplacementTransfer<double> b(BlanzPoints<double>(2, 0), BlanzPoints<double>(2, 0)); },
                    Status::degenerate_input) == "target_neutral: expected at least 1 landmark, got 0");
   CHECK(DisplacementTransfer<double>::validate(face, face) == Status::ok);
   CHECK(DisplacementTransfer<double>::validate(nan, face) == Status::non_finite_input);
   CHECK(DisplacementTransfer<double>::validate(face, face.leftCols(60)) == Status::size_mismatch);
-  CHECK(DisplacementTransfer<double>::validate(Points<double>(2, 0), face) ==
+  CHECK(DisplacementTransfer<double>::validate(BlanzPoints<double>(2, 0), face) ==
         Status::degenerate_input);
 }
 
 TEST_CASE_TEMPLATE("model/displacement_transfer: per-frame errors leave out untouched", S, float,
                    double) {
   DisplacementTransfer<S> empty;
-  Points<S> out = Points<S>::Constant(2, 10, 9);
+  BlanzPoints<S> out = BlanzPoints<S>::Constant(2, 10, 9);
   CHECK(empty.reconstruct(out, out) == Status::not_initialized);
 
-  const Points<S> tn = Points<S>::Random(2, 10) * S(100), sn = Points<S>::Random(2, 10) * S(100);
+  const BlanzPoints<S> tn = BlanzPoints<S>::Random(2, 10) * S(100), sn = BlanzPoints<S>::Random(2, 10) * S(100);
   const DisplacementTransfer<S> blanz(tn, sn);
-  Points<S> nan = sn;
+  BlanzPoints<S> nan = sn;
   nan(1, 2) = std::numeric_limits<S>::infinity();
   CHECK(blanz.reconstruct(nan, out) == Status::non_finite_input);
   CHECK(blanz.reconstruct(sn.leftCols(9), out) == Status::size_mismatch);
-  Points<S> small(2, 9);
+  BlanzPoints<S> small(2, 9);
   CHECK(blanz.reconstruct(sn, small) == Status::size_mismatch);
   Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, 10);
   CHECK(blanz.reconstruct(three, out) == Status::size_mismatch);
   CHECK(blanz.reconstruct(sn, three) == Status::size_mismatch);
   // Finite, but target + displacement overflows: reported, nothing written.
-  Points<S> huge = sn;
+  BlanzPoints<S> huge = sn;
   huge(0, 0) = std::numeric_limits<S>::max();
   huge(0, 1) = -std::numeric_limits<S>::max();
-  const DisplacementTransfer<S> shifted(Points<S>::Constant(2, 10, std::numeric_limits<S>::max() / 2),
-                                        -Points<S>::Constant(2, 10, std::numeric_limits<S>::max() / 2));
+  const DisplacementTransfer<S> shifted(BlanzPoints<S>::Constant(2, 10, std::numeric_limits<S>::max() / 2),
+                                        -BlanzPoints<S>::Constant(2, 10, std::numeric_limits<S>::max() / 2));
   CHECK(shifted.reconstruct(huge, out) == Status::overflow);
-  CHECK(out == Points<S>::Constant(2, 10, 9));
+  CHECK(out == BlanzPoints<S>::Constant(2, 10, 9));
 }

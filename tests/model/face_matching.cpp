@@ -22,11 +22,11 @@ namespace {
 using netsketch::ProcrustesMatcher;
 using netsketch::Status;
 using netsketch_test::message_of;
-using Face = netsketch::Shape<double>;
+using MatchFace = netsketch::Shape<double>;
 
-std::vector<Face> london_gallery() {
+std::vector<MatchFace> london_gallery() {
   const netsketch::ExampleSet<double>& smiles = netsketch_test::london_stable_database().examples();
-  std::vector<Face> out;
+  std::vector<MatchFace> out;
   for (Eigen::Index i = 0; i < smiles.size(); ++i) out.push_back(smiles.neutral(i));
   return out;
 }
@@ -55,24 +55,24 @@ TEST_CASE("model/face_matching: least_moving_points agrees with a brute-force or
 }
 
 TEST_CASE("model/face_matching: the distance ignores similarity transforms and is scale free") {
-  const std::vector<Face> gallery = london_gallery();
+  const std::vector<MatchFace> gallery = london_gallery();
   const std::vector<int> points = netsketch::least_moving_points(netsketch_test::london_stable_database().examples(), 20);
   const ProcrustesMatcher<double> matcher(gallery, points);
   CHECK(matcher.size() == static_cast<Eigen::Index>(gallery.size()));
   const netsketch::Similarity<double, 2> moved(2.5, 0.7, Eigen::Vector2d(-30, 12));
   for (std::size_t g = 0; g < gallery.size(); g += 16) {
-    Face probe(2, 68);
+    MatchFace probe(2, 68);
     REQUIRE(moved.apply(gallery[g], probe) == Status::ok);
     CHECK(matcher.distance(probe, static_cast<Eigen::Index>(g)) == doctest::Approx(0.0).epsilon(1e-9));
     CHECK(matcher.rank(probe, static_cast<Eigen::Index>(g)) == 1);
   }
   // Gallery and probe scaled together: the same distance (it is relative to the gallery's size).
-  std::vector<Face> doubled = gallery;
-  for (Face& f : doubled) f *= 2;
+  std::vector<MatchFace> doubled = gallery;
+  for (MatchFace& f : doubled) f *= 2;
   const ProcrustesMatcher<double> big(doubled, points);
   CHECK(big.distance(doubled[3], 5) == doctest::Approx(matcher.distance(gallery[3], 5)));
   // A probe that cannot be aligned is infinitely far, so it never identifies anyone.
-  Face lost = gallery[0];
+  MatchFace lost = gallery[0];
   lost.setConstant(std::numeric_limits<double>::quiet_NaN());
   CHECK(std::isinf(matcher.distance(lost, 0)));
   CHECK(matcher.rank(lost, 0) == matcher.size());
@@ -96,7 +96,7 @@ TEST_CASE("model/face_matching: real smiles are recognised far above chance") {
 }
 
 TEST_CASE("model/face_matching: invalid inputs are named") {
-  const std::vector<Face> gallery = london_gallery();
+  const std::vector<MatchFace> gallery = london_gallery();
   CHECK(message_of([] { (void)netsketch::least_moving_points(netsketch::ExampleSet<double>(), 3); },
                    Status::degenerate_input)
             .find("expected pairs") != std::string::npos);
@@ -109,16 +109,16 @@ TEST_CASE("model/face_matching: invalid inputs are named") {
             .find("at least 2, got 1") != std::string::npos);
   CHECK(message_of([&] { ProcrustesMatcher<double>(gallery, {1, 68}); }, Status::invalid_parameter)
             .find("gallery face 0: point index 68 out of range [0, 68)") != std::string::npos);
-  std::vector<Face> mixed = gallery;
-  mixed[2] = Face::Zero(2, 67);
+  std::vector<MatchFace> mixed = gallery;
+  mixed[2] = MatchFace::Zero(2, 67);
   CHECK(message_of([&] { ProcrustesMatcher<double>(mixed, {1, 2}); }, Status::size_mismatch)
             .find("gallery face 2: expected 68 landmarks, got 67") != std::string::npos);
-  std::vector<Face> same = gallery;
+  std::vector<MatchFace> same = gallery;
   same[1].col(3) = same[1].col(4);
   CHECK(message_of([&] { ProcrustesMatcher<double>(same, {3, 4}); }, Status::degenerate_input)
             .find("gallery face 1: the chosen points coincide") != std::string::npos);
   const ProcrustesMatcher<double> matcher(gallery, {27, 30, 36, 45});
-  CHECK(message_of([&] { (void)matcher.distance(Face::Zero(2, 20), 0); }, Status::size_mismatch)
+  CHECK(message_of([&] { (void)matcher.distance(MatchFace::Zero(2, 20), 0); }, Status::size_mismatch)
             .find("probe: expected 68 landmarks, got 20") != std::string::npos);
   CHECK(message_of([&] { (void)matcher.distance(gallery[0], matcher.size()); }, Status::invalid_parameter)
             .find("gallery index 82 out of range [0, 82)") != std::string::npos);

@@ -32,11 +32,11 @@ using LDMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
 using LDVector = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
 
 template <typename S>
-using Points = Eigen::Matrix<S, 2, Eigen::Dynamic>;
+using MmPoints = Eigen::Matrix<S, 2, Eigen::Dynamic>;
 
 // Absolute tolerance on pixel-sized coordinates (faces span 0..300).
 template <typename S>
-double pixel_tol() {
+double mm_pixel_tol() {
   return std::is_same<S, float>::value ? 2e-3 : 1e-9;
 }
 
@@ -44,8 +44,8 @@ double pixel_tol() {
 // ||Ec|| ||s - m||) for the model's reconstruction, and out == E a (weights and reconstruction
 // agree). E is what the model was built from (double: the model decomposes in double).
 template <typename S>
-void check_kkt(const MatrixXd& E_d, const Points<S>& s_shape, const MorphableModel<S>& mm,
-               const Points<S>& out, double tol) {
+void check_kkt(const MatrixXd& E_d, const MmPoints<S>& s_shape, const MorphableModel<S>& mm,
+               const MmPoints<S>& out, double tol) {
   const LDMatrix E = E_d.cast<long double>();
   const LDVector s = flat_ld(s_shape), fitted = flat_ld(out);
   const LDVector a = mm.weights().template cast<long double>();
@@ -56,7 +56,7 @@ void check_kkt(const MatrixXd& E_d, const Points<S>& s_shape, const MorphableMod
   const double scale = double(std::max(Ec.norm(), 1.0L) * ((s - m).norm() + 1));
   const double kkt = double((Ec.transpose() * (fitted - s)).norm()) / scale;
   CHECK(kkt <= tol);
-  CHECK(double((E * a - fitted).cwiseAbs().maxCoeff()) <= 10 * pixel_tol<S>());
+  CHECK(double((E * a - fitted).cwiseAbs().maxCoeff()) <= 10 * mm_pixel_tol<S>());
 }
 
 }  // namespace
@@ -72,10 +72,10 @@ TEST_CASE_TEMPLATE("model/morphable_model: any affine combination of the example
     VectorXd w = VectorXd::NullaryExpr(k, [&] { return 1.5 * n01(rng); });
     w(k - 1) = 1 - w.head(k - 1).sum();
     REQUIRE(w.minCoeff() < 0);
-    const Points<S> s = as_shape<S>(E * w);
+    const MmPoints<S> s = as_shape<S>(E * w);
     MorphableModel<S> mm(E);
     CHECK(mm.rank() == k - 1);
-    Points<S> out(2, d / 2);
+    MmPoints<S> out(2, d / 2);
     REQUIRE(mm.reconstruct(s, out) == Status::ok);
     worst_out = std::max(worst_out, double((flat_ld(out) - flat_ld(s)).cwiseAbs().maxCoeff()));
     // Affinely independent examples: the weights themselves are recovered.
@@ -83,7 +83,7 @@ TEST_CASE_TEMPLATE("model/morphable_model: any affine combination of the example
   }
   CAPTURE(worst_out);
   CAPTURE(worst_a);
-  CHECK(worst_out <= pixel_tol<S>());
+  CHECK(worst_out <= mm_pixel_tol<S>());
   CHECK(worst_a <= (std::is_same<S, float>::value ? 1e-3 : 1e-10));
 }
 
@@ -99,8 +99,8 @@ TEST_CASE_TEMPLATE("model/morphable_model: weights sum to one and the residual i
     if (k > 3) E.col(k - 1) = E.col(1);  // a duplicate
     const VectorXd s = E.rowwise().mean() + VectorXd::NullaryExpr(d, [&] { return 6 * n01(rng); });
     MorphableModel<S> mm(E);
-    const Points<S> frame = as_shape<S>(s);
-    Points<S> out(2, d / 2);
+    const MmPoints<S> frame = as_shape<S>(s);
+    MmPoints<S> out(2, d / 2);
     REQUIRE(mm.reconstruct(frame, out) == Status::ok);
     check_kkt<S>(E, frame, mm, out, tol);
   }
@@ -128,7 +128,7 @@ TEST_CASE("model/morphable_model: agrees with the bordered KKT system solved in 
     const LDVector oracle_fit = El * sol.head(k);
 
     MorphableModel<double> mm(E);
-    Points<double> out(2, d / 2);
+    MmPoints<double> out(2, d / 2);
     REQUIRE(mm.reconstruct(as_shape<double>(s), out) == Status::ok);
     CHECK(double((mm.weights().cast<long double>() - sol.head(k)).cwiseAbs().maxCoeff()) <= 1e-9);
     CHECK(double((flat_ld(out) - oracle_fit).cwiseAbs().maxCoeff()) <= 1e-9);
@@ -170,13 +170,13 @@ TEST_CASE_TEMPLATE("model/morphable_model: rank-deficient examples (duplicates, 
     const bool inside = rep % 2 == 0;
     const VectorXd s = inside ? VectorXd(E * w)
                               : VectorXd(E * w + VectorXd::NullaryExpr(d, [&] { return 5 * n01(rng); }));
-    const Points<S> frame = as_shape<S>(s);
-    Points<S> out(2, d / 2);
+    const MmPoints<S> frame = as_shape<S>(s);
+    MmPoints<S> out(2, d / 2);
     REQUIRE(mm.reconstruct(frame, out) == Status::ok);
     const LDVector a = mm.weights().template cast<long double>();
     const LDVector oracle = LDVector::Constant(k, 1.0L / k) + pinv * (flat_ld(frame) - m);
     CHECK(double((a - oracle).cwiseAbs().maxCoeff()) <= tol);
-    if (inside) CHECK(double((flat_ld(out) - flat_ld(frame)).cwiseAbs().maxCoeff()) <= pixel_tol<S>());
+    if (inside) CHECK(double((flat_ld(out) - flat_ld(frame)).cwiseAbs().maxCoeff()) <= mm_pixel_tol<S>());
     check_kkt<S>(E, frame, mm, out, tol);
     // Minimum norm splits a duplicated example's weight evenly.
     for (Index j = 0; j < 5; ++j) CHECK(std::abs(double(a(j) - a(k - 5 + j))) <= tol);
@@ -191,25 +191,25 @@ TEST_CASE_TEMPLATE("model/morphable_model: when the examples span the space, eve
   const MatrixXd E = face_like(rng, 20, 40, 10.0);
   MorphableModel<S> mm(E);
   CHECK(mm.rank() == 20);
-  const Points<S> s = as_shape<S>(VectorXd(E.col(3) + VectorXd::NullaryExpr(20, [&] { return 30 * n01(rng); })));
-  Points<S> out(2, 10);
+  const MmPoints<S> s = as_shape<S>(VectorXd(E.col(3) + VectorXd::NullaryExpr(20, [&] { return 30 * n01(rng); })));
+  MmPoints<S> out(2, 10);
   REQUIRE(mm.reconstruct(s, out) == Status::ok);
-  CHECK(double((flat_ld(out) - flat_ld(s)).cwiseAbs().maxCoeff()) <= pixel_tol<S>());
+  CHECK(double((flat_ld(out) - flat_ld(s)).cwiseAbs().maxCoeff()) <= mm_pixel_tol<S>());
 }
 
 TEST_CASE("model/morphable_model: one example, or identical examples, give that example") {
   const MatrixXd one = MatrixXd::Constant(6, 1, 4.0);
   MorphableModel<double> single(one);
   CHECK(single.rank() == 0);
-  Points<double> out(2, 3);
-  REQUIRE(single.reconstruct(Points<double>::Constant(2, 3, 100.0), out) == Status::ok);
-  CHECK(out == Points<double>::Constant(2, 3, 4.0));
+  MmPoints<double> out(2, 3);
+  REQUIRE(single.reconstruct(MmPoints<double>::Constant(2, 3, 100.0), out) == Status::ok);
+  CHECK(out == MmPoints<double>::Constant(2, 3, 4.0));
   CHECK(single.weights() == VectorXd::Ones(1));
 
   MorphableModel<float> same(MatrixXd::Constant(6, 4, 7.0));
-  Points<float> outf(2, 3);
-  REQUIRE(same.reconstruct(Points<float>::Constant(2, 3, -3.0f), outf) == Status::ok);
-  CHECK(outf == Points<float>::Constant(2, 3, 7.0f));
+  MmPoints<float> outf(2, 3);
+  REQUIRE(same.reconstruct(MmPoints<float>::Constant(2, 3, -3.0f), outf) == Status::ok);
+  CHECK(outf == MmPoints<float>::Constant(2, 3, 7.0f));
   CHECK(same.weights().cast<double>().isApprox(VectorXd::Constant(4, 0.25)));
 }
 
@@ -230,9 +230,9 @@ TEST_CASE("model/morphable_model: real London smiles") {
     for (int rep = 0; rep < 10; ++rep) {
       VectorXd w = VectorXd::NullaryExpr(20, [&] { return n01(rng); });
       w(0) = 1 - w.tail(19).sum();
-      const Points<double> s = as_shape<double>(E * w);
-      Points<double> out(2, 68);
-      Points<float> outf(2, 68);
+      const MmPoints<double> s = as_shape<double>(E * w);
+      MmPoints<double> out(2, 68);
+      MmPoints<float> outf(2, 68);
       REQUIRE(mm.reconstruct(s, out) == Status::ok);
       REQUIRE(mmf.reconstruct(s.cast<float>(), outf) == Status::ok);
       CHECK((out - s).cwiseAbs().maxCoeff() <= 1e-9);
@@ -252,8 +252,8 @@ TEST_CASE("model/morphable_model: real London smiles") {
     for (const std::string& id : netsketch_test::london_ids()) {
       MorphableModel<double> mm(smiles.without_identity(id));
       REQUIRE(mm.rank() == 80);
-      const Points<double> truth = smiles.of_identity(id).expression(0);
-      Points<double> out(2, 68), noisy = truth;
+      const MmPoints<double> truth = smiles.of_identity(id).expression(0);
+      MmPoints<double> out(2, 68), noisy = truth;
       REQUIRE(mm.reconstruct(truth, out) == Status::ok);
       const double e0 = netsketch::mean_squared_error(out, truth);
       clean += e0;
@@ -285,9 +285,9 @@ TEST_CASE("model/morphable_model: real London smiles") {
       MorphableModel<double> mm(set);
       CAPTURE(component.name);
       CHECK(mm.rank() == 2 * Index(component.points.size()));
-      Points<double> noisy = smiles.of_identity("001").select_points(component.points).expression(0);
+      MmPoints<double> noisy = smiles.of_identity("001").select_points(component.points).expression(0);
       netsketch::add_gaussian_noise(noisy, 16.0, rng);
-      Points<double> out(2, noisy.cols());
+      MmPoints<double> out(2, noisy.cols());
       REQUIRE(mm.reconstruct(noisy, out) == Status::ok);
       CHECK((out - noisy).cwiseAbs().maxCoeff() <= 1e-9);
     }
@@ -299,8 +299,8 @@ TEST_CASE_TEMPLATE("model/morphable_model: outputs into Maps and blocks, and in 
   std::mt19937 rng(7);
   const MatrixXd E = face_like(rng, 20, 6, 5.0);
   MorphableModel<S> mm(E);
-  const Points<S> s = as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5)));
-  Points<S> expected(2, 10);
+  const MmPoints<S> s = as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5)));
+  MmPoints<S> expected(2, 10);
   REQUIRE(mm.reconstruct(s, expected) == Status::ok);
   S buffer[20];
   REQUIRE(mm.reconstruct(s, netsketch::map_interleaved(buffer, 10)) == Status::ok);
@@ -309,7 +309,7 @@ TEST_CASE_TEMPLATE("model/morphable_model: outputs into Maps and blocks, and in 
   REQUIRE(mm.reconstruct(s, big.block(1, 2, 2, 10)) == Status::ok);
   CHECK(big.block(1, 2, 2, 10) == expected);
   CHECK(big.row(0) == Eigen::Matrix<S, 1, 12>::Constant(-1));
-  Points<S> in_place = s;
+  MmPoints<S> in_place = s;
   REQUIRE(mm.reconstruct(in_place, in_place) == Status::ok);
   CHECK(in_place == expected);
 }
@@ -337,24 +337,24 @@ TEST_CASE("model/morphable_model: invalid examples are rejected, naming them") {
 TEST_CASE_TEMPLATE("model/morphable_model: per-frame errors leave out and the weights untouched", S,
                    float, double) {
   MorphableModel<S> empty;
-  Points<S> out = Points<S>::Constant(2, 10, 9);
+  MmPoints<S> out = MmPoints<S>::Constant(2, 10, 9);
   CHECK(empty.reconstruct(out, out) == Status::not_initialized);
 
   std::mt19937 rng(8);
   const MatrixXd E = face_like(rng, 20, 6, 5.0);
   MorphableModel<S> mm(E);
-  const Points<S> good = as_shape<S>(VectorXd(E.col(0)));
-  Points<S> scratch(2, 10);
+  const MmPoints<S> good = as_shape<S>(VectorXd(E.col(0)));
+  MmPoints<S> scratch(2, 10);
   REQUIRE(mm.reconstruct(good, scratch) == Status::ok);
   const auto weights = mm.weights();
-  Points<S> nan = good;
+  MmPoints<S> nan = good;
   nan(1, 4) = std::numeric_limits<S>::quiet_NaN();
-  Points<S> inf = good;
+  MmPoints<S> inf = good;
   inf(0, 9) = -std::numeric_limits<S>::infinity();
   CHECK(mm.reconstruct(nan, out) == Status::non_finite_input);
   CHECK(mm.reconstruct(inf, out) == Status::non_finite_input);
   CHECK(mm.reconstruct(good.leftCols(9), out) == Status::size_mismatch);
-  Points<S> small(2, 9);
+  MmPoints<S> small(2, 9);
   CHECK(mm.reconstruct(good, small) == Status::size_mismatch);
   Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, 10);
   CHECK(mm.reconstruct(three, out) == Status::size_mismatch);
@@ -362,11 +362,11 @@ TEST_CASE_TEMPLATE("model/morphable_model: per-frame errors leave out and the we
   // Finite but so large along the hull that the projection overflows.
   VectorXd u = mm.basis().col(0).template cast<double>();
   u /= u.cwiseAbs().maxCoeff();
-  const Points<S> huge =
+  const MmPoints<S> huge =
       as_shape<S>(VectorXd(mm.mean().template cast<double>() +
                            0.99 * double(std::numeric_limits<S>::max()) * u));
   REQUIRE(netsketch::all_finite(huge));
   CHECK(mm.reconstruct(huge, out) == Status::overflow);
-  CHECK(out == Points<S>::Constant(2, 10, 9));
+  CHECK(out == MmPoints<S>::Constant(2, 10, 9));
   CHECK(mm.weights() == weights);
 }

@@ -42,16 +42,16 @@ const netsketch::ExampleSet<double>& smiles() {
 // Runs `model` over real frames (the held-out identity's smile and neutral, and a blend), into
 // a plain matrix, a Map, a block and in place, then through the error paths, all inside the scope.
 template <typename T, typename Model>
-void reconstruct_without_allocating(Model& model, const netsketch::ExampleSet<double>& frames_of) {
-  using Points = Eigen::Matrix<T, 2, Eigen::Dynamic>;
+void model_reconstruct_without_allocating(Model& model, const netsketch::ExampleSet<double>& frames_of) {
+  using FramePoints = Eigen::Matrix<T, 2, Eigen::Dynamic>;
   const Eigen::Index n = frames_of.points();
-  std::vector<Points> frames;
+  std::vector<FramePoints> frames;
   for (Eigen::Index i = 0; i < frames_of.size(); ++i) {
     frames.push_back(frames_of.expression(i).cast<T>());
     frames.push_back(frames_of.neutral(i).cast<T>());
-    frames.push_back(Points((0.5 * (frames_of.neutral(i) + frames_of.expression(i))).cast<T>()));
+    frames.push_back(FramePoints((0.5 * (frames_of.neutral(i) + frames_of.expression(i))).cast<T>()));
   }
-  Points out(2, n), in_place = frames.front(), bad = frames.front(), small(2, n - 1);
+  FramePoints out(2, n), in_place = frames.front(), bad = frames.front(), small(2, n - 1);
   bad(1, n / 2) = std::numeric_limits<T>::quiet_NaN();
   std::vector<T> buffer(static_cast<std::size_t>(2 * n));
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> big(4, n + 3);
@@ -60,7 +60,7 @@ void reconstruct_without_allocating(Model& model, const netsketch::ExampleSet<do
   std::size_t allocations = 0;
   {
     NoAllocationScope scope;
-    for (const Points& f : frames) {
+    for (const FramePoints& f : frames) {
       failures += model.reconstruct(f, out) != netsketch::Status::ok;
       failures += model.reconstruct(f, netsketch::map_interleaved(buffer.data(), n)) !=
                   netsketch::Status::ok;
@@ -90,28 +90,28 @@ void models_without_allocating() {
   const auto held_out = smiles().of_identity("001");
   {
     netsketch::MorphableModel<T> mm(training);
-    reconstruct_without_allocating<T>(mm, held_out);
+    model_reconstruct_without_allocating<T>(mm, held_out);
     CHECK(mm.weights().size() == training.size());
   }
   {
     netsketch::ActiveShapeModel<T> model(training);
-    reconstruct_without_allocating<T>(model, held_out);
+    model_reconstruct_without_allocating<T>(model, held_out);
     CHECK(model.mode_count() > 0);
   }
   // Per component (the covariance path of the ASM, a full-rank morphable model).
   const std::vector<int> mouth = component_points("mouth");
   {
     netsketch::MorphableModel<T> mm(training.select_points(mouth));
-    reconstruct_without_allocating<T>(mm, held_out.select_points(mouth));
+    model_reconstruct_without_allocating<T>(mm, held_out.select_points(mouth));
   }
   {
     netsketch::ActiveShapeModel<T> model(training.select_points(mouth));
-    reconstruct_without_allocating<T>(model, held_out.select_points(mouth));
+    model_reconstruct_without_allocating<T>(model, held_out.select_points(mouth));
   }
   {
     const auto source = smiles().of_identity("002");
     netsketch::DisplacementTransfer<T> blanz(held_out.neutral(0), source.neutral(0));
-    reconstruct_without_allocating<T>(blanz, source);
+    model_reconstruct_without_allocating<T>(blanz, source);
   }
 }
 

@@ -45,7 +45,7 @@ std::vector<Eigen::Matrix<S, 2, Eigen::Dynamic>> frames(const Eigen::Matrix2Xd& 
 }
 
 template <typename Model, typename S>
-void reconstruct_without_allocating(Model& model, const Eigen::Matrix2Xd& smile) {
+void net_reconstruct_without_allocating(Model& model, const Eigen::Matrix2Xd& smile) {
   const auto sequence = frames<S>(smile);
   Eigen::Matrix<S, 2, Eigen::Dynamic> out(2, smile.cols()), bad = sequence[0];
   bad(1, 7) = std::numeric_limits<S>::quiet_NaN();
@@ -74,21 +74,21 @@ TEST_CASE_TEMPLATE("no_malloc: NET::reconstruct and Blendshapes::reconstruct", S
   const Eigen::Matrix<S, 2, Eigen::Dynamic> neutral = all.neutral(0).cast<S>();
   {
     netsketch::NET<netsketch::Offset<S>> net(rest, neutral, {40, 0.1});
-    reconstruct_without_allocating<decltype(net), S>(net, all.expression(0));
+    net_reconstruct_without_allocating<decltype(net), S>(net, all.expression(0));
   }
   {
     netsketch::NET<netsketch::Offset<S, 68>, 10, 68> fixed(rest, neutral, {10, 1.0});
-    reconstruct_without_allocating<decltype(fixed), S>(fixed, all.expression(0));
+    net_reconstruct_without_allocating<decltype(fixed), S>(fixed, all.expression(0));
   }
   {
     netsketch::NET<netsketch::ThinPlateSpline<S>> tps(rest, neutral, {10, 0.1});
-    reconstruct_without_allocating<decltype(tps), S>(tps, all.expression(0));
+    net_reconstruct_without_allocating<decltype(tps), S>(tps, all.expression(0));
   }
   {
     std::vector<Eigen::Matrix<S, 2, Eigen::Dynamic>> own;
     for (Eigen::Index i = 0; i < 6; ++i) own.push_back(rest.expression(i));
     netsketch::Blendshapes<S> blend(own);
-    reconstruct_without_allocating<decltype(blend), S>(blend, all.expression(0));
+    net_reconstruct_without_allocating<decltype(blend), S>(blend, all.expression(0));
   }
 }
 

@@ -422,12 +422,15 @@ TEST_CASE("pipeline/expression_frames: collapsed, mirrored, teleported or garbag
       CAPTURE(labels[l]);
       const Face change = mean_change_pixels(source, labels[l]);
       const Face best = neutral_frame + change;
+      // All four in one track (one choice per label, not four: this test is among the suite's
+      // slowest under the sanitizers), after the real frames, as a tracker delivers them.
+      std::vector<Face> with = frames;
       for (const Face& bad : {collapsed_eyes(best), mirrored(best), teleported(best, 50),
-                              Face(neutral_frame + 50 * change)}) {
-        const auto chosen = netsketch::choose_expression_frames(source, injected(bad), examples, labels);
-        CHECK(chosen[l].frame != bad_line);
-        CHECK(chosen[l].frame == before[l].frame);
-      }
+                              Face(neutral_frame + 50 * change)})
+        with.push_back(bad);
+      const auto chosen = netsketch::choose_expression_frames(source, with, examples, labels);
+      CHECK(chosen[l].frame < bad_line);  // none of the injected frames
+      CHECK(chosen[l].frame == before[l].frame);
     }
   }
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ctest: SIGINT and SIGTERM during a rerun into a used --out. A complete first run (pyfeat_man,
-# 72 frames), then a long rerun (20 000 frames generated from the same track) into the same
+# 72 frames), then a long rerun (4000 frames generated from the same track) into the same
 # directory, stopped by a signal once its frame 100 is written. The stopped run must exit 130
 # (SIGINT) or 143 (SIGTERM) saying it was interrupted, and leave nothing that looks complete:
 # no DONE, no landmarks.csv, animation.html or contact_sheet.svg (neither the first run's nor its
@@ -12,7 +12,7 @@ set -m  # background jobs keep SIGINT (a script's background jobs would ignore i
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$out" && mkdir -p "$out" || fail "cannot create $out"
 track=$out/long.lm68.txt
-awk -v n=20000 '{ rest[NR - 1] = substr($0, index($0, " ")) } END { for (i = 0; i < n; i++) print i rest[i % NR] }' \
+awk -v n=4000 '{ rest[NR - 1] = substr($0, index($0, " ")) } END { for (i = 0; i < n; i++) print i rest[i % NR] }' \
   "$data/tracks/pyfeat_man.lm68.txt" > "$track" || fail "cannot write $track"
 common=(--sketch "$data/london/sketch/001.tem" --landmarks "$data/london/neutral/001.pts" --data "$data"
         --levels 1 --out "$out/run")

@@ -1,0 +1,28 @@
+# ctest: the suite's ctests (one per directory, --source-file=*/tests/DIR/*) together run every
+# test case of netsketch_tests exactly once: a case in a file outside those directories would
+# otherwise never run. Compares doctest's count of all cases with the sum of the directories'.
+function(count_cases out)
+  execute_process(COMMAND ${EXE} --count ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE text ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${EXE} --count ${ARGN}: exit ${rc}: ${text}${err}")
+  endif()
+  if(NOT text MATCHES "test cases passing the current filters: ([0-9]+)")
+    message(FATAL_ERROR "${EXE} --count ${ARGN}: no count in: ${text}")
+  endif()
+  set(${out} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()
+count_cases(all)
+set(sum 0)
+foreach(dir ${DIRS})
+  count_cases(n --source-file=*/tests/${dir}/*)
+  if(n EQUAL 0)
+    message(FATAL_ERROR "tests/${dir}: no test case (a directory without tests is no longer listed?)")
+  endif()
+  message("tests/${dir}: ${n} test cases")
+  math(EXPR sum "${sum} + ${n}")
+endforeach()
+if(NOT sum EQUAL all)
+  message(FATAL_ERROR "the directories' ctests run ${sum} test cases, the suite has ${all}: "
+                      "a test file outside tests/{${DIRS}} is never run")
+endif()
+message("all ${all} test cases in the directories' ctests")
