@@ -17,17 +17,23 @@ if(NETSKETCH_TEST_SUITE)
   target_compile_definitions(netsketch_tests PRIVATE
     NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
   netsketch_warnings(netsketch_tests)
-  # One ctest per directory (suite_core, suite_io, ...), each running that directory's test cases
-  # in one process: a process per test case cost CI a fifth more (each loads the sanitizer
-  # runtime and the real data again). doctest reports each failing case by name in the output;
+  # One ctest per test file (suite_core_alignment, suite_io_tem, ...), each running that file's
+  # test cases in one process: a process per test case cost a fifth more under the sanitizers
+  # (each loads their runtime and the real data again), one per directory left the heaviest
+  # directory alone on one core at the end. doctest names each failing case in the output;
   # netsketch_tests -tc="name" runs one case.
-  foreach(dir ${netsketch_suite_dirs})
-    add_test(NAME suite_${dir} COMMAND netsketch_tests --source-file=*/tests/${dir}/*)
+  set(netsketch_suite_files "")
+  foreach(source ${NETSKETCH_TEST_SOURCES})
+    file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${source})
+    string(REGEX REPLACE "\\.cpp$" "" stem "${relative}")
+    string(REPLACE "/" "_" name "${stem}")
+    add_test(NAME suite_${name} COMMAND netsketch_tests --source-file=*/tests/${relative})
+    list(APPEND netsketch_suite_files ${relative})
   endforeach()
-  # Every test case is in one of those directories: the counts must add up.
+  # Every test case is in exactly one of those ctests: the counts must add up.
   add_test(NAME suite_all_cases_registered
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_tests> "-DDIRS=${netsketch_suite_dirs}"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_suite_dirs.cmake)
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_tests> "-DFILES=${netsketch_suite_files}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_suite_files.cmake)
   list(APPEND netsketch_test_targets netsketch_tests)
 endif()
 

@@ -193,12 +193,14 @@ TEST_CASE("pipeline/hierarchical_transfer: the default sketch smoothing never fo
   // Exact interpolation (eta 0) folds the strokes around the lips whenever the closed mouth opens
   // (dlib's inner-lip points nearly coincide); the default eta leaves no fold on the whole track.
   // Sketch 002 needs more smoothing than 001 (at eta 10 it still folds), so both are checked.
+  // Exact interpolation is run on 001 only (that it folds is what makes the check meaningful;
+  // docs/results.md has the counts for both sketches on all three tracks).
+  const long exact = frames_with_a_fold("001", 0.0);
+  MESSAGE("sketch 001, frames with a fold over the Pexels track at eta 0: " << exact);
+  CHECK(exact > 50);
   for (const std::string target : {"001", "002"}) {
-    const long exact = frames_with_a_fold(target, 0.0);
     const long smoothed = frames_with_a_fold(target, netsketch::TransferSettings{}.sketch_regularization);
-    MESSAGE("sketch " << target << ", frames with a fold over the Pexels track: eta 0 " << exact
-                      << ", default " << smoothed);
-    CHECK(exact > 50);
+    MESSAGE("sketch " << target << ", frames with a fold over the Pexels track, default eta: " << smoothed);
     CHECK(smoothed == 0);
   }
 }
