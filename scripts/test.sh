@@ -114,23 +114,23 @@ else
   trees=("$root/build:release" "$root/build-sanitize:suite-sanitized")
 fi
 for t in "${trees[@]}"; do
-  mkdir -p "${t%%:*}"
-  : > "${t%%:*}/step-times.txt"
+  mkdir -p "${t%:*}"
+  : > "${t%:*}/step-times.txt"
 done
 # Build every tree before any test runs: a compile error anywhere stops the run early.
 for t in "${trees[@]}"; do
-  tree=${t%%:*} kind=${t##*:}
+  tree=${t%:*} kind=${t##*:}
   step "$tree" configure configure_tree "$tree" "$kind"
   step "$tree" build cmake --build "$tree" -j "$jobs"
 done
 rc=0
 for t in "${trees[@]}"; do
-  tree=${t%%:*} kind=${t##*:}
+  tree=${t%:*} kind=${t##*:}
   if [ "$kind" != release ]; then
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   fi
   (cd "$tree" && step "$tree" test ctest --output-on-failure -j "$jobs" "${ctest_select[@]}") || rc=1
 done
-for t in "${trees[@]}"; do report "${t%%:*}"; done
+for t in "${trees[@]}"; do report "${t%:*}"; done
 exit "$rc"
