@@ -3,6 +3,16 @@ include(doctest)
 
 set(netsketch_test_targets "")  # the test executables this tree builds (options: ../CMakeLists.txt)
 
+# A test executable NAME from the sources given: the library, doctest, the tests' headers, the
+# real data's directory and our warnings.
+function(netsketch_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE netsketch::netsketch doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(${name})
+endfunction()
+
 if(NETSKETCH_TEST_SUITE)
   # One test executable; one source file per public header (tests/<dir>/<header>.cpp).
   set(netsketch_suite_dirs core io deformation model pipeline tools)
@@ -11,12 +21,7 @@ if(NETSKETCH_TEST_SUITE)
     file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
     list(APPEND NETSKETCH_TEST_SOURCES ${dir_sources})
   endforeach()
-  add_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
-  target_link_libraries(netsketch_tests PRIVATE netsketch::netsketch doctest::doctest)
-  target_include_directories(netsketch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(netsketch_tests PRIVATE
-    NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
-  netsketch_warnings(netsketch_tests)
+  netsketch_test_executable(netsketch_tests test_main.cpp ${NETSKETCH_TEST_SOURCES})
   # One ctest per test file (suite_core_alignment, suite_io_tem, ...), each running that file's
   # test cases in one process: a process per test case cost a fifth more under the sanitizers
   # (each loads their runtime and the real data again), one per directory left the heaviest
@@ -44,12 +49,7 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
   # More per-module no-malloc cases live in tests/no_malloc/*.cpp (each includes no_malloc_guard.hpp
   # first); the counting operator new is defined once, in no_malloc.cpp.
   file(GLOB NETSKETCH_NO_MALLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/*.cpp)
-  add_executable(netsketch_no_malloc no_malloc.cpp ${NETSKETCH_NO_MALLOC_SOURCES})
-  target_link_libraries(netsketch_no_malloc PRIVATE netsketch::netsketch doctest::doctest)
-  target_include_directories(netsketch_no_malloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(netsketch_no_malloc PRIVATE
-    NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
-  netsketch_warnings(netsketch_no_malloc)
+  netsketch_test_executable(netsketch_no_malloc no_malloc.cpp ${NETSKETCH_NO_MALLOC_SOURCES})
   # GCC sees malloc/free inside our replacement operator new/delete and warns about the pairing.
   target_compile_options(netsketch_no_malloc PRIVATE
     $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
@@ -87,32 +87,37 @@ endif()
 # stay busy. A file's own helpers therefore carry names unique in its group. A file in no group
 # below compiles alone.
 if(NETSKETCH_UNITY_TESTS)
-  set(netsketch_unity_groups
-    "core_alignment:core/alignment.cpp,core/layout.cpp"
-    "core_simplex:core/simplex_qp.cpp,core/simplex_least_squares.cpp"
-    "deformation_rbf:deformation/radial_basis.cpp,deformation/thin_plate_spline.cpp"
-    "deformation_parabola:deformation/parabola.cpp,deformation/parabola_offset.cpp,deformation/offset.cpp,deformation/concepts.cpp"
-    "model_net:model/net.cpp,model/parameter_selection.cpp,model/example_database.cpp,model/face_matching.cpp,model/evaluation.cpp"
-    "model_shape:model/active_shape_model.cpp,model/morphable_model.cpp,model/displacement_transfer.cpp"
-    "pipeline:pipeline/hierarchical_transfer.cpp,pipeline/correspondence_spline.cpp,pipeline/frame_plausibility.cpp,pipeline/sketch.cpp,tools/frame_choice.cpp"
-    "io:io/csv.cpp,io/example_pairs.cpp,io/ict.cpp,io/pts.cpp,io/sketch_io.cpp,io/svg.cpp,io/tem.cpp,io/text_io.cpp,io/track.cpp,io/utf8.cpp"
-    "no_malloc_models:no_malloc/net.cpp,no_malloc/models.cpp,no_malloc/parabola.cpp,no_malloc/deformation.cpp"
-    "no_malloc_pipeline:no_malloc/pipeline.cpp,no_malloc/sketch.cpp")
   foreach(t ${netsketch_test_targets})
     set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   endforeach()
-  foreach(group ${netsketch_unity_groups})
-    string(REPLACE ":" ";" parts "${group}")
-    list(GET parts 0 name)
-    list(GET parts 1 files)
-    string(REPLACE "," ";" files "${files}")
-    foreach(f ${files})
+  # netsketch_unity_group(NAME FILE...): FILEs (relative to tests/) compile as one unit.
+  function(netsketch_unity_group name)
+    foreach(f ${ARGN})
       if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
         message(FATAL_ERROR "tests/CMakeLists.txt: unity group ${name}: no file ${f}")
       endif()
-      set_source_files_properties(${f} PROPERTIES UNITY_GROUP ${name})
     endforeach()
-  endforeach()
+    set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
+  endfunction()
+  netsketch_unity_group(core_alignment core/alignment.cpp core/layout.cpp)
+  netsketch_unity_group(core_simplex core/simplex_qp.cpp core/simplex_least_squares.cpp)
+  netsketch_unity_group(deformation_rbf deformation/radial_basis.cpp
+                        deformation/thin_plate_spline.cpp)
+  netsketch_unity_group(deformation_parabola deformation/parabola.cpp
+                        deformation/parabola_offset.cpp deformation/offset.cpp
+                        deformation/concepts.cpp)
+  netsketch_unity_group(model_net model/net.cpp model/parameter_selection.cpp
+                        model/example_database.cpp model/face_matching.cpp model/evaluation.cpp)
+  netsketch_unity_group(model_shape model/active_shape_model.cpp model/morphable_model.cpp
+                        model/displacement_transfer.cpp)
+  netsketch_unity_group(pipeline pipeline/hierarchical_transfer.cpp
+                        pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
+                        pipeline/sketch.cpp tools/frame_choice.cpp)
+  netsketch_unity_group(io io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp io/sketch_io.cpp
+                        io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp io/utf8.cpp)
+  netsketch_unity_group(no_malloc_models no_malloc/net.cpp no_malloc/models.cpp
+                        no_malloc/parabola.cpp no_malloc/deformation.cpp)
+  netsketch_unity_group(no_malloc_pipeline no_malloc/pipeline.cpp no_malloc/sketch.cpp)
 endif()
 
 if(NOT NETSKETCH_TEST_SUITE_ONLY)

@@ -71,22 +71,17 @@ if(NETSKETCH_BUILD_TESTS)
   # "long" (about a minute here, 20 times that on CI's machine: scripts/test.sh --long runs it).
   # Under AddressSanitizer the address-space cap cannot work (its shadow memory), and its
   # resident-memory cap would measure ASan's own quarantine: only the long test is registered.
-  set(memory_cases "long:1000000:50:1500")
-  if(NOT NETSKETCH_ASAN)
-    list(APPEND memory_cases "memory:20000:20:250")
-  endif()
-  foreach(case ${memory_cases})
-    string(REPLACE ":" ";" parts "${case}")
-    list(GET parts 0 name)
-    list(GET parts 1 frames)
-    list(GET parts 2 step)
-    list(GET parts 3 limit)
+  function(netsketch_memory_test name frames step limit_mb)
     add_test(NAME tool_animate_${name}
       COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
               -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_${name}_out
-              -DFRAMES=${frames} -DSTEP=${step} -DLIMIT_MB=${limit} -DASAN=${NETSKETCH_ASAN}
+              -DFRAMES=${frames} -DSTEP=${step} -DLIMIT_MB=${limit_mb} -DASAN=${NETSKETCH_ASAN}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_long.cmake)
-  endforeach()
+  endfunction()
+  netsketch_memory_test(long 1000000 50 1500)
+  if(NOT NETSKETCH_ASAN)
+    netsketch_memory_test(memory 20000 20 250)
+  endif()
   # 550 MB of track and 50 MB of landmarks on disk, both cores busy: alone, with room.
   set_tests_properties(tool_animate_long PROPERTIES RUN_SERIAL TRUE TIMEOUT 3000 LABELS long)
 endif()

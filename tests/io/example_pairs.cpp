@@ -62,7 +62,7 @@ class TempDir {
 
 // read_pair_directory(dir) must throw a parse_error for `file` at `line` containing `fragment`.
 void pairs_expect_error(const fs::path& dir, const fs::path& file, long line,
-                  const std::string& fragment) {
+                        const std::string& fragment) {
   netsketch_test::expect_parse_error(
       file.string(), [&] { (void)netsketch::read_pair_directory(dir); }, line, fragment,
       "directory " + dir.string());
@@ -137,8 +137,8 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("smiling/001.pts");
     t.face("smiling/007.pts");
     pairs_expect_error(t.path(), t.path() / "smiling" / "007.pts", 0,
-                 "expression face of identity '007' (label 'smiling') without a neutral face: "
-                 "expected " + (t.path() / "neutral" / "007.pts").string());
+                       "expression face of identity '007' (label 'smiling') without a neutral face: "
+                       "expected " + (t.path() / "neutral" / "007.pts").string());
   }
   SUBCASE("a file that is not .pts in a face set, or a directory") {
     const TempDir t("pairs_stray");
@@ -146,8 +146,8 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("smiling/001.pts");
     t.file("smiling/notes.txt", "hello");
     pairs_expect_error(t.path(), t.path() / "smiling" / "notes.txt", 0,
-                 "expected only ID.pts files in a face set directory (hidden files are ignored), "
-                 "found a file that is not .pts");
+                       "expected only ID.pts files in a face set directory (hidden files are ignored), "
+                       "found a file that is not .pts");
     fs::remove(t.path() / "smiling" / "notes.txt");
     t.file("smiling/001.PTS", "");
     pairs_expect_error(t.path(), t.path() / "smiling" / "001.PTS", 0, "a file that is not .pts");
@@ -159,11 +159,11 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     const TempDir t("pairs_no_neutral");
     t.face("smiling/001.pts");
     pairs_expect_error(t.path(), t.path() / "neutral", 0,
-                 "expected the directory of neutral faces (neutral/ID.pts), found none");
+                       "expected the directory of neutral faces (neutral/ID.pts), found none");
     const fs::path missing = t.path() / "nowhere";
     pairs_expect_error(missing, missing, 0,
-                 "expected a directory of example pairs (neutral/ID.pts and <label>/ID.pts), "
-                 "found nothing");
+                       "expected a directory of example pairs (neutral/ID.pts and <label>/ID.pts), "
+                       "found nothing");
     const fs::path file = t.path() / "smiling" / "001.pts";
     pairs_expect_error(file, file, 0, "found a file");
   }
@@ -174,7 +174,7 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("smiling/001.pts", 0.0, 3);
     t.face("smiling/002.pts", 0.0, 4);
     pairs_expect_error(t.path(), t.path() / "smiling" / "002.pts", 0,
-                 "expected 3 points like the other faces (" +
+                       "expected 3 points like the other faces (" +
                      (t.path() / "neutral" / "001.pts").string() + "), found 4");
   }
   SUBCASE("a .pts file that does not parse: its own parse error, with its line") {
@@ -182,7 +182,7 @@ TEST_CASE("io/example_pairs: layout errors name the file") {
     t.face("neutral/001.pts");
     t.file("smiling/001.pts", "version: 1\nn_points: 2\n{\n1 2\n3 x\n}\n");
     pairs_expect_error(t.path(), t.path() / "smiling" / "001.pts", 5,
-                 "point 1: expected a number for y, found 'x'");
+                       "point 1: expected a number for y, found 'x'");
   }
 }
 

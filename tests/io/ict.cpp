@@ -415,11 +415,11 @@ TEST_CASE("io/ict: malformed model files name the file, the line and the problem
   const std::string id0 = row("identity000", 1.0);
   SUBCASE("a row with the wrong number of values") {
     ict_expect_error(neutral + id0 + row("jawOpen", 0.0, 203), 3,
-                 "row 'jawOpen': expected 204 values (68 landmarks x, y, z) after the name, "
-                 "found 203");
+                     "row 'jawOpen': expected 204 values (68 landmarks x, y, z) after the name, "
+                     "found 203");
     ict_expect_error(neutral + row("identity000", 0.0, 205), 2,
-                 "row 'identity000': expected 204 values (68 landmarks x, y, z) after the name, "
-                 "found 205");
+                     "row 'identity000': expected 204 values (68 landmarks x, y, z) after the name, "
+                     "found 205");
     ict_expect_error("jawOpen\n", 1, "row 'jawOpen': expected 204 values");
   }
   SUBCASE("a bad name") {
@@ -427,9 +427,9 @@ TEST_CASE("io/ict: malformed model files name the file, the line and the problem
                                           "start of the row, found '1.5'");
     ict_expect_error(row("jaw-open"), 1, "found 'jaw-open'");
     ict_expect_error(neutral + row("identityX"), 2,
-                 "row 'identityX': expected an identity mode name 'identity<number>'");
+                     "row 'identityX': expected an identity mode name 'identity<number>'");
     ict_expect_error(neutral + row("identity99999999999"), 2,
-                 "row 'identity99999999999': identity index out of range");
+                     "row 'identity99999999999': identity index out of range");
   }
   SUBCASE("a bad value") {
     std::string r = row("jawOpen");
@@ -441,20 +441,20 @@ TEST_CASE("io/ict: malformed model files name the file, the line and the problem
   }
   SUBCASE("duplicates") {
     ict_expect_error(neutral + id0 + row("jawOpen") + "\n" + row("jawOpen"), 5,
-                 "row 'jawOpen': duplicate name (first on line 3)");
+                     "row 'jawOpen': duplicate name (first on line 3)");
     ict_expect_error(neutral + id0 + neutral, 3, "row 'generic_neutral_mesh': duplicate name (first "
                                              "on line 1)");
     ict_expect_error(neutral + id0 + row("identity0"), 3,
-                 "row 'identity0': identity mode 0 again (first 'identity000' on line 2)");
+                     "row 'identity0': identity mode 0 again (first 'identity000' on line 2)");
   }
   SUBCASE("missing rows (a whole-file problem: line 0)") {
     ict_expect_error(id0 + row("jawOpen"), 0,
-                 "no 'generic_neutral_mesh' row (the neutral face) in the model");
+                     "no 'generic_neutral_mesh' row (the neutral face) in the model");
     ict_expect_error(neutral + row("jawOpen"), 0, "no identity rows ('identity000', ...) in the model");
     ict_expect_error("", 0, "no 'generic_neutral_mesh' row");
     ict_expect_error(neutral + id0 + row("identity002") + row("identity003"), 0,
-                 "identity modes: index 1 is missing (3 identity rows must be numbered 0 to 2 "
-                 "without gaps)");
+                     "identity modes: index 1 is missing (3 identity rows must be numbered 0 to 2 "
+                     "without gaps)");
     ict_expect_error(neutral + row("identity001"), 0, "identity modes: index 0 is missing");
   }
   SUBCASE("a difference from the neutral that overflows") {
@@ -464,8 +464,8 @@ TEST_CASE("io/ict: malformed model files name the file, the line and the problem
       r += " -1.7e308";
     }
     ict_expect_error(n + "\n" + r + "\n", 2,
-                 "row 'identity000': its difference from generic_neutral_mesh (line 1) is not "
-                 "finite: the values are too large");
+                     "row 'identity000': its difference from generic_neutral_mesh (line 1) is not "
+                     "finite: the values are too large");
   }
 }
 
@@ -495,7 +495,7 @@ TEST_CASE("io/ict: a read error is reported as one, never taken for the end of t
 
 TEST_CASE("io/ict: a line longer than max_line_length, and a directory, are refused") {
   ict_expect_error(row("generic_neutral_mesh") + "identity000" + std::string(1048577, ' ') + "1\n", 2,
-               "expected a line of at most 1048576 bytes (netsketch::max_line_length)");
+                   "expected a line of at most 1048576 bytes (netsketch::max_line_length)");
   const fs::path dir = fs::temp_directory_path() / ("netsketch_test_" + netsketch_test::run_tag() +
                                                     "_dir_ict");
   fs::create_directories(dir);

@@ -148,16 +148,16 @@ TEST_CASE("pts: malformed files name the file, the line and the problem") {
   }
   SUBCASE("n_points not a number") {
     pts_expect_error("version: 1\nn_points: abc\n{\n}\n", 2,
-                 "n_points: expected a positive integer, found 'abc'");
+                     "n_points: expected a positive integer, found 'abc'");
   }
   SUBCASE("n_points zero, negative, fractional, missing") {
     pts_expect_error("version: 1\nn_points: 0\n{\n}\n", 2, "expected a positive integer, found '0'");
     pts_expect_error("version: 1\nn_points: -3\n{\n}\n", 2, "expected a positive integer, found '-3'");
     pts_expect_error("version: 1\nn_points: 6.5\n{\n}\n", 2,
-                 "expected a positive integer, found '6.5'");
+                     "expected a positive integer, found '6.5'");
     pts_expect_error("version: 1\nn_points:\n{\n}\n", 2, "expected a positive integer, found nothing");
     pts_expect_error("version: 1\nn_points: 99999999999999999999999\n{\n}\n", 2,
-                 "expected a positive integer");
+                     "expected a positive integer");
   }
   SUBCASE("n_points other than the fixed size asked for") {
     pts_expect_error<68>(header(2) + "1 2\n3 4\n}\n", 2, "n_points: expected 68");
@@ -167,7 +167,7 @@ TEST_CASE("pts: malformed files name the file, the line and the problem") {
   }
   SUBCASE("truncated file: fewer point lines than n_points") {
     pts_expect_error(header(3) + "1 2\n3 4\n", 6,
-                 "expected point 2 of 3 as 'x y', found end of file (truncated file?)");
+                     "expected point 2 of 3 as 'x y', found end of file (truncated file?)");
     pts_expect_error(header(3) + "1 2\n3 4\n}\n", 6, "expected 3 points (n_points), found '}' after 2");
   }
   SUBCASE("non-numeric coordinate") {
@@ -182,14 +182,14 @@ TEST_CASE("pts: malformed files name the file, the line and the problem") {
   }
   SUBCASE("extra or missing tokens on a point line") {
     pts_expect_error(header(2) + "1 2 3\n3 4\n}\n", 4,
-                 "point 0: expected 'x y', found an extra token '3'");
+                     "point 0: expected 'x y', found an extra token '3'");
     pts_expect_error(header(2) + "1 2\n7\n}\n", 5, "point 1: expected 'x y', found only '7'");
     pts_expect_error(header(2) + "1 2\n\n3 4\n}\n", 5, "point 1: expected 'x y', found an empty line");
   }
   SUBCASE("missing closing brace") {
     pts_expect_error(header(2) + "1 2\n3 4\n", 6, "expected '}' after 2 points, found end of file");
     pts_expect_error(header(2) + "1 2\n3 4\n5 6\n}\n", 6,
-                 "expected '}' after 2 points (n_points), found '5 6'");
+                     "expected '}' after 2 points (n_points), found '5 6'");
   }
   SUBCASE("text after the closing brace") {
     pts_expect_error(header(1) + "1 2\n}\n\njunk\n", 7, "expected end of file after '}', found 'junk'");
@@ -248,7 +248,7 @@ TEST_CASE("pts: a line longer than max_line_length is refused, naming its file a
 
 TEST_CASE("pts: a finite coordinate beyond max_coordinate (1e6 px) is refused where it is read") {
   pts_expect_error(header(2) + "1 2\n1e308 4\n}\n", 5,
-               "point 1: x is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
+                   "point 1: x is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
   pts_expect_error(header(1) + "1 -1000000.5\n}\n", 4, "point 0: y is '-1000000.5', outside");
   // The limit itself is a coordinate; the float reader refuses the same.
   std::istringstream at_limit(header(1) + "1e6 -1000000\n}\n");

@@ -481,7 +481,7 @@ TEST_CASE("io/sketch_io: malformed path data names the file, the line, the eleme
   path_error("M 1 2 L 0x10 3", "expected a number after 'L', found 'x'");
   // A path over several lines: the line of the offending character.
   sketch_expect_error(doc("\n<path id=\"long\"\n d=\"M 1 2\n L 3 4\n C 5 6 7 8 9 ?\"/>"), 5,
-               "<path id=\"long\">: expected a number after 'C', found '?'");
+                      "<path id=\"long\">: expected a number after 'C', found '?'");
   sketch_expect_error(doc("\n<path id=\"p\"/>"), 2, "<path id=\"p\">: expected a 'd' attribute");
 }
 
@@ -589,61 +589,61 @@ TEST_CASE("io/sketch_io: the root element and the canvas") {
   sketch_expect_error("", 1, "expected the root element <svg>, found end of file (empty file)");
   sketch_expect_error("  \n\n", 3, "expected the root element <svg>, found end of file");
   sketch_expect_error("<?xml version=\"1.0\"?>\n<html/>", 2,
-               "expected the root element <svg>, found <html>");
+                      "expected the root element <svg>, found <html>");
   sketch_expect_error("hello <svg/>", 1, "expected the root element <svg>, found text 'hello'");
   sketch_expect_error("</svg>", 1, "expected the root element <svg>, found </svg>");
   sketch_expect_error("<svg>\n<path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: expected a viewBox, or width and height (the canvas)");
+                      "<svg>: expected a viewBox, or width and height (the canvas)");
   sketch_expect_error("<svg width=\"10\"><path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: expected a viewBox, or width and height");
+                      "<svg>: expected a viewBox, or width and height");
   sketch_expect_error("<svg width=\"210mm\" height=\"10\"><path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: width: expected a number (user units, optionally 'px'), found '210mm'");
+                      "<svg>: width: expected a number (user units, optionally 'px'), found '210mm'");
   sketch_expect_error("<svg width=\"10\" height=\"0\"><path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: height: expected a number > 0");
+                      "<svg>: height: expected a number > 0");
   sketch_expect_error("<svg viewBox=\"0 0 10\"><path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: viewBox: expected 4 numbers 'min-x min-y width height', found 3 numbers");
+                      "<svg>: viewBox: expected 4 numbers 'min-x min-y width height', found 3 numbers");
   sketch_expect_error("<svg viewBox=\"0 0 10 10 5\"/>", 1, "viewBox: expected 4 numbers");
   sketch_expect_error("<svg viewBox=\"0 0 10 x\"/>", 1,
-               "viewBox: expected 4 numbers 'min-x min-y "
-               "width height', found 'x'");
+                      "viewBox: expected 4 numbers 'min-x min-y "
+                      "width height', found 'x'");
   sketch_expect_error("<svg viewBox=\"0 0 -10 10\"/>", 1,
-               "<svg>: viewBox: expected a width and height > 0, found '0 0 -10 10'");
+                      "<svg>: viewBox: expected a width and height > 0, found '0 0 -10 10'");
   sketch_expect_error("<svg viewBox=\"0 0 10 10\" transform=\"scale(2)\"/>", 1,
-               "<svg>: transform on <svg> is not supported (put it on a <g>)");
+                      "<svg>: transform on <svg> is not supported (put it on a <g>)");
   sketch_expect_error("<svg viewBox=\"0 0 10 10\"/>", 1,
-               "expected at least one <path>, <polyline>, <polygon> or <line>, found an empty "
-               "<svg/>");
+                      "expected at least one <path>, <polyline>, <polygon> or <line>, found an empty "
+                      "<svg/>");
   sketch_expect_error("<svg viewBox=\"0 0 10 10\">\n<title>t</title>\n<g></g>\n</svg>", 4,
-               "expected at least one <path>, <polyline>, <polygon> or <line> (the sketch's "
-               "strokes), found none");
+                      "expected at least one <path>, <polyline>, <polygon> or <line> (the sketch's "
+                      "strokes), found none");
   sketch_expect_error(doc("<path d=\"M 0 0\"/>") + "\n<path/>", 2,
-               "expected end of file after </svg>, found <path>");
+                      "expected end of file after </svg>, found <path>");
   sketch_expect_error(doc("<path d=\"M 0 0\"/>") + "\nx", 2,
-               "expected end of file after </svg>, found text 'x'");
+                      "expected end of file after </svg>, found text 'x'");
 }
 
 TEST_CASE("io/sketch_io: malformed or truncated XML") {
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<g>\n<path d=\"M 0 0\"/>\n", 4,
-               "expected </g> (closing <g> from line 2), found end of file (truncated file?)");
+                      "expected </g> (closing <g> from line 2), found end of file (truncated file?)");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<g>\n<path d=\"M 0 0\"/>\n</svg>", 4,
-               "expected </g> (closing <g> from line 2), found </svg>");
+                      "expected </g> (closing <g> from line 2), found </svg>");
   sketch_expect_error(doc("\n<path d=\"M 0 0\""), 2,
-               "<path>: expected an attribute name, '>' or '/>', found '<'");
+                      "<path>: expected an attribute name, '>' or '/>', found '<'");
   sketch_expect_error(doc("\n<path d=\"M 0 0\" /x>"), 2, "<path>: expected '/>', found '/'");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<path d=\"M 0 0", 2,
-               "<path>: unterminated value of attribute 'd' (expected a closing \")");
+                      "<path>: unterminated value of attribute 'd' (expected a closing \")");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<path d=\"M 0 0\"", 2,
-               "<path>: expected '>' or '/>', found end of file (truncated file?)");
+                      "<path>: expected '>' or '/>', found end of file (truncated file?)");
   sketch_expect_error(doc("\n<path d=M/>"), 2,
-               "<path>: expected a quoted value (\" or ') for attribute 'd', found 'M'");
+                      "<path>: expected a quoted value (\" or ') for attribute 'd', found 'M'");
   sketch_expect_error(doc("\n<path d />"), 2, "<path>: expected '=' after attribute 'd', found '/'");
   sketch_expect_error(doc("\n<path d=\"M 0 0\"d=\"M 1 1\"/>"), 2,
-               "<path>: expected a space before attribute 'd'");
+                      "<path>: expected a space before attribute 'd'");
   sketch_expect_error(doc("\n<path d=\"M 0 0\" d='M 1 1'/>"), 2, "<path>: duplicate attribute 'd'");
   sketch_expect_error(doc("\n<path id=\"a<b\" d=\"M 0 0\"/>"), 2,
-               "<path>: '<' in the value of attribute 'id' (write &lt;)");
+                      "<path>: '<' in the value of attribute 'id' (write &lt;)");
   sketch_expect_error(doc("\n<path id=\"&nbsp;\" d=\"M 0 0\"/>"), 2,
-               "<path>: unknown entity '&nbsp;' in attribute 'id'");
+                      "<path>: unknown entity '&nbsp;' in attribute 'id'");
   sketch_expect_error(doc("\n<path id=\"&#0;\" d=\"M 0 0\"/>"), 2, "unknown entity '&#0;'");
   sketch_expect_error(doc("\n<path id=\"&#xD800;\" d=\"M 0 0\"/>"), 2, "unknown entity '&#xD800;'");
   sketch_expect_error(doc("\n<path id=\"a & b\" d=\"M 0 0\"/>"), 2, "unknown entity");
@@ -651,16 +651,16 @@ TEST_CASE("io/sketch_io: malformed or truncated XML") {
   sketch_expect_error(doc("\n<1path/>"), 2, "expected an element name after '<', found '1'");
   sketch_expect_error(doc("<g></g >\n</g x>"), 2, "</g>: expected '>', found 'x'");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<!-- open", 2,
-               "unterminated comment: expected '-->', found end of file");
+                      "unterminated comment: expected '-->', found end of file");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<![CDATA[ open", 2,
-               "unterminated CDATA section: expected ']]>', found end of file");
+                      "unterminated CDATA section: expected ']]>', found end of file");
   sketch_expect_error("<?xml version=\"1.0\"", 1,
-               "unterminated processing instruction: expected '?>', found end of file");
+                      "unterminated processing instruction: expected '?>', found end of file");
   sketch_expect_error("<!DOCTYPE svg [\n<!ENTITY a \"b\">]>", 1,
-               "a DOCTYPE with an internal subset (entity declarations) is not supported");
+                      "a DOCTYPE with an internal subset (entity declarations) is not supported");
   sketch_expect_error("<!DOCTYPE svg", 1, "unterminated DOCTYPE: expected '>', found end of file");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<!DOCTYPE svg>", 2,
-               "a DOCTYPE is only allowed before the first element");
+                      "a DOCTYPE is only allowed before the first element");
   sketch_expect_error("<svg viewBox=\"0 0 1 1\">\n<!ELEMENT x>", 2, "unsupported markup '<!ELEMENT x>'");
 }
 
@@ -889,9 +889,9 @@ TEST_CASE("io/sketch_io: an SVG point beyond max_coordinate is refused, also aft
                 "<path>: point 0 is (0, 1000001)");
   // The canvas too: its size is in the same pixels.
   sketch_expect_error("<svg viewBox=\"0 0 1e308 10\">\n<path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: viewBox: the canvas '0 0 1e308 10' is outside [-1e+06, 1e+06] px");
+                      "<svg>: viewBox: the canvas '0 0 1e308 10' is outside [-1e+06, 1e+06] px");
   sketch_expect_error("<svg width=\"10\" height=\"2e6px\">\n<path d=\"M 0 0\"/></svg>", 1,
-               "<svg>: height: '2e6px' is outside");
+                      "<svg>: height: '2e6px' is outside");
   // The limit itself is a coordinate.
   const Sketch<> at_limit =
       parse("<svg viewBox=\"-1e6 0 1e6 1e6\"><path d=\"M 0 -1000000 L -2e6 1e6\"/></svg>");
@@ -931,8 +931,8 @@ TEST_CASE("io/sketch_io: bytes that are not UTF-8 or not XML are refused with li
              "character or a non-character)",
              text.find('\x01'));
   sketch_expect_error(doc("\n<path id=\"&#x1;\" d=\"M 0 0\"/>"), 2,
-               "<path>: the character reference '&#x1;' in attribute 'id' is not an XML "
-               "character");
+                      "<path>: the character reference '&#x1;' in attribute 'id' is not an XML "
+                      "character");
   sketch_expect_error(doc("\n<path id=\"&#xFFFE;\" d=\"M 0 0\"/>"), 2, "is not an XML character");
   // UTF-8 proper reads, and the name keeps it.
   const Sketch<> ok = parse(doc("<path id=\"sourcil \xC3\xA9 \xF0\x9D\x84\x9E\" d=\"M 0 0\"/>"));

@@ -264,13 +264,13 @@ TEST_CASE("io/tem: malformed files name the file, the line and the problem") {
     tem_expect_error("2.5\n", 1, "point count: expected a positive integer, found '2.5'");
     tem_expect_error("99999999999\n", 1, "point count: expected a positive integer");
     tem_expect_error("3 4\n", 1,
-                 "point count: expected one number (a positive integer), found '3 4'");
+                     "point count: expected one number (a positive integer), found '3 4'");
     tem_expect_error("\n3\n", 1,
-                 "point count: expected one number (a positive integer), found an empty line");
+                     "point count: expected one number (a positive integer), found an empty line");
   }
   SUBCASE("truncated or malformed points") {
     tem_expect_error("3\n1 2\n3 4\n", 4,
-                 "expected point 2 of 3 as 'x y', found end of file (truncated file?)");
+                     "expected point 2 of 3 as 'x y', found end of file (truncated file?)");
     tem_expect_error("3\n1 2\n3 abc\n5 6\n0\n", 3, "point 1: expected a number for y, found 'abc'");
     tem_expect_error("3\n1,5 2\n", 2, "point 0: expected a number for x, found '1,5'");
     tem_expect_error("3\nnan 2\n", 2, "point 0: x is not finite ('nan')");
@@ -280,56 +280,56 @@ TEST_CASE("io/tem: malformed files name the file, the line and the problem") {
     tem_expect_error("3\n1 2\n\n", 3, "point 1: expected 'x y', found an empty line");
     // Fewer points than declared: the line count is taken for a point.
     tem_expect_error("3\n1 2\n3 4\n1\n0\n1\n0\n", 4,
-                 "point 2: expected 'x y', found only '1' (fewer points than the declared 3?)");
+                     "point 2: expected 'x y', found only '1' (fewer points than the declared 3?)");
   }
   SUBCASE("bad line count") {
     tem_expect_error(points3, 5,
-                 "expected the line count (a non-negative integer), found end of file "
-                 "(truncated file?)");
+                     "expected the line count (a non-negative integer), found end of file "
+                     "(truncated file?)");
     tem_expect_error(points3 + "-1\n", 5, "line count: expected a non-negative integer, found '-1'");
     tem_expect_error(points3 + "two\n", 5, "line count: expected a non-negative integer, found 'two'");
     // More points than declared: a point is taken for the line count.
     tem_expect_error(points3 + "7 8\n2\n", 5,
-                 "line count: expected one number (a non-negative integer), found '7 8' (more "
-                 "points than the declared 3?)");
+                     "line count: expected one number (a non-negative integer), found '7 8' (more "
+                     "points than the declared 3?)");
   }
   SUBCASE("bad open/closed flag") {
     tem_expect_error(points3 + "1\n2\n1\n0\n", 6,
-                 "line 0 of 1: expected the open/closed flag (0 or 1), found '2'");
+                     "line 0 of 1: expected the open/closed flag (0 or 1), found '2'");
     tem_expect_error(points3 + "1\n00\n1\n0\n", 6,
-                 "expected the open/closed flag (0 or 1), found '00'");
+                     "expected the open/closed flag (0 or 1), found '00'");
     tem_expect_error(points3 + "1\n0 1\n1\n0\n", 6,
-                 "expected the open/closed flag (0 or 1), found '0 1'");
+                     "expected the open/closed flag (0 or 1), found '0 1'");
     tem_expect_error(points3 + "2\n0\n2\n0 1\n", 9,
-                 "expected the open/closed flag (0 or 1) of line 1 of 2, found end of file "
-                 "(truncated file?)");
+                     "expected the open/closed flag (0 or 1) of line 1 of 2, found end of file "
+                     "(truncated file?)");
   }
   SUBCASE("bad per-line point count") {
     tem_expect_error(points3 + "1\n0\n0\n\n", 7,
-                 "line 0 of 1: point count: expected a positive integer, found '0'");
+                     "line 0 of 1: point count: expected a positive integer, found '0'");
     tem_expect_error(points3 + "1\n0\nx\n0\n", 7,
-                 "line 0 of 1: point count: expected a positive integer, found 'x'");
+                     "line 0 of 1: point count: expected a positive integer, found 'x'");
     tem_expect_error(points3 + "1\n1\n", 7,
-                 "expected the point count of line 0 of 1, found end of file");
+                     "expected the point count of line 0 of 1, found end of file");
   }
   SUBCASE("index count differs from the declared count") {
     tem_expect_error(points3 + "1\n0\n3\n0 1\n", 8,
-                 "line 0 of 1: expected 3 point indices (its declared count), found 2");
+                     "line 0 of 1: expected 3 point indices (its declared count), found 2");
     tem_expect_error(points3 + "1\n0\n2\n0 1 2\n", 8,
-                 "line 0 of 1: expected 2 point indices (its declared count), found 3");
+                     "line 0 of 1: expected 2 point indices (its declared count), found 3");
     tem_expect_error(points3 + "1\n0\n2\n\n", 8,
-                 "expected 2 point indices (its declared count), found 0");
+                     "expected 2 point indices (its declared count), found 0");
     tem_expect_error(points3 + "1\n0\n2\n", 8,
-                 "expected the 2 point indices of line 0 of 1, found end of file");
+                     "expected the 2 point indices of line 0 of 1, found end of file");
   }
   SUBCASE("index out of range or not an integer") {
     tem_expect_error(points3 + "2\n0\n2\n0 1\n0\n2\n2 3\n", 11,
-                 "line 1 of 2: index 3 is outside [0, 3) (the point count)");
+                     "line 1 of 2: index 3 is outside [0, 3) (the point count)");
     tem_expect_error(points3 + "1\n0\n2\n-1 0\n", 8, "index -1 is outside [0, 3)");
     tem_expect_error(points3 + "1\n0\n2\n0 1.5\n", 8,
-                 "line 0 of 1: expected an integer point index, found '1.5'");
+                     "line 0 of 1: expected an integer point index, found '1.5'");
     tem_expect_error(points3 + "1\n0\n1\n99999999999\n", 8,
-                 "expected an integer point index, found '99999999999'");
+                     "expected an integer point index, found '99999999999'");
   }
   SUBCASE("text after the last line") {
     tem_expect_error(good + "\njunk\n", 13, "expected end of file after 2 lines, found 'junk'");
@@ -370,13 +370,13 @@ TEST_CASE("io/tem: a read error is reported as one, never taken for the end of t
 
 TEST_CASE("io/tem: a line longer than max_line_length is refused, naming its file and line") {
   tem_expect_error("3\n1 2\n" + std::string(1048577, '1') + " 4\n5 6\n0\n", 3,
-               "expected a line of at most 1048576 bytes (netsketch::max_line_length), found a "
-               "longer one");
+                   "expected a line of at most 1048576 bytes (netsketch::max_line_length), found a "
+                   "longer one");
 }
 
 TEST_CASE("io/tem: a finite coordinate beyond max_coordinate (1e6 px) is refused when read") {
   tem_expect_error("3\n1 2\n3 1e308\n5 6\n0\n", 3,
-               "point 1: y is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
+                   "point 1: y is '1e308', outside [-1e+06, 1e+06] px (netsketch::max_coordinate)");
   tem_expect_error("1\n-1000001 0\n0\n", 2, "point 0: x is '-1000001', outside");
   std::istringstream at_limit("1\n1e6 -1e6\n0\n");
   CHECK(netsketch::read_tem(at_limit, "m").points.cwiseAbs().minCoeff() == 1e6);

@@ -33,7 +33,7 @@ void read_all(netsketch::TrackReader<>& reader) {
 // Reads `content` from a temp file, whole and frame by frame, and requires the same parse_error
 // from both at `line`, its message starting with "file:line: " and containing `fragment`.
 void track_expect_error(const std::string& content, long line, const std::string& fragment,
-                  Eigen::Index landmarks = 68) {
+                        Eigen::Index landmarks = 68) {
   const TempFile f("bad.lm68.txt", content);
   netsketch_test::expect_parse_error(
       f.path().string(), [&] { (void)netsketch::read_track(f.path(), landmarks); }, line, fragment, content);
@@ -194,29 +194,29 @@ TEST_CASE("track: malformed lines name the file, the line and the problem") {
     short_line = short_line.substr(0, short_line.rfind(' ')) + "\n";  // and x67
     track_expect_error(line(0) + short_line, 2, "expected 137 numbers (frame + 68 x,y pairs), got 135");
     track_expect_error(line(0) + line(1) + "2 1 2\n", 3,
-                 "expected 137 numbers (frame + 68 x,y pairs), got 3");
+                       "expected 137 numbers (frame + 68 x,y pairs), got 3");
     track_expect_error(line(0), 1, "expected 7 numbers (frame + 3 x,y pairs), got 137", 3);
   }
   SUBCASE("the inferred count is enforced on later lines") {
     track_expect_error(line(0, 3) + line(1, 3) + line(2, 4), 3,
-                 "expected 7 numbers (frame + 3 x,y pairs), got 9",
-                 netsketch::infer_landmark_count);
+                       "expected 7 numbers (frame + 3 x,y pairs), got 9",
+                       netsketch::infer_landmark_count);
     track_expect_error("0 1 2 3\n", 1,
-                 "expected an odd number of numbers (frame + x,y pairs) to infer the landmark "
-                 "count, got 4",
-                 netsketch::infer_landmark_count);
+                       "expected an odd number of numbers (frame + x,y pairs) to infer the landmark "
+                       "count, got 4",
+                       netsketch::infer_landmark_count);
     track_expect_error("\n7\n", 2, "to infer the landmark count, got 1", netsketch::infer_landmark_count);
   }
   SUBCASE("frames not strictly increasing") {
     track_expect_error(line(0) + line(7) + "\n" + line(5), 4,
-                 "frame 5 does not come after frame 7 (line 2): frame indices must be strictly "
-                 "increasing");
+                       "frame 5 does not come after frame 7 (line 2): frame indices must be strictly "
+                       "increasing");
     track_expect_error(line(3) + line(3), 2, "frame 3 does not come after frame 3 (line 1)");
   }
   SUBCASE("frame index not a non-negative integer") {
     std::string l = line(0);
     track_expect_error("1.5" + l.substr(1), 1,
-                 "expected a non-negative integer frame index, found '1.5'");
+                       "expected a non-negative integer frame index, found '1.5'");
     track_expect_error("-2" + l.substr(1), 1, "expected a non-negative integer frame index, found '-2'");
     track_expect_error("f0" + l.substr(1), 1, "expected a non-negative integer frame index, found 'f0'");
   }

@@ -419,7 +419,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the
   VectorXd u = model.modes().col(0).template cast<double>();
   u /= u.cwiseAbs().maxCoeff();
   const AsmPoints<S> huge = as_shape<S>(VectorXd(model.mean().template cast<double>() +
-                                              0.99 * double(std::numeric_limits<S>::max()) * u));
+                                                 0.99 * double(std::numeric_limits<S>::max()) * u));
   REQUIRE(netsketch::all_finite(huge));
   CHECK(model.reconstruct(huge, out) == Status::overflow);
   CHECK(out == AsmPoints<S>::Constant(2, 10, 9));
