@@ -17,7 +17,7 @@
 # London sketch. Fails (non-zero exit) on any crash, leak, timeout, sanitizer report or broken
 # invariant; the input that caused it is kept in build-fuzz/artifacts/ (see docs/data.md for how
 # to replay it). Environment: NETSKETCH_FUZZ_BUILD (build directory, default build-fuzz),
-# NETSKETCH_JOBS (parallel compile jobs, default nproc).
+# NETSKETCH_JOBS (parallel compile jobs and fuzzing processes, default nproc).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mode=short
@@ -165,17 +165,35 @@ for t in "${targets[@]}"; do
   fuzz_one "$t" regression -runs=0 "$kept/$t"
 done
 
-rows=()
-for t in "${targets[@]}"; do
+# New fuzzing: the targets run side by side, one per core (NETSKETCH_JOBS), each in its own
+# process with its own log; a target's table row is kept in logs/<target>.row.
+fuzz_new() {
+  local t=$1
   if [ "$mode" = long ]; then
-    max_len=()
+    local max_len=()
     case "$t" in track|sketch_svg) max_len=(-max_len=1048576) ;; esac
     fuzz_one "$t" campaign -runs="$execs" "${max_len[@]}" "$build/corpus/$t" "$kept/$t" "$seeds/$t"
-    rows+=("$last")
   else
     fuzz_one "$t" fuzz -max_total_time="$seconds" "$build/corpus/$t" "$kept/$t" "$seeds/$t"
   fi
+  echo "$last" > "$build/logs/$t.row"
+  return "$status"
+}
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || status=1
+    running=$((running - 1))
+  fi
+  fuzz_new "$t" &
+  running=$((running + 1))
 done
+while [ "$running" -gt 0 ]; do
+  wait -n || status=1
+  running=$((running - 1))
+done
+rows=()
+for t in "${targets[@]}"; do rows+=("$(cat "$build/logs/$t.row")"); done
 
 if [ "$mode" = long ]; then
   report="$build/campaign.md"
