@@ -110,7 +110,7 @@ if(NETSKETCH_UNITY_TESTS)
                         model/example_database.cpp model/face_matching.cpp model/evaluation.cpp)
   netsketch_unity_group(model_shape model/active_shape_model.cpp model/morphable_model.cpp
                         model/displacement_transfer.cpp)
-  netsketch_unity_group(pipeline pipeline/hierarchical_transfer.cpp
+  netsketch_unity_group(pipeline pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp tools/frame_choice.cpp)
   netsketch_unity_group(io io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp io/sketch_io.cpp

@@ -33,11 +33,16 @@
 #include <netsketch/model/simplex_reconstruction.hpp>
 
 #include <netsketch/pipeline/component_level.hpp>
+#include <netsketch/pipeline/component_nets.hpp>
+#include <netsketch/pipeline/component_refinement_level.hpp>
 #include <netsketch/pipeline/correspondence_spline.hpp>
+#include <netsketch/pipeline/displacement_level.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
+#include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/render_level.hpp>
+#include <netsketch/pipeline/rest_pose.hpp>
 #include <netsketch/pipeline/sketch.hpp>
 #include <netsketch/pipeline/source_alignment.hpp>
 #include <netsketch/pipeline/structure_level.hpp>

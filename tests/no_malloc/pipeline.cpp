@@ -42,6 +42,31 @@ TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, all three levels", S,
   CHECK(allocations == 0);
 }
 
+TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, the following transfer", S, float, double) {
+  // DisplacementLevel, ComponentRefinementLevel (rest pairs, unexplained motion kept), RenderLevel.
+  using namespace netsketch;
+  HierarchicalTransfer<DisplacementLevel<S>, ComponentRefinementLevel<Offset<S>>, RenderLevel<S>> transfer;
+  TransferSettings settings;
+  settings.select_component_parameters = false;
+  transfer.prepare(netsketch_test::pipeline_inputs<S>(), settings);
+  auto out = transfer.make_output();
+  std::vector<Eigen::Matrix<S, 2, Eigen::Dynamic>> frames;
+  for (Eigen::Index f = 0; f < netsketch_test::pexels().size(); f += 47)
+    frames.push_back(netsketch_test::pexels().shape(f).cast<S>());
+  auto lost = frames[0];
+  lost(0, 0) = std::numeric_limits<S>::quiet_NaN();
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    for (const auto& f : frames) failures += transfer.step(f, out) != Status::ok;
+    failures += transfer.step(lost, out) != Status::non_finite_input;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}
+
 TEST_CASE("no_malloc: HierarchicalTransfer::step with reapply_head_motion, a teleported frame lost") {
   using namespace netsketch;
   HierarchicalTransfer<StructureLevel<double>, ComponentLevel<Offset<double>>, RenderLevel<double>> transfer;

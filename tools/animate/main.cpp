@@ -16,6 +16,7 @@
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/rest_pose.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -44,23 +45,32 @@ using Clock = std::chrono::steady_clock;
 using Database = netsketch::ExampleDatabase<double>;
 using Sketch = netsketch::Sketch<double>;
 using netsketch::ComponentLevel;
+using netsketch::ComponentRefinementLevel;
+using netsketch::DisplacementLevel;
 using netsketch::HierarchicalTransfer;
 using netsketch::RenderLevel;
 using netsketch::StructureLevel;
 
 const char* usage =
     "netsketch-animate --track FILE --sketch FILE(.tem|.svg) --landmarks FILE.pts --out DIR\n"
-    "    [--database SRC ...] [--neutral-frame auto|N] [--expression-frames LABEL=F,...]\n"
-    "    [--levels 1,2,3] [--deformation offset|tps] [--k auto|N] [--lambda auto|L]\n"
+    "    [--database SRC ...] [--method follow|paper] [--neutral-frame auto|database|N]\n"
+    "    [--expression-frames LABEL=F,...] [--levels 1,2,3] [--deformation offset|tps]\n"
+    "    [--k auto|N] [--lambda auto|L]\n"
     "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--max-frames N] [--data DIR]\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval; identities 1\n"
     "  to 100000); default the London pairs plus 40 ICT identities x the six basic expressions.\n"
-    "  Frame numbers are the track's (video) frame indices (0 to 2^63-1). --expression-frames\n"
-    "  smiling=300,surprise=220 fixes level 1's known expressions (labels of the database, each\n"
-    "  once, on distinct frames); by default every label of the database gets the frame that best\n"
-    "  matches its mean expression change, and the neutral frame is the one nearest the database's\n"
-    "  mean neutral face, both among the plausible frames only (no collapsed, mirrored or\n"
-    "  teleported fit). --levels: 1, 1,2, 1,3 or 1,2,3. --deformation: level 2's F_i, offset (the\n"
+    "  --method: follow (the default: level 1 carries the performer's displacement from the\n"
+    "  neutral frame onto the target, level 2 reconstructs each component by NET on the target)\n"
+    "  or paper (Yang et al.: level 1 blends known-expression frames, level 2 correspondence maps\n"
+    "  then NET; docs/results.md compares them). Frame numbers are the track's (video) frame\n"
+    "  indices (0 to 2^63-1). --neutral-frame auto (the default) takes the frame nearest the\n"
+    "  performer's rest face (lips at their most closed, mouth width, brows and eyes at their\n"
+    "  medians over the track's closed-mouth frames), database the one nearest the database's mean\n"
+    "  neutral face (the earlier choice). --expression-frames smiling=300,surprise=220 (paper\n"
+    "  only) fixes level 1's known expressions (labels of the database, each once, on distinct\n"
+    "  frames); by default every label of the database gets the frame that best matches its mean\n"
+    "  expression change. Every automatic choice takes plausible frames only (no collapsed,\n"
+    "  mirrored or teleported fit). --levels: 1, 1,2, 1,3 or 1,2,3. --deformation: level 2's F_i, offset (the\n"
     "  default: a TPS cannot open dlib's coincident closed lips) or tps (the paper's). --k N\n"
     "  --lambda L: level 2's NET, N of each label's nearest pairs (1 to the pairs of the\n"
     "  database's largest label; a label with fewer gives all its pairs), L in [0, 1e6]; give both\n"
@@ -153,7 +163,9 @@ struct Request {
   std::vector<std::pair<fs::path, fs::path>> sketches;  // a sketch and its landmarks
   fs::path out;
   std::vector<std::string> sources;  // --database
-  std::optional<FrameIndex> neutral;  // --neutral-frame N; none: auto
+  std::optional<FrameIndex> neutral;  // --neutral-frame N; none: chosen
+  bool database_neutral = false;      // --neutral-frame database (else auto: the rest pose)
+  std::string method;                 // --method follow|paper
   std::vector<std::pair<std::string, FrameIndex>> known;  // --expression-frames LABEL=N
   std::string levels, deformation;
   netsketch::TransferSettings settings;
@@ -210,6 +222,7 @@ struct Performance {
   long frame_count = 0;
   std::optional<netsketch::FramePlausibility<double>> plausibility;  // the track's, for the choice
   SourceFrame neutral;
+  std::string neutral_why;  // how the neutral frame was chosen, for the report ("": given)
   std::vector<SourceFrame> known;
   std::vector<std::string> choice;
 };
@@ -226,45 +239,60 @@ struct Job {
   std::string error;  // why the job cannot run (its track or sketch could not be read), else ""
 };
 
+/// How one measure of the face (netsketch::FaceMeasures) follows: the correlation over frames of
+/// the performer's (head motion removed) and the target's, and the amplitude (the target's
+/// standard deviation over the performer's); nothing when the performer's or the target's does
+/// not move.
+struct Following {
+  std::optional<double> correlation, amplitude;
+};
+
 /// What a job measured: its report's numbers and its row of batch.csv.
 struct Outcome {
   long frames = 0;
   long failed = 0;
-  double us_per_step = 0, prepare_s = 0, drift_ours = 0, drift_blanz = 0;
-  std::optional<double> correlation;  // none when the source or the target mouth does not move
+  double us_per_step = 0, prepare_s = 0, identity_ours = 0, identity_blanz = 0;
+  Following mouth_opening, mouth_width, brow_height;
   double largest_source_mouth = 0, largest_target_mouth = 0;
   long folded_frames = 0;  // level 3: frames whose sketch warp folds somewhere (-1: no level 3)
   double largest_lag = 0;  // level 3: the warp's largest feature-point lag / eye distance
 };
 
-/// The per-frame measures, accumulated as the frames pass: performer's and target's mouth
-/// opening, and the identity drift on the stable points of ours and of Blanz's displacement
-/// transfer.
+/// The per-frame measures (docs/results.md, "Following the performer"), accumulated as the
+/// frames pass: how the target's mouth opening, mouth width and brow height follow the
+/// performer's, and the identity distance of ours and of Blanz's displacement transfer.
 struct Measures {
-  animate::Correlation mouth;
+  animate::Correlation mouth, width, brow;
   double sum_ours = 0, sum_blanz = 0, largest_source_mouth = 0, largest_target_mouth = 0;
   long count = 0;
+  std::optional<Face> first;  // the track's first frame (Blanz's reference)
 
   /// One frame; a frame the source alignment rejects is left out.
   void add(const netsketch::TransferContext<double>& ctx, const Face& frame, const Face& target,
            const Face& target_neutral) {
+    if (!first) first = frame;
     Face aligned(2, frame.cols());
     netsketch::Similarity<double, 2> head;
     if (ctx.source.align(frame, aligned, head) != netsketch::Status::ok) return;
-    const double source_mouth = animate::mouth_opening(aligned);
-    const double target_mouth = animate::mouth_opening(target);
-    mouth.add(source_mouth, target_mouth);
-    largest_source_mouth = std::max(largest_source_mouth, source_mouth);
-    largest_target_mouth = std::max(largest_target_mouth, target_mouth);
-    const Face transferred = ctx.target_neutral + (aligned - ctx.source.neutral_canonical());
-    sum_blanz += animate::stable_distance(transferred, ctx.target_neutral);
-    sum_ours += animate::stable_distance(target, target_neutral);
+    const netsketch::FaceMeasures source = netsketch::measure_face(aligned);
+    const netsketch::FaceMeasures animated = netsketch::measure_face(target);
+    mouth.add(source.mouth_opening, animated.mouth_opening);
+    width.add(source.mouth_width, animated.mouth_width);
+    brow.add(source.brow_height, animated.brow_height);
+    largest_source_mouth = std::max(largest_source_mouth, source.mouth_opening);
+    largest_target_mouth = std::max(largest_target_mouth, animated.mouth_opening);
+    sum_blanz += animate::identity_distance(animate::blanz_transfer(frame, *first, target_neutral),
+                                            target_neutral);
+    sum_ours += animate::identity_distance(target, target_neutral);
     ++count;
   }
 
   void summarize(Outcome& o) const {
-    if (count > 0) o.drift_ours = sum_ours / double(count), o.drift_blanz = sum_blanz / double(count);
-    o.correlation = mouth.value();
+    if (count > 0)
+      o.identity_ours = sum_ours / double(count), o.identity_blanz = sum_blanz / double(count);
+    o.mouth_opening = {mouth.value(), mouth.amplitude()};
+    o.mouth_width = {width.value(), width.amplitude()};
+    o.brow_height = {brow.value(), brow.amplitude()};
     o.largest_source_mouth = largest_source_mouth;
     o.largest_target_mouth = largest_target_mouth;
   }
@@ -368,16 +396,29 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   return outcome;
 }
 
-template <typename Deformation>
+template <typename L1, typename L2>
 Outcome animate_levels(const Job& job, const Request& r, Report& report) {
-  using L1 = StructureLevel<double>;
-  using L2 = ComponentLevel<Deformation>;
   using L3 = RenderLevel<double>;
   const netsketch::TransferSettings& s = r.settings;
   if (r.levels == "1") return animate_all<HierarchicalTransfer<L1>>(job, s, report);
   if (r.levels == "1,2") return animate_all<HierarchicalTransfer<L1, L2>>(job, s, report);
   if (r.levels == "1,3") return animate_all<HierarchicalTransfer<L1, L3>>(job, s, report);
   return animate_all<HierarchicalTransfer<L1, L2, L3>>(job, s, report);
+}
+
+/// --method and --deformation: the levels of the transfer.
+Outcome animate_method(const Job& job, const Request& r, Report& report) {
+  using netsketch::Offset;
+  using netsketch::ThinPlateSpline;
+  using Follow = DisplacementLevel<double>;
+  using Paper = StructureLevel<double>;
+  if (r.method == "follow")
+    return r.deformation == "tps"
+               ? animate_levels<Follow, ComponentRefinementLevel<ThinPlateSpline<double>>>(job, r, report)
+               : animate_levels<Follow, ComponentRefinementLevel<Offset<double>>>(job, r, report);
+  return r.deformation == "tps"
+             ? animate_levels<Paper, ComponentLevel<ThinPlateSpline<double>>>(job, r, report)
+             : animate_levels<Paper, ComponentLevel<Offset<double>>>(job, r, report);
 }
 
 /// The files a job wrote, for its report's last line.
@@ -389,6 +430,14 @@ std::string written_files(const Job& job) {
   return dir + "/frames/*.svg" + which + ", landmarks.csv, animation.html, contact_sheet.svg, sketch.svg, DONE";
 }
 
+/// "NAME, target vs source: correlation C, amplitude A", each "undefined (...)" when it is.
+void report_following(Report& report, const char* name, const Following& f) {
+  const char* still = "undefined (the source's or the target's does not move)";
+  report.out(std::string(name) + ", target vs source: correlation " +
+             (f.correlation ? formatted("%.3f", *f.correlation) : std::string(still)) +
+             ", amplitude " + (f.amplitude ? formatted("%.3f", *f.amplitude) : std::string(still)));
+}
+
 /// One job from start to end: the performance's choice, the earlier run's files removed, the
 /// animation, the measures, and DONE last.
 Outcome run_job(const Job& job, const Request& r, Report& report) {
@@ -396,20 +445,18 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
   fs::create_directories(job.out);
   if (const long removed = animate::remove_previous_outputs(job.out))
     report.out(formatted("removed %ld files an earlier run left in %s", removed, job.out.string().c_str()));
-  const Outcome o = r.deformation == "tps"
-                        ? animate_levels<netsketch::ThinPlateSpline<double>>(job, r, report)
-                        : animate_levels<netsketch::Offset<double>>(job, r, report);
+  const Outcome o = animate_method(job, r, report);
   const std::string of_lines = job.frame_step == 1 ? "" : formatted(" (every %ld of %ld track lines, "
       "and the source frames)", job.frame_step, job.performance->frame_count);
   report.out(formatted("%ld frames%s, %ld repeated after a failed step; %.1f us per step (the "
                        "transfer alone)", o.frames, of_lines.c_str(), o.failed, o.us_per_step));
-  report.out("mouth opening (inner lips / eye distance), target vs source: correlation " +
-             (o.correlation ? formatted("%.3f", *o.correlation)
-                            : std::string("undefined (the source's or the target's mouth does not move)")));
+  report_following(report, "mouth opening (inner lips / eye distance)", o.mouth_opening);
+  report_following(report, "mouth width (mouth corners / eye distance)", o.mouth_width);
+  report_following(report, "brow height (brows over upper lids / eye distance)", o.brow_height);
   report.out(formatted("largest mouth opening: target %.3f, source %.3f", o.largest_target_mouth,
                        o.largest_source_mouth));
-  report.out(formatted("identity drift on the stable points (RMS / eye distance): ours %.4f, "
-                       "Blanz %.4f", o.drift_ours, o.drift_blanz));
+  report.out(formatted("identity distance (rigid points' RMS residual after a similarity / their "
+                       "RMS radius): ours %.4f, Blanz %.4f", o.identity_ours, o.identity_blanz));
   if (o.folded_frames >= 0)
     report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
                          "lag by at most %.4f eye distances", r.settings.sketch_regularization,
@@ -451,6 +498,9 @@ std::vector<std::pair<std::string, FrameIndex>> parse_known(const std::string& t
 /// --levels, --deformation, --k and --lambda, and what a batch refuses.
 void check_request(Request& r, const examples::Options& options, const std::string& k,
                    const std::string& lambda) {
+  if (r.method == "follow" && !r.known.empty())
+    throw std::invalid_argument("--expression-frames: level 1's known expressions of --method paper, "
+                                "but --method is follow (it needs none)");
   if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
     throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
                                 " has no level 2");
@@ -492,8 +542,12 @@ Request parse(int argc, char** argv) {
   r.tracks.assign(tracks.begin(), tracks.end());
   for (std::size_t i = 0; i < sketches.size(); ++i) r.sketches.emplace_back(sketches[i], landmarks[i]);
   r.out = options.required("--out");
+  r.method = options.get_choice("--method", "follow", {"follow", "paper"});
+  r.settings.unexplained_motion = options.get_double("--unexplained-motion", r.settings.unexplained_motion, 0, 1);
   const std::string neutral = options.get("--neutral-frame", "auto");
-  if (neutral != "auto") r.neutral = frame_number("--neutral-frame (auto or a frame number)", neutral);
+  r.database_neutral = neutral == "database";
+  if (neutral != "auto" && neutral != "database")
+    r.neutral = frame_number("--neutral-frame (auto, database or a frame number)", neutral);
   if (options.has("--expression-frames"))
     r.known = parse_known(options.get("--expression-frames", ""));
   r.levels = options.get_choice("--levels", "1,2,3", {"1", "1,2", "1,3", "1,2,3"});
@@ -601,20 +655,50 @@ void check_against_database(const Request& r, const Database& db) {
 /// shipped tracks (at most 1337 frames) are judged from all their frames.
 constexpr long plausibility_sample_frames = 16384;
 
-/// Pass 0: the plausibility check made from the first frames of the track.
-netsketch::FramePlausibility<double> track_plausibility(const Performance& p, long limit) {
+/// Pass 0: the first frames of the track, which the plausibility check and the rest pose learn
+/// the track's statistics from.
+std::vector<Face> track_sample(const Performance& p, long limit) {
   std::vector<Face> sample;
   netsketch::TrackReader<double> track(p.path);
   while (static_cast<long>(sample.size()) < std::min(limit, plausibility_sample_frames) &&
          track.next())
     sample.push_back(track.shape());
   if (sample.empty()) throw std::invalid_argument("--track: " + p.path.string() + " has no frame");
+  return sample;
+}
+
+/// A library constructor's invalid_argument, with the track named.
+template <typename Make>
+auto of_track(const Performance& p, Make make) {
   try {
-    return netsketch::FramePlausibility<double>(sample);
+    return make();
   } catch (const netsketch::invalid_argument& e) {
     throw std::invalid_argument("--track: " + p.path.string() + ": " + e.what());
   }
 }
+
+/// The automatic neutral frame by default: the frame nearest the performer's rest face
+/// (netsketch::RestPose), the first of equal ones, as the pass reads the track.
+struct RestChoice {
+  explicit RestChoice(netsketch::RestPose<double> pose) : rest(std::move(pose)) {}
+  netsketch::RestPose<double> rest;
+  long line = -1, number = -1;
+  double distance = std::numeric_limits<double>::infinity();
+  Face face;
+  void add(long l, long n, const Face& f) {
+    const double d = rest.distance(f);
+    if (d < distance) line = l, number = n, distance = d, face = f;
+  }
+  /// Why this frame: its measures against the rest values.
+  std::string why() const {
+    const netsketch::FaceMeasures m = rest.measure(face), at = rest.rest();
+    return formatted(" (chosen: nearest the performer's rest face: mouth opening %.3f (rest %.3f), "
+                     "width %.3f (%.3f), brow height %.3f (%.3f), eye opening %.3f (%.3f); "
+                     "distance %.2f spreads^2)", m.mouth_opening, at.mouth_opening, m.mouth_width,
+                     at.mouth_width, m.brow_height, at.brow_height, m.eye_opening, at.eye_opening,
+                     distance);
+  }
+};
 
 /// The implausible frames seen in a pass, for the report: "12 (mirrored), 40 (far_pose), ...
 /// (7 in all)".
@@ -636,9 +720,15 @@ struct ImplausibleFrames {
 void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<double>& examples) {
   std::vector<WantedFrame> wanted = wanted_frames(p, r);
   const long limit = r.max_frames > 0 ? r.max_frames : LONG_MAX;
-  p.plausibility.emplace(track_plausibility(p, limit));
+  std::optional<RestChoice> rest;
+  {
+    const std::vector<Face> sample = track_sample(p, limit);
+    p.plausibility.emplace(of_track(p, [&] { return netsketch::FramePlausibility<double>(sample); }));
+    if (!r.neutral && !r.database_neutral)
+      rest.emplace(of_track(p, [&] { return netsketch::RestPose<double>(sample, *p.plausibility); }));
+  }
   std::optional<animate::NeutralChoice> neutral;
-  if (!r.neutral) neutral.emplace(examples, *p.plausibility);
+  if (!r.neutral && r.database_neutral) neutral.emplace(examples, *p.plausibility);
   ImplausibleFrames implausible;
   std::size_t missing = wanted.size();
   netsketch::TrackReader<double> track(p.path);
@@ -659,6 +749,7 @@ void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<do
     if (const auto v = p.plausibility->judge(track.shape()); v != netsketch::FrameVerdict::plausible)
       implausible.add(number, v);
     if (neutral) neutral->add(line, number, track.shape());
+    if (rest) rest->add(line, number, track.shape());
   }
   // Said when the tool chooses: a frame the user names is taken as named.
   if (implausible.count > 0 && (!r.neutral || r.known.empty()))
@@ -674,6 +765,14 @@ void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<do
       throw std::invalid_argument("--track: " + p.path.string() + " has no plausible frame to be "
                                   "the neutral one");
     p.neutral.line = c.line, p.neutral.number = c.number, p.neutral.face = std::move(c.face);
+    p.neutral_why = " (chosen: nearest the database's mean neutral face)";
+  }
+  if (rest) {
+    if (rest->line < 0)
+      throw std::invalid_argument("--track: " + p.path.string() + " has no plausible frame to be "
+                                  "the neutral one");
+    p.neutral.line = rest->line, p.neutral.number = rest->number, p.neutral.face = rest->face;
+    p.neutral_why = rest->why();
   }
 }
 
@@ -703,9 +802,8 @@ Performance read_performance(const fs::path& path, const Request& r,
   Performance p;
   p.path = path;
   scan_track(p, r, examples);
-  if (r.known.empty()) choose_expression_frames(p, examples);
-  const char* how = !r.neutral ? " (chosen: nearest the database's mean neutral face)" : "";
-  p.choice.push_back(formatted("neutral frame %ld%s", p.neutral.number, how));
+  if (r.method == "paper" && r.known.empty()) choose_expression_frames(p, examples);
+  p.choice.push_back(formatted("neutral frame %ld%s", p.neutral.number, p.neutral_why.c_str()));
   for (const SourceFrame& k : p.known)
     p.choice.push_back(formatted("  %-10s frame %ld%s", k.label.c_str(), k.number,
                                  r.known.empty() ? " (chosen)" : ""));
@@ -775,26 +873,34 @@ struct JobResult {
 void write_batch_csv(const std::vector<Job>& jobs, const std::vector<JobResult>& results,
                      const Request& r) {
   netsketch::CsvTable csv({"track", "sketch", "frames", "failed_steps", "mouth_correlation",
-                           "drift_ours", "drift_blanz", "folded_frames", "largest_lag", "us_per_step",
-                           "prepare_s", "status"});
+                           "identity_ours", "identity_blanz", "folded_frames", "largest_lag",
+                           "us_per_step", "prepare_s", "mouth_amplitude", "width_correlation",
+                           "width_amplitude", "brow_correlation", "brow_amplitude", "status"});
   csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
   csv.add_comment("status", "ok, or failed: why (the measures of a failed job are empty)");
-  csv.add_comment("mouth_correlation", "empty when undefined: the source's or the target's mouth does not move");
+  csv.add_comment("mouth_correlation", "empty when undefined: the source's or the target's mouth does not move (so for every correlation and amplitude)");
+  csv.add_comment("method", r.method);
   csv.add_comment("levels", r.levels);
   csv.add_comment("deformation", r.deformation);
   csv.add_comment("sketch smoothing", examples::short_number(r.settings.sketch_regularization));
+  const auto optional_field = [](const std::optional<double>& v) {
+    return v ? netsketch::CsvField(*v) : netsketch::CsvField("");
+  };
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const Outcome& o = results[i].outcome;
     // Jobs run track-major: job i is track i / sketches, sketch i % sketches.
     std::vector<netsketch::CsvField> row{r.tracks[i / r.sketches.size()].string(),
                                          jobs[i].sketch_path.string()};
     if (results[i].status == "ok")
-      row.insert(row.end(), {o.frames, o.failed,
-                             o.correlation ? netsketch::CsvField(*o.correlation) : netsketch::CsvField(""),
-                             o.drift_ours, o.drift_blanz, o.folded_frames, o.largest_lag, o.us_per_step,
-                             o.prepare_s});
+      row.insert(row.end(), {o.frames, o.failed, optional_field(o.mouth_opening.correlation),
+                             o.identity_ours, o.identity_blanz, o.folded_frames, o.largest_lag,
+                             o.us_per_step, o.prepare_s, optional_field(o.mouth_opening.amplitude),
+                             optional_field(o.mouth_width.correlation),
+                             optional_field(o.mouth_width.amplitude),
+                             optional_field(o.brow_height.correlation),
+                             optional_field(o.brow_height.amplitude)});
     else
-      row.resize(row.size() + 9, netsketch::CsvField(""));
+      row.resize(row.size() + 14, netsketch::CsvField(""));
     row.emplace_back(results[i].status);
     csv.add_row(std::move(row));
   }

@@ -18,12 +18,6 @@ namespace animate {
 
 using Face = netsketch::Shape<double>;
 
-/// Mouth opening (inner lips 62-66 distance) relative to the outer eye-corner distance (36-45):
-/// scale free, so source and target faces of different sizes compare.
-inline double mouth_opening(const Face& f) {
-  return (f.col(66) - f.col(62)).norm() / (f.col(45) - f.col(36)).norm();
-}
-
 /// Pearson's correlation of two series, accumulated one pair at a time (Welford's updates: no
 /// series is kept, and no large sums cancel). Undefined when either series does not move: a
 /// standard deviation at or below `still` (the series' own units) is taken for no movement. A
@@ -53,26 +47,65 @@ class Correlation {
     return std::clamp(sab_ / std::sqrt(saa_ * sbb_), -1.0, 1.0);
   }
 
+  /// The amplitude: the second series' standard deviation over the first's, or nothing when the
+  /// first does not move (fewer than two pairs, or its deviation at or below `still`).
+  std::optional<double> amplitude() const {
+    if (n_ < 2 || std::sqrt(saa_ / double(n_)) <= still_) return std::nullopt;
+    return std::sqrt(sbb_ / saa_);
+  }
+
  private:
   double still_;
   long n_ = 0;
   double mean_a_ = 0, mean_b_ = 0, saa_ = 0, sbb_ = 0, sab_ = 0;
 };
 
-/// RMS distance, after a similarity fitted on the stable points, between a face and a reference
-/// face on the points that move least with expression, relative to the reference's eye distance:
-/// how far the animated target's identity drifted from its own neutral face.
-inline double stable_distance(const Face& face, const Face& reference) {
-  const std::vector<int> stable = netsketch::ibug68_stable_points();
+/// The points an expression hardly moves: the contour 0-16, the nose 27-35 and the eye corners
+/// 36, 39, 42, 45 (iBUG 68).
+inline const std::vector<int>& rigid_points() {
+  static const std::vector<int> rigid = [] {
+    std::vector<int> r;
+    for (int p = 0; p <= 16; ++p) r.push_back(p);
+    for (int p = 27; p <= 35; ++p) r.push_back(p);
+    for (int p : {36, 39, 42, 45}) r.push_back(p);
+    return r;
+  }();
+  return rigid;
+}
+
+/// The similarity fitted (least squares) on the rigid points of `face` onto `reference`'s.
+inline netsketch::Similarity<double, 2> rigid_fit(const Face& face, const Face& reference) {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(face.cols());
-  for (int p : stable) w(p) = 1;
-  const auto t = netsketch::similarity_procrustes(face, reference, w);
+  for (int p : rigid_points()) w(p) = 1;
+  return netsketch::similarity_procrustes(face, reference, w);
+}
+
+/// The identity distance (docs/results.md, "Following the performer"): the RMS residual of the
+/// rigid points after rigid_fit onto a reference face, over the RMS radius of the reference's
+/// rigid points about their centroid. 0 when the face is the reference up to a similarity.
+inline double identity_distance(const Face& face, const Face& reference) {
   Face aligned(2, face.cols());
-  (void)t.apply(face, aligned);
-  double sum = 0;
-  for (int p : stable) sum += (aligned.col(p) - reference.col(p)).squaredNorm();
-  return std::sqrt(sum / static_cast<double>(stable.size())) /
-         (reference.col(45) - reference.col(36)).norm();
+  (void)rigid_fit(face, reference).apply(face, aligned);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (int p : rigid_points()) centre += reference.col(p);
+  centre /= double(rigid_points().size());
+  double residual = 0, radius = 0;
+  for (int p : rigid_points()) {
+    residual += (aligned.col(p) - reference.col(p)).squaredNorm();
+    radius += (reference.col(p) - centre).squaredNorm();
+  }
+  return std::sqrt(residual / radius);
+}
+
+/// Blanz's displacement transfer as the measures define it: the frame rigid_fit onto the track's
+/// first frame, its displacement from that frame scaled by the ratio of the eye distances
+/// (|p36 - p45|) onto the target's neutral face.
+inline Face blanz_transfer(const Face& frame, const Face& first, const Face& target_neutral) {
+  Face aligned(2, frame.cols());
+  (void)rigid_fit(frame, first).apply(frame, aligned);
+  const double ratio = (target_neutral.col(45) - target_neutral.col(36)).norm() /
+                       (first.col(45) - first.col(36)).norm();
+  return target_neutral + ratio * (aligned - first);
 }
 
 /// Does level 3's warp fold the sketch? The warp's Jacobian determinant at every stroke point, by

@@ -6,6 +6,8 @@
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/pipeline/component_level.hpp>
+#include <netsketch/pipeline/component_refinement_level.hpp>
+#include <netsketch/pipeline/displacement_level.hpp>
 #include <netsketch/pipeline/render_level.hpp>
 #include <netsketch/pipeline/structure_level.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
@@ -19,21 +21,36 @@
 
 namespace netsketch {
 
+namespace detail {
+/// Whether a level reads level 1's curve samples (TransferFrame::source_samples, target_samples),
+/// which only StructureLevel writes.
+template <typename Level, typename = void>
+struct reads_curve_samples : std::false_type {};
+template <typename Level>
+struct reads_curve_samples<Level, std::void_t<decltype(Level::reads_curve_samples)>>
+    : std::bool_constant<Level::reads_curve_samples> {};
+}  // namespace detail
+
 /// One frame's result, in the TARGET's pixel frame (the frame of its neutral feature points and
 /// sketch). make_output() sizes it; step() writes it only when the whole frame succeeded.
 template <typename Scalar>
 struct TransferOutput {
   Shape<Scalar, Eigen::Dynamic, 2> landmarks;              ///< the target's animated feature points
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_points;  ///< warped stroke points (level 3)
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights;        ///< level 1's b over the known expressions
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights;        ///< StructureLevel: b over the known expressions (else empty)
 };
 
-/// The hierarchy's levels, in order; the first must be StructureLevel (every other level reads
-/// its curve samples or its face). For example
+/// The hierarchy's levels, in order; the first is a level 1 (every other level reads its face,
+/// ComponentLevel also StructureLevel's curve samples). Two transfers compose from them:
 ///
+///   the paper's: level 1 a blend of known expressions, level 2 correspondence maps and NET
 ///   HierarchicalTransfer<StructureLevel<float>>                                  level 1 only
 ///   HierarchicalTransfer<StructureLevel<float>, ComponentLevel<ThinPlateSpline<float>>>
 ///   HierarchicalTransfer<StructureLevel<float>, ComponentLevel<Offset<float>>, RenderLevel<float>>
+///
+///   the following one: level 1 the performer's displacement, level 2 NET on it
+///   HierarchicalTransfer<DisplacementLevel<float>, ComponentRefinementLevel<Offset<float>>,
+///                        RenderLevel<float>>
 ///
 /// prepare() builds everything (allocates, throws netsketch::invalid_argument naming the input);
 /// step() is noexcept, allocates nothing and commits its output only when the whole frame
@@ -45,8 +62,13 @@ class HierarchicalTransfer {
  public:
   using Scalar = typename First::Scalar;
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
-  static_assert(std::is_same_v<First, StructureLevel<Scalar>>,
-                "HierarchicalTransfer: the first level must be StructureLevel (level 1)");
+  static_assert(First::level == 1,
+                "HierarchicalTransfer: the first level must be a level 1 (StructureLevel or "
+                "DisplacementLevel)");
+  static_assert(!(... || detail::reads_curve_samples<Levels>::value) ||
+                    std::is_same_v<First, StructureLevel<Scalar>>,
+                "HierarchicalTransfer: ComponentLevel reads StructureLevel's curve samples; after "
+                "DisplacementLevel use ComponentRefinementLevel");
   static_assert((std::is_same_v<typename Levels::Scalar, Scalar> && ...),
                 "HierarchicalTransfer: every level must use one Scalar");
   static constexpr bool renders = (... || (Levels::level == 3));

@@ -68,6 +68,16 @@ struct TransferSettings {
   /// is prepared again, e.g. with other known-expression frames.
   std::vector<NETParameters> component_parameters;
   bool refine_components = true;       ///< level 2: Eq. 12 (NET per component) after Eq. 11
+  /// ComponentRefinementLevel: the share in [0, 1] of the performer's motion that the examples do
+  /// not explain (level 1's face minus NET's reconstruction) put back on the result. 0 is NET's
+  /// reconstruction alone (the most the target's own; a motion outside the examples' hull is
+  /// compressed), 1 is level 1's face (Blanz's transfer). docs/results.md measures the choice.
+  double unexplained_motion = 0.5;
+  /// ComponentRefinementLevel: the components (by the layout's names) whose unexplained motion is
+  /// never kept, whatever unexplained_motion says: where a face's identity shows most and an
+  /// expression moves least (the contour and the nose of iBUG 68). A performer's motion there is
+  /// mostly theirs (their jaw line, their tracker's noise on it), not an expression.
+  std::vector<std::string> identity_components{"face_contour", "nose"};
   /// Level 2: NET's candidates are the K nearest neighbours of EACH expression label (their
   /// union), not the K nearest overall: the nearest neutral components may all come from one
   /// label (the London smiles, for a London target), and a hull of smiles cannot open a mouth.

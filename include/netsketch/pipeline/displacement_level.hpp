@@ -1,0 +1,39 @@
+/// @file
+/// DisplacementLevel: level 1 of the following transfer, the performer's own motion carried onto
+/// the target (docs/design.md, "Two transfers").
+#pragma once
+
+#include <netsketch/pipeline/transfer_context.hpp>
+#include <netsketch/status.hpp>
+
+#include <Eigen/Core>
+
+namespace netsketch {
+
+/// Per frame: the target's face = its neutral + the frame's displacement from the source's
+/// neutral, both canonical (head motion removed, eye corners on the canonical frame's, so the
+/// displacement is already scaled by the ratio of the eye distances). Every point moves as the
+/// performer's does, whatever the expression (speech, one brow, an "O" mouth): nothing is lost
+/// to a basis of known expressions, unlike StructureLevel. Alone it is Blanz's displacement
+/// transfer; ComponentRefinementLevel after it puts the motion on the target's own face.
+/// Needs no known-expression frames (TransferInputs::source_expressions are ignored) and has no
+/// weights (TransferOutput::weights is empty).
+template <typename Scalar_>
+class DisplacementLevel {
+ public:
+  using Scalar = Scalar_;
+  static constexpr int level = 1;
+
+  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
+    frame.face = ctx.target_neutral;
+    frame.weights.resize(0);
+  }
+
+  /// Per frame. Never allocates, never throws.
+  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) noexcept {
+    frame.face = ctx.target_neutral + (frame.source - ctx.source.neutral_canonical());
+    return Status::ok;
+  }
+};
+
+}  // namespace netsketch

@@ -1,0 +1,250 @@
+// Tests for the following transfer (pipeline/displacement_level.hpp,
+// component_refinement_level.hpp, component_nets.hpp) and the rest-frame choice
+// (pipeline/rest_pose.hpp, face_measures.hpp), on the real London + ICT database and the real
+// tracks: closed forms (level 1 alone is the displacement transfer, a frame at rest gives the
+// target's own neutral face, unexplained_motion 1 is level 1's face), the measures' definitions,
+// and, measured on a real performance against the paper's transfer, that the sketch follows.
+#include "pipeline/pipeline_data.hpp"
+#include "test_errors.hpp"
+
+#include <netsketch/pipeline/face_measures.hpp>
+#include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/rest_pose.hpp>
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using netsketch::ComponentRefinementLevel;
+using netsketch::DisplacementLevel;
+using netsketch::HierarchicalTransfer;
+using netsketch::Status;
+using Face = Eigen::Matrix2Xd;
+
+namespace {
+
+using FollowL1 = HierarchicalTransfer<DisplacementLevel<double>>;
+using FollowL12 =
+    HierarchicalTransfer<DisplacementLevel<double>, ComponentRefinementLevel<netsketch::Offset<double>>>;
+using PaperL12 = HierarchicalTransfer<netsketch::StructureLevel<double>,
+                                      netsketch::ComponentLevel<netsketch::Offset<double>>>;
+
+netsketch::TransferSettings follow_settings(double unexplained) {
+  netsketch::TransferSettings s;
+  s.select_component_parameters = false;  // the selection has its own tests
+  s.component = {10, 0.1};
+  s.unexplained_motion = unexplained;
+  return s;
+}
+
+// Pearson's correlation of two series.
+double follow_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = double(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+  return sab / std::sqrt(saa * sbb);
+}
+
+}  // namespace
+
+TEST_CASE("pipeline/face_measures: the definitions, on a face built to known distances") {
+  Face f = netsketch_test::london("neutral", "001");
+  f.col(36) << 10, 50;
+  f.col(45) << 30, 50;  // IOD 20
+  f.col(62) << 20, 80;
+  f.col(66) << 20, 83;  // opening 3
+  f.col(48) << 12, 81;
+  f.col(54) << 28, 81;  // width 16
+  f.col(19) << 14, 40;
+  f.col(24) << 26, 42;
+  f.col(37) << 13, 48;
+  f.col(44) << 27, 48;  // brows (41 - 48) = -7
+  f.col(41) << 13, 52;
+  f.col(38) << 15, 48;
+  f.col(40) << 15, 51;
+  f.col(43) << 25, 48;
+  f.col(47) << 25, 50;
+  f.col(46) << 27, 52;  // lids 4, 3, 2, 4: mean 3.25
+  const netsketch::FaceMeasures m = netsketch::measure_face(f);
+  CHECK(m.mouth_opening == doctest::Approx(3.0 / 20));
+  CHECK(m.mouth_width == doctest::Approx(16.0 / 20));
+  CHECK(m.brow_height == doctest::Approx(-7.0 / 20));
+  CHECK(m.eye_opening == doctest::Approx(3.25 / 20));
+  // Scale free, and undefined where it cannot be measured.
+  const netsketch::FaceMeasures twice = netsketch::measure_face((2.0 * f).eval());
+  CHECK(twice.mouth_opening == doctest::Approx(m.mouth_opening));
+  CHECK(twice.brow_height == doctest::Approx(m.brow_height));
+  CHECK_FALSE(netsketch::measure_face(f.leftCols(67).eval()).finite());
+  Face collapsed = f;
+  collapsed.col(45) = collapsed.col(36);
+  CHECK_FALSE(netsketch::measure_face(collapsed).finite());
+}
+
+TEST_CASE("pipeline/displacement_level: level 1 alone is the displacement transfer") {
+  const auto in = netsketch_test::pipeline_inputs();
+  FollowL1 transfer;
+  transfer.prepare(in, follow_settings(0));
+  auto out = transfer.make_output();
+  CHECK(out.weights.size() == 0);
+  const auto& ctx = transfer.context();
+  const auto& track = netsketch_test::pexels();
+  double largest = 0;
+  for (Eigen::Index f = 0; f < track.size(); f += 97) {
+    REQUIRE(transfer.step(track.shape(f), out) == Status::ok);
+    // The oracle: the frame without its head motion, its displacement from the neutral added
+    // to the target's canonical neutral, back in the target's pixels.
+    Face aligned(2, 68), expected(2, 68);
+    netsketch::Similarity<double, 2> head;
+    REQUIRE(ctx.source.align(track.shape(f), aligned, head) == Status::ok);
+    const Face canonical = ctx.target_neutral + aligned - ctx.source.neutral_canonical();
+    REQUIRE(ctx.target_canonical.inverse().apply(canonical, expected) == Status::ok);
+    largest = std::max(largest, (out.landmarks - expected).cwiseAbs().maxCoeff());
+  }
+  CHECK(largest < 1e-9);
+}
+
+TEST_CASE("pipeline/component_refinement_level: at rest the target is its own neutral face") {
+  const auto in = netsketch_test::pipeline_inputs();
+  FollowL12 transfer;
+  transfer.prepare(in, follow_settings(0));
+  auto out = transfer.make_output();
+  // The rest pairs synthesise the target's neutral exactly, and the neutral frame moves nothing.
+  REQUIRE(transfer.step(in.source_neutral, out) == Status::ok);
+  CHECK((out.landmarks - in.target_neutral).cwiseAbs().maxCoeff() < 1e-6);
+  // Without the rest pairs (the paper's ComponentLevel has none) the same frame is a blend of
+  // full expressions: the check above would fail.
+  PaperL12 paper;
+  paper.prepare(in, follow_settings(0));
+  auto paper_out = paper.make_output();
+  REQUIRE(paper.step(in.source_neutral, paper_out) == Status::ok);
+  CHECK((paper_out.landmarks - in.target_neutral).cwiseAbs().maxCoeff() > 1e-3);
+}
+
+TEST_CASE("pipeline/component_refinement_level: unexplained_motion 1 gives level 1's face, and is checked") {
+  const auto in = netsketch_test::pipeline_inputs();
+  FollowL1 level1;
+  level1.prepare(in, follow_settings(0));
+  FollowL12 all_kept;
+  netsketch::TransferSettings keep_all = follow_settings(1);
+  keep_all.identity_components.clear();
+  all_kept.prepare(in, keep_all);
+  auto a = level1.make_output();
+  auto b = all_kept.make_output();
+  const auto& track = netsketch_test::pexels();
+  for (Eigen::Index f = 0; f < track.size(); f += 211) {
+    REQUIRE(level1.step(track.shape(f), a) == Status::ok);
+    REQUIRE(all_kept.step(track.shape(f), b) == Status::ok);
+    CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  // With the default identity components, the contour and the nose are NET's alone.
+  FollowL12 identity_kept;
+  identity_kept.prepare(in, follow_settings(1));
+  auto c = identity_kept.make_output();
+  REQUIRE(identity_kept.step(track.shape(211), c) == Status::ok);
+  REQUIRE(all_kept.step(track.shape(211), b) == Status::ok);
+  CHECK((c.landmarks.leftCols(17) - b.landmarks.leftCols(17)).cwiseAbs().maxCoeff() > 1e-3);
+  CHECK((c.landmarks.middleCols(48, 20) - b.landmarks.middleCols(48, 20)).cwiseAbs().maxCoeff() < 1e-9);
+  netsketch::TransferSettings unknown = follow_settings(0.5);
+  unknown.identity_components = {"ears"};
+  FollowL12 u;
+  CHECK(netsketch_test::message_of([&] { u.prepare(in, unknown); }, Status::invalid_parameter)
+            .find("identity_components: the layout 'ibug68' has no component 'ears'") != std::string::npos);
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    FollowL12 t;
+    CHECK(netsketch_test::message_of([&] { t.prepare(in, follow_settings(bad)); },
+                                     Status::invalid_parameter)
+              .find("unexplained_motion: expected a value in [0, 1]") != std::string::npos);
+  }
+}
+
+TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer better than the paper's transfer") {
+  // The pyfeat track (talking, smiling, brows) with its rest frame; every 3rd frame.
+  const std::vector<Face> frames = netsketch_test::track_frames("pyfeat_man");
+  const netsketch::FramePlausibility<double> plausibility(frames);
+  const netsketch::RestPose<double> rest(frames, plausibility);
+  const Eigen::Index neutral = netsketch::choose_rest_frame(frames, rest);
+  REQUIRE(neutral >= 0);
+  auto in = netsketch_test::pipeline_inputs();
+  in.source_neutral = frames[std::size_t(neutral)];
+  const netsketch::SourceAlignment<double> source(in.source_neutral);
+  in.expression_labels.clear();
+  in.source_expressions.clear();
+  for (const auto& c : netsketch::choose_expression_frames(source, frames, in.database->examples(),
+                                                           in.database->examples().labels()))
+    if (c.frame >= 0) {
+      in.expression_labels.push_back(c.label);
+      in.source_expressions.push_back(frames[std::size_t(c.frame)]);
+    }
+  FollowL12 follow;
+  follow.prepare(in, follow_settings(netsketch::TransferSettings{}.unexplained_motion));
+  PaperL12 paper;
+  paper.prepare(in, follow_settings(0));
+  auto fo = follow.make_output();
+  auto po = paper.make_output();
+  std::vector<double> src_open, src_brow, fol_open, fol_brow, pap_open, pap_brow;
+  for (std::size_t f = 0; f < frames.size(); f += 3) {
+    REQUIRE(follow.step(frames[f], fo) == Status::ok);
+    REQUIRE(paper.step(frames[f], po) == Status::ok);
+    Face aligned(2, 68);
+    netsketch::Similarity<double, 2> head;
+    REQUIRE(source.align(frames[f], aligned, head) == Status::ok);
+    const auto s = netsketch::measure_face(aligned), a = netsketch::measure_face(fo.landmarks),
+               b = netsketch::measure_face(po.landmarks);
+    src_open.push_back(s.mouth_opening), src_brow.push_back(s.brow_height);
+    fol_open.push_back(a.mouth_opening), fol_brow.push_back(a.brow_height);
+    pap_open.push_back(b.mouth_opening), pap_brow.push_back(b.brow_height);
+  }
+  const double follow_open = follow_correlation(src_open, fol_open);
+  const double follow_brow = follow_correlation(src_brow, fol_brow);
+  const double paper_brow = follow_correlation(src_brow, pap_brow);
+  MESSAGE("pyfeat_man, mouth opening / brow height correlation: following " << follow_open << " / "
+          << follow_brow << ", paper " << follow_correlation(src_open, pap_open) << " / " << paper_brow);
+  CHECK(follow_open > 0.9);
+  CHECK(follow_brow > 0.9);
+  CHECK(follow_brow > paper_brow + 0.3);
+}
+
+TEST_CASE("pipeline/rest_pose: the chosen frame has closed lips and resting brows, on every shipped track") {
+  for (const std::string name : netsketch_test::shipped_tracks) {
+    CAPTURE(name);
+    const std::vector<Face> frames = netsketch_test::track_frames(name);
+    const netsketch::FramePlausibility<double> plausibility(frames);
+    const netsketch::RestPose<double> rest(frames, plausibility);
+    const Eigen::Index chosen = netsketch::choose_rest_frame(frames, rest);
+    REQUIRE(chosen >= 0);
+    std::vector<double> opening, brow;
+    for (const Face& f : frames)
+      if (const auto m = rest.measure(f); m.finite())
+        opening.push_back(m.mouth_opening), brow.push_back(m.brow_height);
+    const netsketch::FaceMeasures m = rest.measure(frames[std::size_t(chosen)]);
+    // Lips among the track's most closed tenth; brows within one spread of their rest height.
+    std::vector<double> sorted = opening;
+    std::sort(sorted.begin(), sorted.end());
+    CHECK(m.mouth_opening <= sorted[(sorted.size() - 1) / 10]);
+    CHECK(std::abs(m.brow_height - rest.rest().brow_height) <= rest.spread().brow_height);
+    // No frame scores lower, and an implausible frame cannot be chosen.
+    for (const Face& f : frames) CHECK(rest.distance(f) >= rest.distance(frames[std::size_t(chosen)]));
+    Face collapsed = frames[std::size_t(chosen)];
+    collapsed.col(45) = collapsed.col(36);
+    CHECK(std::isinf(rest.distance(collapsed)));
+  }
+}
+
+TEST_CASE("pipeline/rest_pose: bad settings and an unusable sample name the problem") {
+  const std::vector<Face> frames = netsketch_test::track_frames("pyfeat_man");
+  const netsketch::FramePlausibility<double> plausibility(frames);
+  netsketch::RestPoseSettings s;
+  s.closed_quantile = 2;
+  CHECK(netsketch_test::message_of([&] { netsketch::RestPose<double>(frames, plausibility, s); },
+                                   Status::invalid_parameter)
+            .find("RestPoseSettings: quantiles must be in [0, 1]") != std::string::npos);
+  const std::vector<Face> lost(3, Face::Constant(2, 68, std::nan("")));
+  CHECK(netsketch_test::message_of([&] { netsketch::RestPose<double>(lost, plausibility); },
+                                   Status::degenerate_input)
+            .find("rest pose: no plausible, measurable iBUG 68 frame") != std::string::npos);
+}
