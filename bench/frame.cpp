@@ -83,11 +83,17 @@ using L2 = netsketch::ComponentLevel<netsketch::Offset<S>>;
 template <typename S>
 using L3 = netsketch::RenderLevel<S>;
 using netsketch::HierarchicalTransfer;
+// The following transfer (netsketch-animate's default; it ignores the known-expression frames).
+template <typename S>
+using Follow1 = netsketch::DisplacementLevel<S>;
+template <typename S>
+using Follow2 = netsketch::ComponentRefinementLevel<netsketch::Offset<S>>;
 
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>, L2<float>, L3<float>>)->Unit(benchmark::kMicrosecond);
 
