@@ -99,7 +99,7 @@ if(NETSKETCH_UNITY_TESTS)
     endforeach()
     set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   endfunction()
-  netsketch_unity_group(core_alignment core/alignment.cpp core/layout.cpp)
+  netsketch_unity_group(core_alignment core/alignment.cpp core/layout.cpp core/one_euro_filter.cpp)
   netsketch_unity_group(core_simplex core/simplex_qp.cpp core/simplex_least_squares.cpp)
   netsketch_unity_group(deformation_rbf deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
@@ -111,6 +111,7 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(model_shape model/active_shape_model.cpp model/morphable_model.cpp
                         model/displacement_transfer.cpp)
   netsketch_unity_group(pipeline pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
+                        pipeline/live_transfer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp tools/frame_choice.cpp)
   netsketch_unity_group(io io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp io/sketch_io.cpp

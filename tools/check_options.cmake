@@ -110,8 +110,8 @@ refuse("--deformation: expected offset or tps, got 'rbf'" ${A} --deformation rbf
 refuse("--deformation: level 2's F_i, but --levels 1 has no level 2" ${A} --levels 1 --deformation tps)
 refuse("unknown option --max-frame" ${A1} --max-frame 5)
 refuse("unexpected argument 'stray'" ${A1} stray)
-accept("3 frames, 0 repeated after a failed step" ${A} ${london} --levels 1 --max-frames 3)
-accept("3 frames, 0 repeated after a failed step" ${A} ${london} --levels 1 --max-frames 3 --reapply-head-motion 1)
+accept("3 frames, 0 failed steps" ${A} ${london} --levels 1 --max-frames 3)
+accept("3 frames, 0 failed steps" ${A} ${london} --levels 1 --max-frames 3 --reapply-head-motion 1)
 accept("neutral frame 2\n  smiling    frame 1\n" ${A} ${london} --method paper --levels 1 --max-frames 3 --neutral-frame 2 --expression-frames smiling=1)
 
 # A teleported copy of a frame (10000 px to the right) appended to a real track is reported as

@@ -9,6 +9,7 @@
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/knn.hpp>
 #include <netsketch/core/layout.hpp>
+#include <netsketch/core/one_euro_filter.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/core/simplex_qp.hpp>
@@ -41,6 +42,7 @@
 #include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/live_transfer.hpp>
 #include <netsketch/pipeline/render_level.hpp>
 #include <netsketch/pipeline/rest_pose.hpp>
 #include <netsketch/pipeline/sketch.hpp>

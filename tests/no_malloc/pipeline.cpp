@@ -5,6 +5,7 @@
 
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/live_transfer.hpp>
 
 #include <limits>
 #include <vector>
@@ -61,6 +62,35 @@ TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, the following transfe
     NoAllocationScope scope;
     for (const auto& f : frames) failures += transfer.step(f, out) != Status::ok;
     failures += transfer.step(lost, out) != Status::non_finite_input;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("no_malloc: LiveTransfer::step and lost: smoothing, a lost face eased, its return") {
+  using namespace netsketch;
+  LiveTransfer<HierarchicalTransfer<DisplacementLevel<double>, ComponentRefinementLevel<Offset<double>>,
+                                    RenderLevel<double>>>
+      live;
+  TransferSettings settings;
+  settings.select_component_parameters = false;
+  live.prepare(netsketch_test::pipeline_inputs<double>(), settings);
+  auto out = live.make_output();
+  std::vector<Eigen::Matrix2Xd> frames;
+  for (Eigen::Index f = 0; f < netsketch_test::pexels().size(); f += 47)
+    frames.push_back(netsketch_test::pexels().shape(f));
+  auto gone = frames[0];
+  gone(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  int failures = 0;
+  std::size_t allocations = 0;
+  double t = 0;
+  {
+    NoAllocationScope scope;
+    for (const auto& f : frames) failures += live.step(f, t += 0.04, out) != Status::ok;
+    for (int i = 0; i < 30; ++i) failures += live.step(gone, t += 0.04, out) != Status::non_finite_input;
+    failures += live.lost(t += 0.04, out) != Status::ok;
+    for (const auto& f : frames) failures += live.step(f, t += 0.04, out) != Status::ok;
     allocations = scope.allocations();
   }
   CHECK(failures == 0);

@@ -49,8 +49,9 @@ endif()
 if(NOT EXISTS ${OUT}/run/DONE)
   message(FATAL_ERROR "no DONE")
 endif()
-# The chosen frames are pyfeat_man's own (its choice on 72 frames: neutral 71, sadness 2).
-if(NOT out MATCHES "neutral frame 71 " OR NOT out MATCHES "sadness +frame 2 ")
+# The chosen rest frame is pyfeat_man's own (its choice on 72 frames: 15, the first of the
+# repeats: RestPose learns from the track's first 16384 frames, copies of the same 72).
+if(NOT out MATCHES "neutral frame 15 ")
   message(FATAL_ERROR "unexpected frame choice")
 endif()
 if(NOT out MATCHES "([0-9]+) frames \\(every ${STEP} of ${FRAMES} track lines")

@@ -16,6 +16,7 @@
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/live_transfer.hpp>
 #include <netsketch/pipeline/rest_pose.hpp>
 
 #include <algorithm>
@@ -56,7 +57,8 @@ const char* usage =
     "    [--database SRC ...] [--method follow|paper] [--neutral-frame auto|database|N]\n"
     "    [--expression-frames LABEL=F,...] [--levels 1,2,3] [--deformation offset|tps]\n"
     "    [--k auto|N] [--lambda auto|L] [--unexplained-motion U]\n"
-    "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--max-frames N] [--data DIR]\n"
+    "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--smoothing 0|1] [--fps F]\n"
+    "    [--max-frames N] [--data DIR]\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval; identities 1\n"
     "  to 100000); default the London pairs plus 40 ICT identities x the six basic expressions.\n"
     "  --method: follow (the default: level 1 carries the performer's displacement from the\n"
@@ -82,7 +84,11 @@ const char* usage =
     "  [0, 1e6]; 0 follows the feature points exactly but folds strokes where closed lips open.\n"
     "  --reapply-head-motion 1 puts the performer's head motion on the sketch; a frame whose head\n"
     "  is scaled beyond [1/4, 4] or moved more than 8 eye distances from the neutral frame's is\n"
-    "  then lost (the last good frame is repeated). --max-frames N (1 to 10^9): the first N track\n"
+    "  then lost. A lost frame's output is the last one held for 0.25 s, then eased to the\n"
+    "  target's neutral over 0.5 s; a returning face blends in over 0.2 s. --smoothing 1 (the\n"
+    "  default) filters the tracker's landmarks (One Euro, per face region; the report gives the\n"
+    "  jitter on still stretches against the unsmoothed output's and the lag); a frame's time is\n"
+    "  its frame number / --fps (default 25). --max-frames N (1 to 10^9): the first N track\n"
     "  lines only.\n"
     "  Batch: repeat --track, and --sketch with its --landmarks (paired in order). Every track x\n"
     "  sketch is a job; the jobs run in parallel on all cores, each into\n"
@@ -173,6 +179,8 @@ struct Request {
   std::vector<std::pair<std::string, FrameIndex>> known;  // --expression-frames LABEL=N
   std::string levels, deformation;
   netsketch::TransferSettings settings;
+  netsketch::LiveSettings live;  // --smoothing; a lost face is held, then eased to the neutral
+  double fps = 25;               // --fps: a frame's time is its number / fps
   bool fixed_k = false;  // --k N --lambda L (else level 2 selects them)
   long max_frames = 0;   // 0: every track line
   std::string frame_svgs;
@@ -260,6 +268,8 @@ struct Outcome {
   double largest_source_mouth = 0, largest_target_mouth = 0;
   long folded_frames = 0;  // level 3: frames whose sketch warp folds somewhere (-1: no level 3)
   double largest_lag = 0;  // level 3: the warp's largest feature-point lag / eye distance
+  std::optional<double> jitter_ratio;  // smoothing: still stretches' jitter over the unsmoothed
+  long smoothing_lag = 0;  // smoothing: frames of delay of the mouth opening (0 without)
 };
 
 /// The per-frame measures (docs/results.md, "Following the performer"), accumulated as the
@@ -328,11 +338,14 @@ struct ProgressLine {
 /// Runs the prepared transfer over every frame of the job, as the track file gives them, writing
 /// its files.
 template <typename Transfer>
-Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings, Report& report) {
+Outcome animate_all(const Job& job, const Request& r, Report& report) {
   const Performance& p = *job.performance;
   const auto start = Clock::now();
-  Transfer transfer;
-  transfer.prepare(job.inputs, settings);
+  netsketch::LiveTransfer<Transfer> transfer;
+  transfer.prepare(job.inputs, r.settings, r.live);
+  // The same transfer unsmoothed, for the smoothing's measures (not timed).
+  std::optional<Transfer> plain;
+  if (r.live.smoothing) plain.emplace(transfer.transfer());
   stop_if_asked();
   Outcome outcome;
   outcome.prepare_s = seconds_since(start);
@@ -345,13 +358,14 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   };
   animate::Writer writer(job.out, job.sketch, job.inputs.target_neutral, Transfer::renders, job.svgs,
                          animate::key_frames(p.neutral.line, known, p.frame_count, job.frame_step));
+  // Before the first good frame the target's neutral face is shown.
   auto out = transfer.make_output();
-  // Before the first good frame there is nothing to repeat: start from the target's neutral.
-  out.landmarks = job.inputs.target_neutral;
-  if constexpr (Transfer::renders) out.sketch_points = job.inputs.sketch_points;
+  auto plain_out = transfer.make_output();
   Measures measures;
+  animate::SmoothingCheck smoothing(
+      (job.inputs.target_neutral.col(45) - job.inputs.target_neutral.col(36)).norm());
   std::optional<animate::WarpCheck> warp;
-  if constexpr (Transfer::renders) warp.emplace(transfer.context());
+  if constexpr (Transfer::renders) warp.emplace(transfer.transfer().context());
   else outcome.folded_frames = -1;
   double step_seconds = 0;
   std::string first_failure;
@@ -369,20 +383,26 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
     ++outcome.frames;
     const long number = static_cast<long>(track.frame());
     const auto t0 = Clock::now();
-    const netsketch::Status s = transfer.step(frame, out);
+    netsketch::Status s = transfer.step(frame, double(number) / r.fps, out);
     step_seconds += seconds_since(t0);
+    // Frame numbers increase along a track; one that does not is a time that does not advance.
+    if (s == netsketch::Status::invalid_parameter)
+      throw std::runtime_error(formatted("--track: %s: frame %ld does not come after the frame before it",
+                                         p.path.string().c_str(), number));
     if (s != netsketch::Status::ok) {
       if (outcome.failed == 0) first_failure = formatted("frame %ld: %s", number, netsketch::to_string(s));
       if (!report.buffered() || outcome.failed < listed_failures)
-        report.err(formatted("frame %ld: %s (the last good frame is repeated)", number,
+        report.err(formatted("frame %ld: %s (the face is held, then eased to its neutral)", number,
                              netsketch::to_string(s)));
       ++outcome.failed;
     }
+    if (plain && plain->step(frame, plain_out) == netsketch::Status::ok && s == netsketch::Status::ok)
+      smoothing.add(out.landmarks, plain_out.landmarks);
     writer.frame(line, number, frame, out.landmarks, out.sketch_points);
-    measures.add(transfer.context(), frame, out.landmarks, job.inputs.target_neutral);
+    measures.add(transfer.transfer().context(), frame, out.landmarks, job.inputs.target_neutral);
     if (warp && s == netsketch::Status::ok) {
-      outcome.folded_frames += warp->folded_points(transfer.frame().face) > 0;
-      outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.frame().face));
+      outcome.folded_frames += warp->folded_points(transfer.transfer().frame().face) > 0;
+      outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.transfer().frame().face));
     }
     if (!report.buffered() && ((line + 1) % 50 == 0 || line + 1 == p.frame_count))
       progress.show(line + 1, p.frame_count);
@@ -397,17 +417,17 @@ Outcome animate_all(const Job& job, const netsketch::TransferSettings& settings,
   writer.finish();
   outcome.us_per_step = 1e6 * step_seconds / double(outcome.frames);
   measures.summarize(outcome);
+  if (plain) outcome.jitter_ratio = smoothing.jitter_ratio(), outcome.smoothing_lag = smoothing.lag();
   return outcome;
 }
 
 template <typename L1, typename L2>
 Outcome animate_levels(const Job& job, const Request& r, Report& report) {
   using L3 = RenderLevel<double>;
-  const netsketch::TransferSettings& s = r.settings;
-  if (r.levels == "1") return animate_all<HierarchicalTransfer<L1>>(job, s, report);
-  if (r.levels == "1,2") return animate_all<HierarchicalTransfer<L1, L2>>(job, s, report);
-  if (r.levels == "1,3") return animate_all<HierarchicalTransfer<L1, L3>>(job, s, report);
-  return animate_all<HierarchicalTransfer<L1, L2, L3>>(job, s, report);
+  if (r.levels == "1") return animate_all<HierarchicalTransfer<L1>>(job, r, report);
+  if (r.levels == "1,2") return animate_all<HierarchicalTransfer<L1, L2>>(job, r, report);
+  if (r.levels == "1,3") return animate_all<HierarchicalTransfer<L1, L3>>(job, r, report);
+  return animate_all<HierarchicalTransfer<L1, L2, L3>>(job, r, report);
 }
 
 /// --method and --deformation: the levels of the transfer.
@@ -452,7 +472,7 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
   const Outcome o = animate_method(job, r, report);
   const std::string of_lines = job.frame_step == 1 ? "" : formatted(" (every %ld of %ld track lines, "
       "and the source frames)", job.frame_step, job.performance->frame_count);
-  report.out(formatted("%ld frames%s, %ld repeated after a failed step; %.1f us per step (the "
+  report.out(formatted("%ld frames%s, %ld failed steps (the face held, then eased to its neutral); %.1f us per step (the "
                        "transfer alone)", o.frames, of_lines.c_str(), o.failed, o.us_per_step));
   report_following(report, "mouth opening (inner lips / eye distance)", o.mouth_opening);
   report_following(report, "mouth width (mouth corners / eye distance)", o.mouth_width);
@@ -461,12 +481,16 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
                        o.largest_source_mouth));
   report.out(formatted("identity distance (rigid points' RMS residual after a similarity / their "
                        "RMS radius): ours %.4f, Blanz %.4f", o.identity_ours, o.identity_blanz));
+  if (r.live.smoothing)
+    report.out("smoothing (One Euro, per region): jitter on still stretches " +
+               (o.jitter_ratio ? formatted("%.2f", *o.jitter_ratio) : std::string("undefined (no still stretch)")) +
+               formatted(" of the unsmoothed output's; the mouth opening lags by %ld frames", o.smoothing_lag));
   if (o.folded_frames >= 0)
     report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
                          "lag by at most %.4f eye distances", r.settings.sketch_regularization,
                          o.folded_frames, o.largest_lag));
   animate::write_file(job.out / animate::done_marker,
-                      formatted("netsketch-animate: complete: %ld frames, %ld repeated after a failed step\n",
+                      formatted("netsketch-animate: complete: %ld frames, %ld failed steps\n",
                                 o.frames, o.failed));
   report.out("wrote " + written_files(job));
   return o;
@@ -558,6 +582,8 @@ Request parse(int argc, char** argv) {
   r.deformation = options.get_choice("--deformation", "offset", {"offset", "tps"});
   const std::string k = options.get("--k", "auto"), lambda = options.get("--lambda", "auto");
   r.settings.reapply_head_motion = options.get_flag("--reapply-head-motion", false);
+  r.live.smoothing = options.get_flag("--smoothing", true);
+  r.fps = options.get_double("--fps", 25, 1e-3, 1e6);
   r.settings.sketch_regularization = options.get_double(
       "--sketch-smoothing", r.settings.sketch_regularization, 0, eval::ranges::max_lambda);
   r.max_frames = options.get_int("--max-frames", 0, 1, max_frames_limit);
@@ -879,11 +905,13 @@ void write_batch_csv(const std::vector<Job>& jobs, const std::vector<JobResult>&
   netsketch::CsvTable csv({"track", "sketch", "frames", "failed_steps", "mouth_correlation",
                            "identity_ours", "identity_blanz", "folded_frames", "largest_lag",
                            "us_per_step", "prepare_s", "mouth_amplitude", "width_correlation",
-                           "width_amplitude", "brow_correlation", "brow_amplitude", "status"});
+                           "width_amplitude", "brow_correlation", "brow_amplitude", "jitter_ratio",
+                           "smoothing_lag", "status"});
   csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
   csv.add_comment("status", "ok, or failed: why (the measures of a failed job are empty)");
   csv.add_comment("mouth_correlation", "empty when undefined: the source's or the target's mouth does not move (so for every correlation and amplitude)");
   csv.add_comment("method", r.method);
+  csv.add_comment("smoothing", r.live.smoothing ? "on (jitter_ratio: still stretches' jitter over the unsmoothed output's; smoothing_lag: frames)" : "off");
   csv.add_comment("levels", r.levels);
   csv.add_comment("deformation", r.deformation);
   csv.add_comment("sketch smoothing", examples::short_number(r.settings.sketch_regularization));
@@ -902,9 +930,10 @@ void write_batch_csv(const std::vector<Job>& jobs, const std::vector<JobResult>&
                              optional_field(o.mouth_width.correlation),
                              optional_field(o.mouth_width.amplitude),
                              optional_field(o.brow_height.correlation),
-                             optional_field(o.brow_height.amplitude)});
+                             optional_field(o.brow_height.amplitude), optional_field(o.jitter_ratio),
+                             o.smoothing_lag});
     else
-      row.resize(row.size() + 14, netsketch::CsvField(""));
+      row.resize(row.size() + 16, netsketch::CsvField(""));
     row.emplace_back(results[i].status);
     csv.add_row(std::move(row));
   }

@@ -7,6 +7,7 @@
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/model/example_database.hpp>
+#include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
 #include <algorithm>
@@ -107,6 +108,60 @@ inline Face blanz_transfer(const Face& frame, const Face& first, const Face& tar
                        (first.col(45) - first.col(36)).norm();
   return target_neutral + ratio * (aligned - first);
 }
+
+/// How the smoothing trades jitter for lag, from each frame's smoothed and unsmoothed output
+/// (the target's landmarks), as the frames pass (no series is kept):
+/// - jitter: the mean squared second difference of the smoothed output over the unsmoothed's, on
+///   still stretches (frames where the unsmoothed output moved less than `still` eye distances,
+///   RMS over the landmarks, since the frame before): there a second difference is noise;
+/// - lag: the shift k in [0, max_lag] frames that best correlates the smoothed mouth opening with
+///   the unsmoothed one k frames earlier (the mouth moves fastest and most).
+class SmoothingCheck {
+ public:
+  static constexpr int max_lag = 6;
+
+  SmoothingCheck(double eye_distance, double still = 0.01) : iod_(eye_distance), still_(still) {}
+
+  void add(const Face& smoothed, const Face& plain) {
+    if (seen_ >= 2) {
+      const double speed = std::sqrt((plain - plain1_).squaredNorm() / double(plain.cols())) / iod_;
+      if (speed < still_) {
+        smoothed_energy_ += (smoothed - 2 * smoothed1_ + smoothed2_).squaredNorm();
+        plain_energy_ += (plain - 2 * plain1_ + plain2_).squaredNorm();
+      }
+    }
+    if (seen_ >= 1) smoothed2_ = smoothed1_, plain2_ = plain1_;
+    smoothed1_ = smoothed, plain1_ = plain;
+    const double open = netsketch::measure_face(smoothed).mouth_opening;
+    opening_[seen_ % (max_lag + 1)] = netsketch::measure_face(plain).mouth_opening;
+    for (int k = 0; k <= max_lag && k <= seen_; ++k)
+      shifted_[k].add(opening_[(seen_ - k) % (max_lag + 1)], open);
+    ++seen_;
+  }
+
+  /// Nothing when no still stretch had unsmoothed jitter.
+  std::optional<double> jitter_ratio() const {
+    if (!(plain_energy_ > 0)) return std::nullopt;
+    return smoothed_energy_ / plain_energy_;
+  }
+
+  /// The best shift (0 when the mouth does not move).
+  long lag() const {
+    long best = 0;
+    double best_r = -2;
+    for (int k = 0; k <= max_lag; ++k)
+      if (const auto r = shifted_[k].value(); r && *r > best_r) best_r = *r, best = k;
+    return best;
+  }
+
+ private:
+  double iod_, still_;
+  long seen_ = 0;
+  Face smoothed1_, smoothed2_, plain1_, plain2_;
+  double smoothed_energy_ = 0, plain_energy_ = 0;
+  double opening_[max_lag + 1] = {};
+  Correlation shifted_[max_lag + 1];
+};
 
 /// Does level 3's warp fold the sketch? The warp's Jacobian determinant at every stroke point, by
 /// central differences through a spline built like RenderLevel's (the target's neutral feature
