@@ -22,7 +22,7 @@ TEST_CASE("core/one_euro_filter: a still input passes unchanged, the first sampl
 }
 
 TEST_CASE("core/one_euro_filter: one step is the low-pass at the cutoff the speed gives") {
-  const double dt = 0.04, pi = 3.14159265358979323846;
+  const double dt = 0.04, half_turn = 3.14159265358979323846;
   for (double beta : {0.0, 5.0}) {
     CAPTURE(beta);
     OneEuroFilter<double> f(1, 2.0);  // unit: 2 (a speed of 25 px/s is 12.5 units/s)
@@ -31,7 +31,7 @@ TEST_CASE("core/one_euro_filter: one step is the low-pass at the cutoff the spee
     REQUIRE(f.filter(x, 0.0, out) == Status::ok);
     x << 1, 0;
     REQUIRE(f.filter(x, dt, out) == Status::ok);
-    const auto alpha = [&](double fc) { return 1 / (1 + 1 / (2 * pi * fc * dt)); };
+    const auto alpha = [&](double fc) { return 1 / (1 + 1 / (2 * half_turn * fc * dt)); };
     const double speed = alpha(1.0) * (1 / dt);  // the low-passed derivative
     const double expected = alpha(1.0 + beta * speed / 2.0);
     CHECK(out(0) == doctest::Approx(expected).epsilon(1e-14));

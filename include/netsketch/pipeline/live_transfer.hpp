@@ -63,14 +63,15 @@ class LiveTransfer {
         (in.source_neutral.col(layout.eye_corners[1]) - in.source_neutral.col(layout.eye_corners[0])).norm());
     filter_.resize(layout.point_count, iod);
     for (Eigen::Index j = 0; j < layout.point_count; ++j) filter_.set(j, live.smoothing_default);
-    for (const auto& [name, s] : live.region_smoothing) {
+    for (const auto& region : live.region_smoothing) {
+      const std::string& name = region.first;  // a named variable: lambdas cannot capture bindings
       const auto c = std::find_if(layout.components.begin(), layout.components.end(),
                                   [&](const Component& comp) { return comp.name == name; });
       if (c == layout.components.end())
         detail::raise_invalid_argument("region_smoothing: the layout '" + layout.name +
                                            "' has no component '" + name + "'",
                                        Status::invalid_parameter);
-      for (int p : c->points) filter_.set(p, s);
+      for (int p : c->points) filter_.set(p, region.second);
     }
     smoothed_.setZero(2, layout.point_count);
     raw_ = transfer_.make_output();
