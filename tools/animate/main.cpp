@@ -529,6 +529,12 @@ void check_request(Request& r, const examples::Options& options, const std::stri
   if (r.method == "follow" && !r.known.empty())
     throw std::invalid_argument("--expression-frames: level 1's known expressions of --method paper, "
                                 "but --method is follow (it needs none)");
+  if (options.has("--unexplained-motion") && r.method != "follow")
+    throw std::invalid_argument("--unexplained-motion: level 2 of --method follow, but --method is " +
+                                r.method);
+  if (options.has("--unexplained-motion") && r.levels.find('2') == std::string::npos)
+    throw std::invalid_argument("--unexplained-motion: level 2's, but --levels " + r.levels +
+                                " has no level 2");
   if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
     throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
                                 " has no level 2");
