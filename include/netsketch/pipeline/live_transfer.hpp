@@ -85,6 +85,7 @@ class LiveTransfer {
     shown_ = neutral_;
     state_ = State::lost;  // nothing tracked yet: the neutral face is shown ...
     lost_since_ = -INFINITY;  // ... as if lost long ago
+    last_time_ = -INFINITY;   // a prepared-again transfer starts a new clock
   }
 
   Output make_output() const { return neutral_; }
