@@ -11,6 +11,7 @@
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/live_transfer.hpp>
 
 #include <optional>
 #include <vector>
@@ -76,6 +77,32 @@ void BM_Step(benchmark::State& state) {
   state.counters["stroke_points"] = double(data.inputs.sketch_points.cols());
 }
 
+// The same per-frame path through LiveTransfer: the tracker's landmarks smoothed (One Euro per
+// region) before the transfer, 25 frames a second.
+template <typename Transfer>
+void BM_LiveStep(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  netsketch::LiveTransfer<Transfer> live;
+  netsketch::TransferSettings settings;
+  settings.select_component_parameters = false;
+  live.prepare(data.inputs, settings);
+  auto out = live.make_output();
+  std::size_t f = 0;
+  double time = 0;
+  for (auto _ : state) {
+    const netsketch::Status s = live.step(data.frames[f], time += 0.04, out);
+    if (s != netsketch::Status::ok) {
+      state.SkipWithError(netsketch::to_string(s));
+      break;
+    }
+    benchmark::DoNotOptimize(out.landmarks.data());
+    benchmark::DoNotOptimize(out.sketch_points.data());
+    benchmark::ClobberMemory();
+    f = (f + 1) % data.frames.size();
+  }
+}
+
 template <typename S>
 using L1 = netsketch::StructureLevel<S>;
 template <typename S>
@@ -94,6 +121,7 @@ BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>>)->Unit(
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_LiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>, L2<float>, L3<float>>)->Unit(benchmark::kMicrosecond);
 
