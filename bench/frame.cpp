@@ -52,18 +52,12 @@ struct Data {
   }
 };
 
-template <typename Transfer>
-void BM_Step(benchmark::State& state) {
-  using S = typename Transfer::Scalar;
-  const Data<S>& data = Data<S>::get();
-  Transfer transfer;
-  netsketch::TransferSettings settings;
-  settings.select_component_parameters = false;  // prepare() cost is not measured here
-  transfer.prepare(data.inputs, settings);
-  auto out = transfer.make_output();
+// The timed loop: `step(frame, out)` over the Pexels frames, cycled.
+template <typename S, typename Output, typename Step>
+void time_steps(benchmark::State& state, const Data<S>& data, Output& out, Step step) {
   std::size_t f = 0;
   for (auto _ : state) {
-    const netsketch::Status s = transfer.step(data.frames[f], out);
+    const netsketch::Status s = step(data.frames[f], out);
     if (s != netsketch::Status::ok) {
       state.SkipWithError(netsketch::to_string(s));
       break;
@@ -73,6 +67,22 @@ void BM_Step(benchmark::State& state) {
     benchmark::ClobberMemory();
     f = (f + 1) % data.frames.size();
   }
+}
+
+netsketch::TransferSettings bench_settings() {
+  netsketch::TransferSettings settings;
+  settings.select_component_parameters = false;  // prepare() cost is not measured here
+  return settings;
+}
+
+template <typename Transfer>
+void BM_Step(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  Transfer transfer;
+  transfer.prepare(data.inputs, bench_settings());
+  auto out = transfer.make_output();
+  time_steps(state, data, out, [&](const auto& frame, auto& o) { return transfer.step(frame, o); });
   state.counters["known"] = double(data.inputs.expression_labels.size());
   state.counters["stroke_points"] = double(data.inputs.sketch_points.cols());
 }
@@ -84,23 +94,10 @@ void BM_LiveStep(benchmark::State& state) {
   using S = typename Transfer::Scalar;
   const Data<S>& data = Data<S>::get();
   netsketch::LiveTransfer<Transfer> live;
-  netsketch::TransferSettings settings;
-  settings.select_component_parameters = false;
-  live.prepare(data.inputs, settings);
+  live.prepare(data.inputs, bench_settings());
   auto out = live.make_output();
-  std::size_t f = 0;
   double time = 0;
-  for (auto _ : state) {
-    const netsketch::Status s = live.step(data.frames[f], time += 0.04, out);
-    if (s != netsketch::Status::ok) {
-      state.SkipWithError(netsketch::to_string(s));
-      break;
-    }
-    benchmark::DoNotOptimize(out.landmarks.data());
-    benchmark::DoNotOptimize(out.sketch_points.data());
-    benchmark::ClobberMemory();
-    f = (f + 1) % data.frames.size();
-  }
+  time_steps(state, data, out, [&](const auto& frame, auto& o) { return live.step(frame, time += 0.04, o); });
 }
 
 template <typename S>

@@ -14,10 +14,15 @@
 
 using netsketch_test::NoAllocationScope;
 
-TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, all three levels", S, float, double) {
-  // Offset F_i in level 2 (the default); TPS F_i only changes prepare().
+namespace {
+
+// Steps a prepared transfer over every 47th Pexels frame, a lost face and an engine's interleaved
+// buffer inside one NoAllocationScope: every status as expected, no allocation.
+template <typename Transfer>
+void expect_steps_allocate_nothing() {
+  using S = typename Transfer::Scalar;
   using namespace netsketch;
-  HierarchicalTransfer<StructureLevel<S>, ComponentLevel<Offset<S>>, RenderLevel<S>> transfer;
+  Transfer transfer;
   TransferSettings settings;
   settings.select_component_parameters = false;
   transfer.prepare(netsketch_test::pipeline_inputs<S>(), settings);
@@ -43,29 +48,20 @@ TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, all three levels", S,
   CHECK(allocations == 0);
 }
 
+}  // namespace
+
+TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, all three levels", S, float, double) {
+  // Offset F_i in level 2 (the default); TPS F_i only changes prepare().
+  using namespace netsketch;
+  expect_steps_allocate_nothing<
+      HierarchicalTransfer<StructureLevel<S>, ComponentLevel<Offset<S>>, RenderLevel<S>>>();
+}
+
 TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, the following transfer", S, float, double) {
   // DisplacementLevel, ComponentRefinementLevel (rest pairs, unexplained motion kept), RenderLevel.
   using namespace netsketch;
-  HierarchicalTransfer<DisplacementLevel<S>, ComponentRefinementLevel<Offset<S>>, RenderLevel<S>> transfer;
-  TransferSettings settings;
-  settings.select_component_parameters = false;
-  transfer.prepare(netsketch_test::pipeline_inputs<S>(), settings);
-  auto out = transfer.make_output();
-  std::vector<Eigen::Matrix<S, 2, Eigen::Dynamic>> frames;
-  for (Eigen::Index f = 0; f < netsketch_test::pexels().size(); f += 47)
-    frames.push_back(netsketch_test::pexels().shape(f).cast<S>());
-  auto lost = frames[0];
-  lost(0, 0) = std::numeric_limits<S>::quiet_NaN();
-  int failures = 0;
-  std::size_t allocations = 0;
-  {
-    NoAllocationScope scope;
-    for (const auto& f : frames) failures += transfer.step(f, out) != Status::ok;
-    failures += transfer.step(lost, out) != Status::non_finite_input;
-    allocations = scope.allocations();
-  }
-  CHECK(failures == 0);
-  CHECK(allocations == 0);
+  expect_steps_allocate_nothing<HierarchicalTransfer<DisplacementLevel<S>,
+                                                     ComponentRefinementLevel<Offset<S>>, RenderLevel<S>>>();
 }
 
 TEST_CASE("no_malloc: LiveTransfer::step and lost: smoothing, a lost face eased, its return") {

@@ -75,7 +75,6 @@ class LiveTransfer {
     }
     smoothed_.setZero(2, layout.point_count);
     raw_ = transfer_.make_output();
-    shown_ = raw_;
     held_ = raw_;
     neutral_ = raw_;
     neutral_.landmarks = in.target_neutral;
