@@ -17,7 +17,8 @@
 # London sketch. Fails (non-zero exit) on any crash, leak, timeout, sanitizer report or broken
 # invariant; the input that caused it is kept in build-fuzz/artifacts/ (see docs/data.md for how
 # to replay it). Environment: NETSKETCH_FUZZ_BUILD (build directory, default build-fuzz),
-# NETSKETCH_JOBS (parallel compile jobs and fuzzing processes, default nproc).
+# NETSKETCH_JOBS (parallel compile jobs and fuzzing processes, default nproc), NETSKETCH_FUZZ_TARGETS
+# (a space-separated subset of the targets, default all; a campaign can then run reader by reader).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mode=short
@@ -34,7 +35,14 @@ esac
 data=${NETSKETCH_DATA:-$root/data}
 build=${NETSKETCH_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${NETSKETCH_JOBS:-$(nproc 2>/dev/null || echo 2)}
-targets=(pts track tem ict database_spec sketch_svg)
+all_targets=(pts track tem ict database_spec sketch_svg)
+read -r -a targets <<< "${NETSKETCH_FUZZ_TARGETS:-${all_targets[*]}}"
+for t in "${targets[@]}"; do
+  case " ${all_targets[*]} " in
+    *" $t "*) ;;
+    *) echo "fuzz: NETSKETCH_FUZZ_TARGETS: unknown target '$t' (expected some of: ${all_targets[*]})" >&2; exit 2 ;;
+  esac
+done
 kept="$root/fuzz/corpus"
 
 "$root/scripts/install-deps.sh"
@@ -57,7 +65,7 @@ cmake --build "$build" -j "$jobs"
 # --- seed corpora, rebuilt every run from the data (the corpora proper are kept) --------------
 seeds="$build/seeds"
 rm -rf "$seeds"
-for t in "${targets[@]}"; do mkdir -p "$seeds/$t" "$build/corpus/$t"; done
+for t in "${all_targets[@]}"; do mkdir -p "$seeds/$t" "$build/corpus/$t"; done
 mkdir -p "$build/artifacts" "$build/logs"
 
 for id in 001 042; do
