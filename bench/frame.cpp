@@ -100,6 +100,26 @@ void BM_LiveStep(benchmark::State& state) {
   time_steps(state, data, out, [&](const auto& frame, auto& o) { return live.step(frame, time += 0.04, o); });
 }
 
+// Live calibration: the rest pose replaced (HierarchicalTransfer::recalibrate), cycling through
+// the Pexels frames as the new rest pose. One call per frame at most, when the performer asks.
+template <typename Transfer>
+void BM_Recalibrate(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  Transfer transfer;
+  transfer.prepare(data.inputs, bench_settings());
+  std::size_t f = 0;
+  for (auto _ : state) {
+    const netsketch::Status s = transfer.recalibrate(data.frames[f]);
+    if (s != netsketch::Status::ok) {
+      state.SkipWithError(netsketch::to_string(s));
+      break;
+    }
+    benchmark::ClobberMemory();
+    f = (f + 1) % data.frames.size();
+  }
+}
+
 template <typename S>
 using L1 = netsketch::StructureLevel<S>;
 template <typename S>
@@ -119,6 +139,7 @@ BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L3<double>>)->Unit(
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_LiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Recalibrate, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>, L2<float>, L3<float>>)->Unit(benchmark::kMicrosecond);
 

@@ -9,6 +9,7 @@
 #                                 track and sketch_svg targets taking inputs up to 1 MiB (the
 #                                 others stay at libFuzzer's 4096 bytes); prints and writes
 #                                 build-fuzz/campaign.md (execs, coverage, corpus, findings)
+#   scripts/fuzz.sh --build       only builds the targets (CI builds them beside scripts/test.sh)
 #   scripts/fuzz.sh --merge       minimises build-fuzz/corpus/<target> together with
 #                                 fuzz/corpus/<target> back into fuzz/corpus/<target> (commit it)
 # The working corpora in build-fuzz/corpus/ grow across runs, so a run starts where the last one
@@ -28,6 +29,7 @@ case "${1:-}" in
   --long) mode=long; execs=${2:-$execs}
           [[ "$execs" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz: --long EXECS: expected a positive integer, got '$execs'" >&2; exit 2; } ;;
   --merge) mode=merge ;;
+  --build) mode=build ;;
   "") ;;
   *) seconds=$1
      [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "usage: scripts/fuzz.sh [SECONDS per target, a positive integer] | --long [EXECS] | --merge" >&2; exit 2; } ;;
@@ -61,6 +63,7 @@ done
 
 cmake -S "$root/fuzz" -B "$build" -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
 cmake --build "$build" -j "$jobs"
+[ "$mode" = build ] && exit 0
 
 # --- seed corpora, rebuilt every run from the data (the corpora proper are kept) --------------
 seeds="$build/seeds"

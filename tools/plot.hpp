@@ -90,4 +90,68 @@ inline void save_line_plot(const std::filesystem::path& file, const std::string&
   svg.save(file);
 }
 
+/// One panel of a stacked time plot: its own y range (from the data, zero included) and label.
+struct Panel {
+  std::string y_label;
+  std::vector<Series> series;  // drawn as lines, without dots (many points)
+};
+
+/// Panels stacked over one shared x axis (e.g. frames): each with its own y range, a zero line
+/// and a legend. Returns the document (the caller saves it, e.g. through an atomic writer).
+inline netsketch::SvgDocument stacked_plot(const std::string& title, const std::string& x_label,
+                                           const std::vector<Panel>& panels) {
+  const double width = 900, left = 70, right = 150, top = 40, bottom = 50, panel_h = 200, gap = 30;
+  const double height = top + bottom + double(panels.size()) * (panel_h + gap) - gap;
+  const double pw = width - left - right;
+  double x_lo = 1e300, x_hi = -1e300;
+  for (const Panel& panel : panels)
+    for (const Series& s : panel.series)
+      for (double x : s.x) x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+  if (x_lo > x_hi) x_lo = 0, x_hi = 1;
+  if (x_hi == x_lo) x_hi = x_lo + 1;
+  const auto X = [&](double x) { return left + (x - x_lo) / (x_hi - x_lo) * pw; };
+  netsketch::SvgDocument svg(width, height);
+  netsketch::SvgStyle paper = netsketch::SvgStyle::line("none", 0);
+  paper.fill = "white";
+  svg.rect(0, 0, width, height, paper);
+  svg.text(left, 24, title, 15);
+  const auto grid = netsketch::SvgStyle::line("#dddddd", 1);
+  const auto axis = netsketch::SvgStyle::line("#333333", 1.2);
+  const std::vector<double> x_ticks = nice_ticks(x_lo, x_hi, 10);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const Panel& panel = panels[k];
+    const double y0 = top + double(k) * (panel_h + gap);
+    double lo = 0, hi = 0;
+    for (const Series& s : panel.series)
+      for (double y : s.y)
+        if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
+    if (hi - lo < 1e-12) hi = lo + 1;
+    const std::vector<double> ticks = nice_ticks(lo, hi, 4);
+    const auto Y = [&](double y) { return y0 + panel_h - (y - lo) / (hi - lo) * panel_h; };
+    for (double t : ticks) {
+      svg.line(left, Y(t), left + pw, Y(t), t == 0 ? axis : grid);
+      svg.text(left - 8, Y(t) + 4, tick_label(t), 11, "end");
+    }
+    for (double t : x_ticks) svg.line(X(t), y0, X(t), y0 + panel_h, grid);
+    svg.line(left, y0, left, y0 + panel_h, axis);
+    svg.text(left, y0 - 6, panel.y_label, 12);
+    double legend_y = y0 + 10;
+    for (const Series& s : panel.series) {
+      Eigen::Matrix2Xd points(2, static_cast<Eigen::Index>(s.x.size()));
+      for (std::size_t i = 0; i < s.x.size(); ++i)
+        points.col(static_cast<Eigen::Index>(i)) << X(s.x[i]), Y(s.y[i]);
+      const auto style = netsketch::SvgStyle::line(s.color, 1.5, 1.0, s.dashed ? "6 4" : "");
+      svg.polyline(points, false, style);
+      svg.line(left + pw + 15, legend_y, left + pw + 40, legend_y, style);
+      svg.text(left + pw + 46, legend_y + 4, s.name, 12);
+      legend_y += 20;
+    }
+  }
+  const double bottom_y = top + double(panels.size()) * (panel_h + gap) - gap;
+  for (double t : x_ticks) svg.text(X(t), bottom_y + 18, tick_label(t), 11, "middle");
+  svg.line(left, bottom_y, left + pw, bottom_y, axis);
+  svg.text(left + pw / 2, height - 12, x_label, 12, "middle");
+  return svg;
+}
+
 }  // namespace tools

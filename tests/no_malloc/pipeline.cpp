@@ -64,13 +64,17 @@ TEST_CASE_TEMPLATE("no_malloc: HierarchicalTransfer::step, the following transfe
                                                      ComponentRefinementLevel<Offset<S>>, RenderLevel<S>>>();
 }
 
-TEST_CASE("no_malloc: LiveTransfer::step and lost: smoothing, a lost face eased, its return") {
+TEST_CASE("no_malloc: LiveTransfer::step, lost and recalibrate: smoothing, a lost face eased, its return") {
   using namespace netsketch;
   LiveTransfer<HierarchicalTransfer<DisplacementLevel<double>, ComponentRefinementLevel<Offset<double>>,
                                     RenderLevel<double>>>
       live;
   TransferSettings settings;
   settings.select_component_parameters = false;
+  // Expression gains: damped brows, an exaggerated (clamped) mouth.
+  settings.component_motion.push_back({"mouth", std::nullopt, 1.5});
+  for (ComponentMotion& m : settings.component_motion)
+    if (m.component == "right_brow" || m.component == "left_brow") m.gain = 0.8;
   live.prepare(netsketch_test::pipeline_inputs<double>(), settings);
   auto out = live.make_output();
   std::vector<Eigen::Matrix2Xd> frames;
@@ -86,6 +90,9 @@ TEST_CASE("no_malloc: LiveTransfer::step and lost: smoothing, a lost face eased,
     for (const auto& f : frames) failures += live.step(f, t += 0.04, out) != Status::ok;
     for (int i = 0; i < 30; ++i) failures += live.step(gone, t += 0.04, out) != Status::non_finite_input;
     failures += live.lost(t += 0.04, out) != Status::ok;
+    for (const auto& f : frames) failures += live.step(f, t += 0.04, out) != Status::ok;
+    failures += live.recalibrate(frames[5]) != Status::ok;
+    failures += live.recalibrate(gone) != Status::non_finite_input;
     for (const auto& f : frames) failures += live.step(f, t += 0.04, out) != Status::ok;
     allocations = scope.allocations();
   }

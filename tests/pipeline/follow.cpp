@@ -131,7 +131,8 @@ TEST_CASE("pipeline/component_refinement_level: unexplained_motion 1 gives level
   level1.prepare(in, follow_settings(0));
   FollowL12 all_kept;
   netsketch::TransferSettings keep_all = follow_settings(1);
-  keep_all.identity_components.clear();
+  keep_all.component_motion.clear();
+  keep_all.hold_stable_points = false;
   all_kept.prepare(in, keep_all);
   auto a = level1.make_output();
   auto b = all_kept.make_output();
@@ -141,7 +142,7 @@ TEST_CASE("pipeline/component_refinement_level: unexplained_motion 1 gives level
     REQUIRE(all_kept.step(track.shape(f), b) == Status::ok);
     CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-9);
   }
-  // With the default identity components, the contour and the nose are NET's alone.
+  // With the default component_motion, the contour and the nose are NET's alone.
   FollowL12 identity_kept;
   identity_kept.prepare(in, follow_settings(1));
   auto c = identity_kept.make_output();
@@ -149,17 +150,155 @@ TEST_CASE("pipeline/component_refinement_level: unexplained_motion 1 gives level
   REQUIRE(all_kept.step(track.shape(211), b) == Status::ok);
   CHECK((c.landmarks.leftCols(17) - b.landmarks.leftCols(17)).cwiseAbs().maxCoeff() > 1e-3);
   CHECK((c.landmarks.middleCols(48, 20) - b.landmarks.middleCols(48, 20)).cwiseAbs().maxCoeff() < 1e-9);
-  netsketch::TransferSettings unknown = follow_settings(0.5);
-  unknown.identity_components = {"ears"};
-  FollowL12 u;
-  CHECK(netsketch_test::message_of([&] { u.prepare(in, unknown); }, Status::invalid_parameter)
-            .find("identity_components: the layout 'ibug68' has no component 'ears'") != std::string::npos);
+  // hold_stable_points: the nose bridge and the eye corners are NET's alone, the rest level 1's.
+  netsketch::TransferSettings held = keep_all;
+  held.hold_stable_points = true;
+  netsketch::TransferSettings net_only = follow_settings(0);
+  net_only.component_motion.clear();
+  net_only.hold_stable_points = false;
+  FollowL12 stable_held, net_alone;
+  stable_held.prepare(in, held);
+  net_alone.prepare(in, net_only);
+  auto h = stable_held.make_output(), n = net_alone.make_output();
+  REQUIRE(stable_held.step(track.shape(211), h) == Status::ok);
+  REQUIRE(net_alone.step(track.shape(211), n) == Status::ok);
+  for (int p = 0; p < 68; ++p) {
+    const bool stable = p == 27 || p == 28 || p == 29 || p == 30 || p == 36 || p == 39 || p == 42 || p == 45;
+    CAPTURE(p);
+    CHECK((h.landmarks.col(p) - (stable ? n : b).landmarks.col(p)).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  const auto prepare_error = [&](const std::vector<netsketch::ComponentMotion>& motion) {
+    netsketch::TransferSettings s = follow_settings(0.5);
+    s.component_motion = motion;
+    FollowL12 t;
+    return netsketch_test::message_of([&] { t.prepare(in, s); }, Status::invalid_parameter);
+  };
+  CHECK(prepare_error({{"ears", 0.0, 1}}).find("component_motion: the layout 'ibug68' has no component 'ears'") !=
+        std::string::npos);
+  CHECK(prepare_error({{"mouth", 0.0, 1}, {"mouth", 1.0, 1}}).find("component 'mouth' is given twice") !=
+        std::string::npos);
+  CHECK(prepare_error({{"mouth", 1.5, 1}}).find("component_motion 'mouth': unexplained_motion: expected a value in [0, 1], got 1.5") !=
+        std::string::npos);
+  for (double bad_gain : {-1.0, std::nan(""), HUGE_VAL})
+    CHECK(prepare_error({{"mouth", std::nullopt, bad_gain}}).find("component_motion 'mouth': gain: expected a finite value >= 0") !=
+          std::string::npos);
   for (double bad : {-0.1, 1.5, std::nan("")}) {
     FollowL12 t;
     CHECK(netsketch_test::message_of([&] { t.prepare(in, follow_settings(bad)); },
                                      Status::invalid_parameter)
               .find("unexplained_motion: expected a value in [0, 1]") != std::string::npos);
   }
+}
+
+TEST_CASE("pipeline/hierarchical_transfer: recalibrate is a transfer prepared with that rest pose") {
+  // Oracle: prepared with frame 12 as the performer's neutral, then recalibrated to frame 400,
+  // the transfer gives what one prepared with frame 400 gives, on every frame.
+  const auto& track = netsketch_test::pexels();
+  auto in = netsketch_test::pipeline_inputs();
+  in.source_neutral = track.shape(12);
+  FollowL12 live;
+  live.prepare(in, follow_settings(0.5));
+  auto in400 = in;
+  in400.source_neutral = track.shape(400);
+  FollowL12 fresh;
+  fresh.prepare(in400, follow_settings(0.5));
+  auto a = live.make_output(), b = fresh.make_output();
+  REQUIRE(live.step(track.shape(300), a) == Status::ok);
+  const Face before = a.landmarks;
+  REQUIRE(live.recalibrate(track.shape(400)) == Status::ok);
+  for (Eigen::Index f = 0; f < track.size(); f += 97) {
+    REQUIRE(live.step(track.shape(f), a) == Status::ok);
+    REQUIRE(fresh.step(track.shape(f), b) == Status::ok);
+    CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  // The new rest pose gives the target's own neutral; the old one no longer does.
+  REQUIRE(live.step(track.shape(400), a) == Status::ok);
+  CHECK((a.landmarks - in.target_neutral).cwiseAbs().maxCoeff() < 1e-6);
+  // A bad rest pose is refused and changes nothing.
+  Face nan_face = track.shape(300);
+  nan_face(1, 40) = std::nan("");
+  Face collapsed = track.shape(300);
+  collapsed.col(45) = collapsed.col(36);
+  CHECK(live.recalibrate(nan_face) == Status::non_finite_input);
+  CHECK(live.recalibrate(collapsed) == Status::degenerate_input);
+  CHECK(live.recalibrate(Face(track.shape(300).leftCols(67))) == Status::size_mismatch);
+  REQUIRE(live.step(track.shape(300), a) == Status::ok);
+  REQUIRE(fresh.step(track.shape(300), b) == Status::ok);
+  CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK((a.landmarks - before).cwiseAbs().maxCoeff() > 1e-3);
+  FollowL12 unprepared;
+  CHECK(unprepared.recalibrate(track.shape(0)) == Status::not_initialized);
+}
+
+TEST_CASE("pipeline/component_refinement_level: a component's own share of unexplained motion") {
+  // Globally NET alone, the mouth all kept: the mouth is level 1's, the eyes NET's alone.
+  const auto in = netsketch_test::pipeline_inputs();
+  FollowL1 level1;
+  level1.prepare(in, follow_settings(0));
+  netsketch::TransferSettings mouth_kept = follow_settings(0);
+  mouth_kept.component_motion = {{"mouth", 1.0, 1}};
+  FollowL12 mixed, net_alone;
+  mixed.prepare(in, mouth_kept);
+  netsketch::TransferSettings none = follow_settings(0);
+  none.component_motion.clear();
+  net_alone.prepare(in, none);
+  auto a = level1.make_output(), b = mixed.make_output(), c = net_alone.make_output();
+  const auto& track = netsketch_test::pexels();
+  for (Eigen::Index f = 50; f < track.size(); f += 150) {
+    REQUIRE(level1.step(track.shape(f), a) == Status::ok);
+    REQUIRE(mixed.step(track.shape(f), b) == Status::ok);
+    REQUIRE(net_alone.step(track.shape(f), c) == Status::ok);
+    CHECK((a.landmarks.middleCols(48, 20) - b.landmarks.middleCols(48, 20)).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((c.landmarks.middleCols(36, 12) - b.landmarks.middleCols(36, 12)).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((c.landmarks.middleCols(48, 20) - b.landmarks.middleCols(48, 20)).cwiseAbs().maxCoeff() > 1e-3);
+  }
+}
+
+TEST_CASE("pipeline/component_refinement_level: expression gain damps and exaggerates, clamped to the examples' reach") {
+  const auto in = netsketch_test::pipeline_inputs();
+  const auto with_mouth_gain = [&](double gain) {
+    netsketch::TransferSettings s = follow_settings(0.5);
+    s.component_motion.push_back({"mouth", std::nullopt, gain});
+    return s;
+  };
+  FollowL12 plain, still, half, triple;
+  plain.prepare(in, with_mouth_gain(1));
+  still.prepare(in, with_mouth_gain(0));
+  half.prepare(in, with_mouth_gain(0.5));
+  triple.prepare(in, with_mouth_gain(3));
+  // The mouth's example reach, from the level itself: positive and the same for every gain.
+  const auto& reach = triple.level<1>().example_reach();
+  REQUIRE(reach.size() == 7);
+  const double mouth_reach = reach[5];  // iBUG 68's components: eyes, brows, nose, mouth, contour
+  CHECK(mouth_reach > 0);
+  CHECK(plain.level<1>().example_reach()[5] == mouth_reach);
+  auto p = plain.make_output(), z = still.make_output(), h = half.make_output(), t = triple.make_output();
+  // The target's neutral in its own pixels: the transfer's output for the rest frame.
+  const Face neutral_mouth = in.target_neutral.middleCols(48, 20);
+  const auto& track = netsketch_test::pexels();
+  const double canonical_scale = plain.context().target_canonical.scale();
+  int clamped = 0, unclamped = 0;
+  for (Eigen::Index f = 0; f < track.size(); f += 23) {
+    REQUIRE(plain.step(track.shape(f), p) == Status::ok);
+    REQUIRE(still.step(track.shape(f), z) == Status::ok);
+    REQUIRE(half.step(track.shape(f), h) == Status::ok);
+    REQUIRE(triple.step(track.shape(f), t) == Status::ok);
+    const Face d1 = p.landmarks.middleCols(48, 20) - neutral_mouth;
+    // Other components do not see the mouth's gain.
+    CHECK((t.landmarks.leftCols(48) - p.landmarks.leftCols(48)).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((z.landmarks.middleCols(48, 20) - neutral_mouth).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((h.landmarks.middleCols(48, 20) - (neutral_mouth + 0.5 * d1)).cwiseAbs().maxCoeff() < 1e-9);
+    // Gain 3: along the ungained motion, 3 times as far unless that passes the reach.
+    const double moved = d1.norm() * canonical_scale;  // canonical units
+    const double expected = std::min(3 * moved, std::max(moved, mouth_reach));
+    const Face d3 = t.landmarks.middleCols(48, 20) - neutral_mouth;
+    CHECK(d3.norm() * canonical_scale == doctest::Approx(expected).epsilon(1e-9));
+    CHECK((d3 - d1 * (d3.norm() / std::max(d1.norm(), 1e-300))).cwiseAbs().maxCoeff() < 1e-9);
+    (3 * moved > std::max(moved, mouth_reach) ? clamped : unclamped) += 1;
+  }
+  // Both sides of the clamp were reached on the track.
+  CHECK(clamped > 0);
+  CHECK(unclamped > 0);
 }
 
 TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer better than the paper's transfer") {

@@ -112,6 +112,37 @@ TEST_CASE("pipeline/live_transfer: a lost face is held, eased to the neutral, an
   CHECK(live.lost(t - 1, out) == Status::invalid_parameter);
 }
 
+TEST_CASE("pipeline/live_transfer: recalibrating while tracking moves to the new zero without a jump") {
+  const auto in = netsketch_test::pipeline_inputs();
+  const auto& track = netsketch_test::pexels();
+  LiveFollow live, reference;
+  netsketch::LiveSettings ls;
+  ls.smoothing = false;  // the blend alone
+  live.prepare(in, live_fast_settings(), ls);
+  auto rest_in = in;
+  rest_in.source_neutral = track.shape(400);
+  reference.prepare(rest_in, live_fast_settings(), ls);
+  auto out = live.make_output(), ref = reference.make_output();
+  double t = 0;
+  for (int i = 0; i < 10; ++i, t += 0.04) REQUIRE(live.step(track.shape(300), t, out) == Status::ok);
+  const Eigen::Matrix2Xd shown = out.landmarks;
+  REQUIRE(live.recalibrate(track.shape(400)) == Status::ok);
+  double tr = 0;  // the reference's own clock
+  for (int i = 0; i < 10; ++i, tr += 0.04) REQUIRE(reference.step(track.shape(300), tr, ref) == Status::ok);
+  const double step_size = (ref.landmarks - shown).norm();
+  REQUIRE(step_size > 1.0);  // the two zeros differ visibly
+  // The first frame after: a small part of the way; resume_seconds later: the new calibration's.
+  REQUIRE(live.step(track.shape(300), t, out) == Status::ok);
+  CHECK((out.landmarks - shown).norm() < 0.2 * step_size);
+  for (int i = 0; i < 6; ++i) REQUIRE(live.step(track.shape(300), t += 0.04, out) == Status::ok);
+  CHECK((out.landmarks - ref.landmarks).cwiseAbs().maxCoeff() < 1e-9);
+  Eigen::Matrix2Xd bad = track.shape(400);
+  bad(0, 3) = std::numeric_limits<double>::infinity();
+  CHECK(live.recalibrate(bad) == Status::non_finite_input);
+  LiveFollow unprepared;
+  CHECK(unprepared.recalibrate(track.shape(400)) == Status::not_initialized);
+}
+
 TEST_CASE("pipeline/live_transfer: settings are checked, naming the region") {
   const auto in = netsketch_test::pipeline_inputs();
   netsketch::LiveSettings ls;

@@ -4,6 +4,7 @@
 // or sketches make a batch: every track x sketch is a job, and the jobs run on all cores.
 #include "../../examples/options.hpp"
 #include "../eval/common.hpp"
+#include "../plot.hpp"
 #include "frame_choice.hpp"
 #include "measures.hpp"
 #include "outputs.hpp"
@@ -56,7 +57,8 @@ const char* usage =
     "netsketch-animate --track FILE --sketch FILE(.tem|.svg) --landmarks FILE.pts --out DIR\n"
     "    [--database SRC ...] [--method follow|paper] [--neutral-frame auto|database|N]\n"
     "    [--expression-frames LABEL=F,...] [--levels 1,2,3] [--deformation offset|tps]\n"
-    "    [--k auto|N] [--lambda auto|L] [--unexplained-motion U]\n"
+    "    [--k auto|N] [--lambda auto|L] [--unexplained-motion U,NAME=U,...] [--gain NAME=G,...]\n"
+    "    [--hold-stable-points 0|1]\n"
     "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--smoothing 0|1] [--fps F]\n"
     "    [--max-frames N] [--data DIR]\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval; identities 1\n"
@@ -66,7 +68,12 @@ const char* usage =
     "  or paper (Yang et al.: level 1 blends known-expression frames, level 2 correspondence maps\n"
     "  then NET; docs/results.md compares them). --unexplained-motion U in [0, 1] (follow, default\n"
     "  0.5): the share of the performer's motion that NET's examples do not explain kept on the\n"
-    "  target (0: NET's reconstruction alone, 1: Blanz's transfer; never on the contour and nose).\n"
+    "  target (0: NET's reconstruction alone, 1: Blanz's transfer); NAME=U sets one component's\n"
+    "  (defaults: face_contour=0,nose=0,right_brow=1,left_brow=1; names: right_eye, left_eye,\n"
+    "  right_brow, left_brow, nose, mouth, face_contour). --gain NAME=G (follow, G in [0, 100],\n"
+    "  default 1): a component's motion from the target's neutral times G; above 1 it is clamped\n"
+    "  to how far the target's own examples move that component. --hold-stable-points 1 (follow,\n"
+    "  the default): the eye corners and the nose bridge keep no unexplained motion.\n"
     "  Frame numbers are the track's (video) frame indices (0 to 2^63-1). --neutral-frame auto\n"
     "  (the default) takes, among the frames whose mouth opening is in the track's lowest tenth,\n"
     "  the one nearest the performer's rest face (mouth width and brow height at their medians\n"
@@ -102,11 +109,13 @@ const char* usage =
     "  flat in the track's length: the frames are read from the file as they are needed (two or\n"
     "  three times: the track must be a regular file, not a pipe).\n"
     "  Outputs: a run first removes what an earlier run of this tool left in DIR (its own names\n"
-    "  only: DONE, landmarks.csv, animation.html, contact_sheet.svg, sketch.svg, batch.csv,\n"
-    "  frames/frame_*.svg, and their .partial forms); every file is written as NAME.partial and\n"
-    "  renamed when complete; DIR/DONE ('complete: N frames ...') is written last (in a batch:\n"
-    "  each job directory's when its job completed, DIR's when every job did). Without DONE the\n"
-    "  outputs are not complete. Exit status: 0 complete; 1 on an error (a write error names the\n"
+    "  only: DONE, landmarks.csv, animation.html, contact_sheet.svg, measures.svg, sketch.svg,\n"
+    "  batch.csv, frames/frame_*.svg, and their .partial forms); every file is written as\n"
+    "  NAME.partial and renamed when complete; DIR/DONE ('complete: N frames ...') is written last\n"
+    "  (in a batch: each job directory's when its job completed, DIR's when every job did).\n"
+    "  Without DONE the outputs are not complete. measures.svg plots the performer's and the\n"
+    "  sketch's mouth opening and brow raise over the frames. Exit status: 0 complete; 1 on an\n"
+    "  error (a write error names the\n"
     "  file), when no frame could be animated (every step failed; failed steps among good ones\n"
     "  are listed and the last good frame repeated), or when a job of a batch failed (the other\n"
     "  jobs still run; batch.csv's status column says which failed and why); 130 after SIGINT,\n"
@@ -280,10 +289,14 @@ struct Measures {
   double sum_ours = 0, sum_blanz = 0, largest_source_mouth = 0, largest_target_mouth = 0;
   long count = 0;
   std::optional<Face> first;  // the track's first frame (Blanz's reference)
+  animate::Timeline timeline;  // measures.svg
+
+  Measures(const netsketch::TransferContext<double>& ctx, const Face& target_neutral)
+      : timeline(netsketch::measure_face(ctx.source.neutral_canonical()), netsketch::measure_face(target_neutral)) {}
 
   /// One frame; a frame the source alignment rejects is left out.
-  void add(const netsketch::TransferContext<double>& ctx, const Face& frame, const Face& target,
-           const Face& target_neutral) {
+  void add(const netsketch::TransferContext<double>& ctx, long number, const Face& frame,
+           const Face& target, const Face& target_neutral) {
     if (!first) first = frame;
     Face aligned(2, frame.cols());
     netsketch::Similarity<double, 2> head;
@@ -293,6 +306,7 @@ struct Measures {
     mouth.add(source.mouth_opening, animated.mouth_opening);
     width.add(source.mouth_width, animated.mouth_width);
     brow.add(source.brow_height, animated.brow_height);
+    timeline.add(double(number), source, animated);
     largest_source_mouth = std::max(largest_source_mouth, source.mouth_opening);
     largest_target_mouth = std::max(largest_target_mouth, animated.mouth_opening);
     sum_blanz += animate::identity_distance(animate::blanz_transfer(frame, *first, target_neutral),
@@ -311,6 +325,26 @@ struct Measures {
     o.largest_target_mouth = largest_target_mouth;
   }
 };
+
+/// measures.svg: the performer's and the sketch's mouth opening and brow raise over the frames,
+/// each from its own neutral face: the picture that shows whether the sketch follows.
+netsketch::SvgDocument measures_plot(const animate::Timeline& timeline, const Job& job, const Request& r) {
+  tools::Series source_open{"performer", "#888888", {}, {}}, target_open{"sketch", "#c0392b", {}, {}};
+  tools::Series source_raise{"performer", "#888888", {}, {}}, target_raise{"sketch", "#2471a3", {}, {}};
+  for (const animate::Timeline::Sample& s : timeline.samples()) {
+    for (tools::Series* series : {&source_open, &target_open, &source_raise, &target_raise})
+      series->x.push_back(s.frame);
+    source_open.y.push_back(s.source_opening), target_open.y.push_back(s.target_opening);
+    source_raise.y.push_back(s.source_raise), target_raise.y.push_back(s.target_raise);
+  }
+  const std::string every = timeline.stride() > 1 ? formatted(", every %ld frames", timeline.stride()) : "";
+  return tools::stacked_plot(
+      job.performance->path.filename().string() + " -> " + job.sketch_path.filename().string() + " (--method " + r.method +
+          "): change from each face's neutral" + every,
+      "track frame",
+      {{"mouth opening (eye distances)", {source_open, target_open}},
+       {"brow raise (eye distances)", {source_raise, target_raise}}});
+}
 
 /// The track file changed between two passes over it (its frames no longer match).
 std::runtime_error changed_while_read(const Performance& p, const std::string& what) {
@@ -361,7 +395,7 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   // Before the first good frame the target's neutral face is shown.
   auto out = transfer.make_output();
   auto plain_out = transfer.make_output();
-  Measures measures;
+  Measures measures(transfer.transfer().context(), job.inputs.target_neutral);
   animate::SmoothingCheck smoothing(
       (job.inputs.target_neutral.col(45) - job.inputs.target_neutral.col(36)).norm());
   std::optional<animate::WarpCheck> warp;
@@ -399,7 +433,7 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
     if (plain && plain->step(frame, plain_out) == netsketch::Status::ok && s == netsketch::Status::ok)
       smoothing.add(out.landmarks, plain_out.landmarks);
     writer.frame(line, number, frame, out.landmarks, out.sketch_points);
-    measures.add(transfer.transfer().context(), frame, out.landmarks, job.inputs.target_neutral);
+    measures.add(transfer.transfer().context(), number, frame, out.landmarks, job.inputs.target_neutral);
     if (warp && s == netsketch::Status::ok) {
       outcome.folded_frames += warp->folded_points(transfer.transfer().frame().face) > 0;
       outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.transfer().frame().face));
@@ -415,6 +449,7 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
     throw std::runtime_error(formatted("no frame could be animated: all %ld steps failed (the first: %s)",
                                        outcome.failed, first_failure.c_str()));
   writer.finish();
+  animate::write_file(job.out / "measures.svg", measures_plot(measures.timeline, job, r).str());
   outcome.us_per_step = 1e6 * step_seconds / double(outcome.frames);
   measures.summarize(outcome);
   if (plain) outcome.jitter_ratio = smoothing.jitter_ratio(), outcome.smoothing_lag = smoothing.lag();
@@ -449,9 +484,9 @@ Outcome animate_method(const Job& job, const Request& r, Report& report) {
 std::string written_files(const Job& job) {
   const std::string dir = job.out.string();
   if (job.svgs.stride == 0)
-    return dir + "/landmarks.csv, contact_sheet.svg, sketch.svg, DONE (no frame SVGs: --frame-svgs none)";
+    return dir + "/landmarks.csv, contact_sheet.svg, measures.svg, sketch.svg, DONE (no frame SVGs: --frame-svgs none)";
   const std::string which = job.svgs.stride == 1 ? "" : formatted(" (every %ld track lines)", job.svgs.stride);
-  return dir + "/frames/*.svg" + which + ", landmarks.csv, animation.html, contact_sheet.svg, sketch.svg, DONE";
+  return dir + "/frames/*.svg" + which + ", landmarks.csv, animation.html, contact_sheet.svg, measures.svg, sketch.svg, DONE";
 }
 
 /// "NAME, target vs source: correlation C, amplitude A", each "undefined (...)" when it is.
@@ -523,18 +558,65 @@ std::vector<std::pair<std::string, FrameIndex>> parse_known(const std::string& t
   return known;
 }
 
+/// --unexplained-motion U,NAME=V,... and --gain NAME=G,...: merged into the settings'
+/// component_motion by component name (the defaults keep their other field); a bare U is the
+/// default share. Names are iBUG 68's components.
+void parse_component_motion(netsketch::TransferSettings& settings, examples::Options& options) {
+  const auto component = [](const std::string& option, const std::string& name) {
+    std::string known;
+    for (const netsketch::Component& c : netsketch::ibug68().components) {
+      if (c.name == name) return;
+      known += (known.empty() ? "" : ", ") + c.name;
+    }
+    throw std::invalid_argument(option + ": no component '" + name + "' (expected one of " + known + ")");
+  };
+  const auto entry = [&](const std::string& name) -> netsketch::ComponentMotion& {
+    for (netsketch::ComponentMotion& m : settings.component_motion)
+      if (m.component == name) return m;
+    return settings.component_motion.emplace_back(netsketch::ComponentMotion{name, std::nullopt, 1});
+  };
+  for (const std::string option : {"--unexplained-motion", "--gain"}) {
+    if (!options.has(option)) continue;
+    std::set<std::string> seen;
+    bool default_given = false;
+    for (const std::string& item : examples::split_items(option, options.get(option, ""))) {
+      const auto eq = item.find('=');
+      if (eq == std::string::npos && option == "--unexplained-motion") {
+        if (default_given) throw std::invalid_argument(option + ": the default share is given twice");
+        default_given = true;
+        settings.unexplained_motion = examples::parse_value<double>(option, item, 0, 1);
+        continue;
+      }
+      if (eq == std::string::npos || eq == 0)
+        throw std::invalid_argument(option + ": expected " +
+                                    (option == "--gain" ? "NAME=G" : "U or NAME=U") + ", got '" + item + "'");
+      const std::string name = item.substr(0, eq);
+      component(option, name);
+      if (!seen.insert(name).second)
+        throw std::invalid_argument(option + ": component '" + name + "' is given twice");
+      const std::string what = option + " (" + name + ")";
+      if (option == "--gain")
+        entry(name).gain = examples::parse_value<double>(what, item.substr(eq + 1), 0, 100);
+      else
+        entry(name).unexplained_motion = examples::parse_value<double>(what, item.substr(eq + 1), 0, 1);
+    }
+  }
+}
+
 /// --levels, --deformation, --k and --lambda, and what a batch refuses.
 void check_request(Request& r, const examples::Options& options, const std::string& k,
                    const std::string& lambda) {
   if (r.method == "follow" && !r.known.empty())
     throw std::invalid_argument("--expression-frames: level 1's known expressions of --method paper, "
                                 "but --method is follow (it needs none)");
-  if (options.has("--unexplained-motion") && r.method != "follow")
-    throw std::invalid_argument("--unexplained-motion: level 2 of --method follow, but --method is " +
-                                r.method);
-  if (options.has("--unexplained-motion") && r.levels.find('2') == std::string::npos)
-    throw std::invalid_argument("--unexplained-motion: level 2's, but --levels " + r.levels +
-                                " has no level 2");
+  for (const char* option : {"--unexplained-motion", "--gain", "--hold-stable-points"}) {
+    if (options.has(option) && r.method != "follow")
+      throw std::invalid_argument(std::string(option) + ": level 2 of --method follow, but --method is " +
+                                  r.method);
+    if (options.has(option) && r.levels.find('2') == std::string::npos)
+      throw std::invalid_argument(std::string(option) + ": level 2's, but --levels " + r.levels +
+                                  " has no level 2");
+  }
   if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
     throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
                                 " has no level 2");
@@ -577,7 +659,8 @@ Request parse(int argc, char** argv) {
   for (std::size_t i = 0; i < sketches.size(); ++i) r.sketches.emplace_back(sketches[i], landmarks[i]);
   r.out = options.required("--out");
   r.method = options.get_choice("--method", "follow", {"follow", "paper"});
-  r.settings.unexplained_motion = options.get_double("--unexplained-motion", r.settings.unexplained_motion, 0, 1);
+  parse_component_motion(r.settings, options);
+  r.settings.hold_stable_points = options.get_flag("--hold-stable-points", r.settings.hold_stable_points);
   const std::string neutral = options.get("--neutral-frame", "auto");
   r.database_neutral = neutral == "database";
   if (neutral != "auto" && neutral != "database")

@@ -109,6 +109,43 @@ inline Face blanz_transfer(const Face& frame, const Face& first, const Face& tar
   return target_neutral + ratio * (aligned - first);
 }
 
+/// The performer's and the target's mouth opening and brow raise over the frames, each as its
+/// change from its own neutral face (eye distances; a raise is the brow height's decrease, since
+/// y grows downwards), for measures.svg. Memory is bounded whatever the track's length: at most
+/// `capacity` samples; when full, every other one is dropped and only every 2nd (then 4th, ...)
+/// later frame is kept.
+class Timeline {
+ public:
+  static constexpr std::size_t capacity = 2048;
+  struct Sample {
+    double frame, source_opening, target_opening, source_raise, target_raise;
+  };
+
+  Timeline(const netsketch::FaceMeasures& source_rest, const netsketch::FaceMeasures& target_rest)
+      : source_rest_(source_rest), target_rest_(target_rest) {}
+
+  void add(double frame, const netsketch::FaceMeasures& source, const netsketch::FaceMeasures& target) {
+    if (seen_++ % stride_ != 0) return;
+    samples_.push_back({frame, source.mouth_opening - source_rest_.mouth_opening,
+                        target.mouth_opening - target_rest_.mouth_opening,
+                        source_rest_.brow_height - source.brow_height,
+                        target_rest_.brow_height - target.brow_height});
+    if (samples_.size() < capacity) return;
+    for (std::size_t i = 0; 2 * i < samples_.size(); ++i) samples_[i] = samples_[2 * i];
+    samples_.resize(capacity / 2);
+    stride_ *= 2;
+  }
+
+  const std::vector<Sample>& samples() const { return samples_; }
+  /// Every how many frames a sample is kept now (1 until `capacity` frames were seen).
+  long stride() const { return stride_; }
+
+ private:
+  netsketch::FaceMeasures source_rest_, target_rest_;
+  std::vector<Sample> samples_;
+  long seen_ = 0, stride_ = 1;
+};
+
 /// How the smoothing trades jitter for lag, from each frame's smoothed and unsmoothed output
 /// (the target's landmarks), as the frames pass (no series is kept):
 /// - jitter: the mean squared second difference of the smoothed output over the unsmoothed's, on

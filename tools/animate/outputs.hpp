@@ -110,7 +110,7 @@ inline long remove_previous_outputs(const fs::path& dir) {
     }
   };
   for (const char* name : {done_marker, "landmarks.csv", "animation.html", "contact_sheet.svg",
-                           "sketch.svg", "batch.csv"})
+                           "measures.svg", "sketch.svg", "batch.csv"})
     remove(dir / name);
   const fs::path frames = dir / "frames";
   if (!fs::is_directory(frames)) return removed;

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -34,25 +35,41 @@ class ComponentRefinementLevel {
   static constexpr int level = 2;
 
   /// Allocates; throws netsketch::invalid_argument for an F_i that cannot be built, an
-  /// unexplained_motion outside [0, 1] or an identity component the layout does not have.
+  /// unexplained_motion outside [0, 1], a gain negative or not finite, or a component_motion
+  /// entry naming a component the layout does not have (or naming one twice).
   void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>&) {
-    const double keep = ctx.settings.unexplained_motion;
-    if (!(keep >= 0 && keep <= 1))
-      detail::raise_invalid_argument("unexplained_motion: expected a value in [0, 1], got " +
-                                         std::to_string(keep),
-                                     Status::invalid_parameter);
+    const std::size_t count = ctx.layout.components.size();
+    check_share("unexplained_motion", ctx.settings.unexplained_motion);
+    std::vector<Scalar> share(count, static_cast<Scalar>(ctx.settings.unexplained_motion));
+    gain_.assign(count, Scalar(1));
+    std::vector<bool> named(count, false);
+    for (const ComponentMotion& m : ctx.settings.component_motion) {
+      const std::size_t c = component_index(ctx.layout, m.component);
+      if (named[c])
+        detail::raise_invalid_argument("component_motion: component '" + m.component +
+                                           "' is given twice",
+                                       Status::invalid_parameter);
+      named[c] = true;
+      if (m.unexplained_motion) {
+        check_share("component_motion '" + m.component + "': unexplained_motion", *m.unexplained_motion);
+        share[c] = static_cast<Scalar>(*m.unexplained_motion);
+      }
+      if (!(m.gain >= 0 && std::isfinite(m.gain)))
+        detail::raise_invalid_argument("component_motion '" + m.component +
+                                           "': gain: expected a finite value >= 0, got " +
+                                           std::to_string(m.gain),
+                                       Status::invalid_parameter);
+      gain_[c] = static_cast<Scalar>(m.gain);
+    }
     nets_.prepare(ctx, /*with_rest=*/true);
     moved_.setZero(2, ctx.layout.point_count);
-    keep_.assign(ctx.layout.point_count, static_cast<Scalar>(keep));
-    for (const std::string& name : ctx.settings.identity_components) {
-      const auto c = std::find_if(ctx.layout.components.begin(), ctx.layout.components.end(),
-                                  [&](const Component_& comp) { return comp.name == name; });
-      if (c == ctx.layout.components.end())
-        detail::raise_invalid_argument("identity_components: the layout '" + ctx.layout.name +
-                                           "' has no component '" + name + "'",
-                                       Status::invalid_parameter);
-      for (int p : c->points) keep_[static_cast<std::size_t>(p)] = Scalar(0);
-    }
+    keep_.assign(static_cast<std::size_t>(ctx.layout.point_count), static_cast<Scalar>(ctx.settings.unexplained_motion));
+    for (std::size_t c = 0; c < count; ++c)
+      for (int p : ctx.layout.components[c].points) keep_[static_cast<std::size_t>(p)] = share[c];
+    if (ctx.settings.hold_stable_points)
+      for (Eigen::Index p = 0; p < ctx.layout.point_count; ++p)
+        if (ctx.source.stable(p)) keep_[static_cast<std::size_t>(p)] = Scalar(0);
+    reach_ = example_reach(ctx);
   }
 
   /// Per frame. Never allocates, never throws.
@@ -61,20 +78,74 @@ class ComponentRefinementLevel {
     moved_ = frame.face;
     const Status s = nets_.refine(moved_, frame.face);
     if (s != Status::ok) return s;
-    // What the examples do not explain, partly kept (TransferSettings::unexplained_motion, not
-    // on the identity_components).
+    // What the examples do not explain, partly kept (the share of its component).
     for (Eigen::Index j = 0; j < frame.face.cols(); ++j)
       frame.face.col(j) += keep_[static_cast<std::size_t>(j)] * (moved_.col(j) - frame.face.col(j));
+    apply_gains(ctx.target_neutral, frame.face);
     return Status::ok;
   }
 
   const std::vector<Component>& components() const noexcept { return nets_.components(); }
+  /// Per component (the layout's order): how far, at most, its synthesised examples move it from
+  /// the target's neutral (Frobenius norm over its points, canonical units); the clamp of a gain
+  /// above 1.
+  const std::vector<Scalar>& example_reach() const noexcept { return reach_; }
 
  private:
   using Component_ = netsketch::Component;  // the layout's
+
+  static void check_share(const std::string& what, double v) {
+    if (!(v >= 0 && v <= 1))
+      detail::raise_invalid_argument(what + ": expected a value in [0, 1], got " + std::to_string(v),
+                                     Status::invalid_parameter);
+  }
+  static std::size_t component_index(const Layout& layout, const std::string& name) {
+    for (std::size_t c = 0; c < layout.components.size(); ++c)
+      if (layout.components[c].name == name) return c;
+    detail::raise_invalid_argument("component_motion: the layout '" + layout.name +
+                                       "' has no component '" + name + "'",
+                                   Status::invalid_parameter);
+  }
+
+  std::vector<Scalar> example_reach(const TransferContext<Scalar>& ctx) const {
+    std::vector<Scalar> reach;
+    for (const Component& comp : nets_.components()) {
+      Scalar farthest = 0;
+      for (std::size_t j = 0; j < comp.net->neighbours().index.size(); ++j) {
+        Face example = comp.net->synthesized(static_cast<Eigen::Index>(j));
+        (void)comp.from_frame.apply(example, example);
+        Scalar d2 = 0;
+        for (std::size_t i = 0; i < comp.points.size(); ++i)
+          d2 += (example.col(static_cast<Eigen::Index>(i)) - ctx.target_neutral.col(comp.points[i])).squaredNorm();
+        farthest = std::max(farthest, std::sqrt(d2));
+      }
+      reach.push_back(farthest);
+    }
+    return reach;
+  }
+
+  // Each component's motion from the target's neutral times its gain; above 1, clamped to the
+  // farther of its example reach and its ungained motion.
+  void apply_gains(const Face& neutral, Face& face) const noexcept {
+    for (std::size_t c = 0; c < gain_.size(); ++c) {
+      const Scalar g = gain_[c];
+      if (g == Scalar(1)) continue;
+      const std::vector<int>& points = nets_.components()[c].points;
+      Scalar d2 = 0;
+      for (int p : points) d2 += (face.col(p) - neutral.col(p)).squaredNorm();
+      const Scalar moved = std::sqrt(d2);
+      Scalar factor = g;
+      if (g > Scalar(1) && g * moved > std::max(moved, reach_[c]) && moved > Scalar(0))
+        factor = std::max(moved, reach_[c]) / moved;
+      for (int p : points) face.col(p) = neutral.col(p) + factor * (face.col(p) - neutral.col(p));
+    }
+  }
+
   ComponentNets<Deformation> nets_;
   Face moved_;
-  std::vector<Scalar> keep_;  // per point: unexplained_motion, or 0 on an identity component
+  std::vector<Scalar> keep_;   // per point: its component's unexplained-motion share
+  std::vector<Scalar> gain_;   // per component
+  std::vector<Scalar> reach_;  // per component: example_reach()
 };
 
 }  // namespace netsketch

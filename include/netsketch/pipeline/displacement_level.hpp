@@ -23,6 +23,9 @@ class DisplacementLevel {
  public:
   using Scalar = Scalar_;
   static constexpr int level = 1;
+  /// Reads the source's neutral every frame (and prepare() derives nothing from it), so
+  /// HierarchicalTransfer::recalibrate can replace it live.
+  static constexpr bool recalibrates_live = true;
 
   void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
     frame.face = ctx.target_neutral;

@@ -29,6 +29,13 @@ struct reads_curve_samples : std::false_type {};
 template <typename Level>
 struct reads_curve_samples<Level, std::void_t<decltype(Level::reads_curve_samples)>>
     : std::bool_constant<Level::reads_curve_samples> {};
+/// Whether a level 1 measures every frame from the source's neutral as it is now
+/// (DisplacementLevel), rather than from a basis prepare() built on it (StructureLevel).
+template <typename Level, typename = void>
+struct recalibrates_live : std::false_type {};
+template <typename Level>
+struct recalibrates_live<Level, std::void_t<decltype(Level::recalibrates_live)>>
+    : std::bool_constant<Level::recalibrates_live> {};
 }  // namespace detail
 
 /// One frame's result, in the TARGET's pixel frame (the frame of its neutral feature points and
@@ -126,6 +133,22 @@ class HierarchicalTransfer {
     out.sketch_points = sketch_;
     out.weights = frame_.weights;
     return Status::ok;
+  }
+
+  /// Live calibration: the performer's rest pose (pixels, 2 x n) replaced while the performance
+  /// goes on; the next step() measures from it, exactly as a transfer prepared with it as
+  /// TransferInputs::source_neutral would. For a transfer whose level 1 is DisplacementLevel
+  /// (StructureLevel's basis is built from the neutral by prepare(): prepare again). Returns
+  /// not_initialized, size_mismatch, non_finite_input or degenerate_input; the calibration is
+  /// unchanged on error. Costs one canonical transform (about a microsecond). Never allocates,
+  /// never throws.
+  template <typename DF>
+  [[nodiscard]] Status recalibrate(const Eigen::MatrixBase<DF>& rest_pixels) noexcept {
+    static_assert(detail::recalibrates_live<First>::value,
+                  "HierarchicalTransfer::recalibrate: level 1 must measure from the neutral per "
+                  "frame (DisplacementLevel); StructureLevel needs prepare() again");
+    if (!context_) return Status::not_initialized;
+    return context_->source.recalibrate(rest_pixels, context_->layout);
   }
 
   const TransferContext<Scalar>& context() const { return *context_; }

@@ -135,6 +135,20 @@ class LiveTransfer {
     return Status::ok;
   }
 
+  /// Live calibration (HierarchicalTransfer::recalibrate): the performer's rest pose replaced,
+  /// e.g. a frame the performer marked, or RestPose's choice among the first seconds' frames.
+  /// The output does not jump to the new zero: the next frames blend from what is shown over
+  /// resume_seconds. Returns the transfer's status; nothing changes on error. Never allocates,
+  /// never throws.
+  template <typename DF>
+  [[nodiscard]] Status recalibrate(const Eigen::MatrixBase<DF>& rest_pixels) noexcept {
+    if (!prepared()) return Status::not_initialized;
+    const Status s = transfer_.recalibrate(rest_pixels);
+    if (s != Status::ok) return s;
+    if (state_ != State::lost) state_ = State::resuming, resume_since_ = last_time_, held_ = shown_;
+    return Status::ok;
+  }
+
   const Transfer& transfer() const noexcept { return transfer_; }
   bool tracking() const noexcept { return state_ != State::lost; }
 

@@ -33,7 +33,7 @@ class SourceAlignment {
   SourceAlignment(const Eigen::MatrixBase<D>& neutral_pixels, const Layout& layout = ibug68(),
                   const std::vector<int>& stable_points = ibug68_stable_points(),
                   const CanonicalFrame& frame = {})
-      : neutral_(neutral_pixels.template cast<Scalar>()) {
+      : neutral_(neutral_pixels.template cast<Scalar>()), frame_(frame) {
     check_shape("source neutral", neutral_pixels, layout.point_count);
     canonical_ = canonical_transform(neutral_, layout, frame);
     weights_ = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(layout.point_count);
@@ -48,7 +48,28 @@ class SourceAlignment {
     (void)canonical_.apply(neutral_, neutral_canonical_);
   }
 
+  /// Live: the source's neutral frame replaced (a new rest pose, e.g. the performer marked one,
+  /// or RestPose chose one from the first seconds): every later align() measures from it, as if
+  /// constructed with it. `layout` is the one given to the constructor. Returns size_mismatch,
+  /// non_finite_input or degenerate_input (coincident eye corners); unchanged on error.
+  /// Never allocates, never throws.
+  template <typename D>
+  [[nodiscard]] Status recalibrate(const Eigen::MatrixBase<D>& neutral_pixels, const Layout& layout) noexcept {
+    if (neutral_pixels.rows() != 2 || neutral_pixels.cols() != points() || layout.point_count != points())
+      return Status::size_mismatch;
+    if (!all_finite(neutral_pixels)) return Status::non_finite_input;
+    Similarity<Scalar, 2> canonical;
+    const Status s = canonical_transform(neutral_pixels.template cast<Scalar>(), layout, frame_, canonical);
+    if (s != Status::ok) return s;
+    neutral_ = neutral_pixels.template cast<Scalar>();
+    canonical_ = canonical;
+    return canonical_.apply(neutral_, neutral_canonical_);
+  }
+
   Eigen::Index points() const noexcept { return neutral_.cols(); }
+  /// Whether point p is one of the stable points the head-motion fit holds still (false outside
+  /// [0, points())). Never allocates, never throws.
+  bool stable(Eigen::Index p) const noexcept { return p >= 0 && p < weights_.size() && weights_(p) > Scalar(0); }
   const Face& neutral_canonical() const noexcept { return neutral_canonical_; }
   /// Source neutral pixels -> canonical.
   const Similarity<Scalar, 2>& canonical() const noexcept { return canonical_; }
@@ -83,6 +104,7 @@ class SourceAlignment {
 
  private:
   Face neutral_, neutral_canonical_;
+  CanonicalFrame frame_;
   Similarity<Scalar, 2> canonical_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights_;
 };

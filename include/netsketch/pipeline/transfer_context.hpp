@@ -55,6 +55,21 @@ struct HeadMotionBounds {
 };
 
 /// The method's knobs, with the defaults the tools use.
+/// How much of the performer's motion one component of the target gets (TransferSettings::
+/// component_motion; ComponentRefinementLevel).
+struct ComponentMotion {
+  std::string component;  ///< the layout's name, e.g. "mouth"
+  /// The share in [0, 1] of the unexplained motion kept on this component; empty:
+  /// TransferSettings::unexplained_motion.
+  std::optional<double> unexplained_motion;
+  /// Expression gain, >= 0: the component's motion from the target's neutral times this (1 as it
+  /// is, below 1 damped, above 1 exaggerated). An exaggeration is clamped so that the component
+  /// moves at most as far as the farthest of its synthesised examples (the target's own most
+  /// extreme expression there), or as far as it moved ungained when that is farther: the face
+  /// stays within the examples' reach.
+  double gain = 1;
+};
+
 struct TransferSettings {
   Eigen::Index synthesis_k = 10;       ///< level 1: neighbours of special case 2 (the paper's K = 10)
   Eigen::Index curve_samples = 2;      ///< level 1-2: interior samples per structure-curve arc
@@ -73,11 +88,24 @@ struct TransferSettings {
   /// reconstruction alone (the most the target's own; a motion outside the examples' hull is
   /// compressed), 1 is level 1's face (Blanz's transfer). docs/results.md measures the choice.
   double unexplained_motion = 0.5;
-  /// ComponentRefinementLevel: the components (by the layout's names) whose unexplained motion is
-  /// never kept, whatever unexplained_motion says: where a face's identity shows most and an
-  /// expression moves least (the contour and the nose of iBUG 68). A performer's motion there is
-  /// mostly theirs (their jaw line, their tracker's noise on it), not an expression.
-  std::vector<std::string> identity_components{"face_contour", "nose"};
+  /// ComponentRefinementLevel, per component (by the layout's names; one entry per name): its own
+  /// share of unexplained motion, and its expression gain. The defaults:
+  /// - the contour and the nose keep none: a face's identity shows most there and an expression
+  ///   moves them least, so the performer's motion there is mostly theirs (their jaw line, their
+  ///   tracker's noise on it);
+  /// - the brows and the eyes keep all of it: the examples' brows and eyelids hardly move (smiles,
+  ///   and six full expressions), so their hull cannot span a performer's (one brow, a blink, the
+  ///   brows of speech) and compresses it; their motion is a shift of the target's own brow and
+  ///   lids. The eye corners stay NET's (hold_stable_points).
+  /// docs/results.md section 6 measures the choice.
+  std::vector<ComponentMotion> component_motion{
+      {"face_contour", 0.0, 1}, {"nose", 0.0, 1},     {"right_brow", 1.0, 1},
+      {"left_brow", 1.0, 1},    {"right_eye", 1.0, 1}, {"left_eye", 1.0, 1}};
+  /// ComponentRefinementLevel: the stable points of the head-motion fit (SourceAlignment: the
+  /// nose bridge and the eye corners for iBUG 68) keep no unexplained motion, whatever their
+  /// component's share: the fit holds them still, so what still moves them is the tracker's noise
+  /// or the performer's proportions, and every measure in eye distances reads them.
+  bool hold_stable_points = true;
   /// Level 2: NET's candidates are the K nearest neighbours of EACH expression label (their
   /// union), not the K nearest overall: the nearest neutral components may all come from one
   /// label (the London smiles, for a London target), and a hull of smiles cannot open a mouth.
