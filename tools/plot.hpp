@@ -100,7 +100,7 @@ struct Panel {
 /// and a legend. Returns the document (the caller saves it, e.g. through an atomic writer).
 inline netsketch::SvgDocument stacked_plot(const std::string& title, const std::string& x_label,
                                            const std::vector<Panel>& panels) {
-  const double width = 900, left = 70, right = 150, top = 40, bottom = 50, panel_h = 200, gap = 30;
+  const double width = 900, left = 70, right = 150, top = 62, bottom = 50, panel_h = 200, gap = 40;
   const double height = top + bottom + double(panels.size()) * (panel_h + gap) - gap;
   const double pw = width - left - right;
   double x_lo = 1e300, x_hi = -1e300;

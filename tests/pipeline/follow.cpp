@@ -50,6 +50,14 @@ double follow_correlation(const std::vector<double>& a, const std::vector<double
   return sab / std::sqrt(saa * sbb);
 }
 
+// The standard deviation of a series.
+double follow_spread(const std::vector<double>& a) {
+  double mean = 0, sq = 0;
+  for (double v : a) mean += v / double(a.size());
+  for (double v : a) sq += (v - mean) * (v - mean) / double(a.size());
+  return std::sqrt(sq);
+}
+
 }  // namespace
 
 TEST_CASE("pipeline/face_measures: the definitions, on a face built to known distances") {
@@ -132,7 +140,6 @@ TEST_CASE("pipeline/component_refinement_level: unexplained_motion 1 gives level
   FollowL12 all_kept;
   netsketch::TransferSettings keep_all = follow_settings(1);
   keep_all.component_motion.clear();
-  keep_all.hold_stable_points = false;
   all_kept.prepare(in, keep_all);
   auto a = level1.make_output();
   auto b = all_kept.make_output();
@@ -150,23 +157,6 @@ TEST_CASE("pipeline/component_refinement_level: unexplained_motion 1 gives level
   REQUIRE(all_kept.step(track.shape(211), b) == Status::ok);
   CHECK((c.landmarks.leftCols(17) - b.landmarks.leftCols(17)).cwiseAbs().maxCoeff() > 1e-3);
   CHECK((c.landmarks.middleCols(48, 20) - b.landmarks.middleCols(48, 20)).cwiseAbs().maxCoeff() < 1e-9);
-  // hold_stable_points: the nose bridge and the eye corners are NET's alone, the rest level 1's.
-  netsketch::TransferSettings held = keep_all;
-  held.hold_stable_points = true;
-  netsketch::TransferSettings net_only = follow_settings(0);
-  net_only.component_motion.clear();
-  net_only.hold_stable_points = false;
-  FollowL12 stable_held, net_alone;
-  stable_held.prepare(in, held);
-  net_alone.prepare(in, net_only);
-  auto h = stable_held.make_output(), n = net_alone.make_output();
-  REQUIRE(stable_held.step(track.shape(211), h) == Status::ok);
-  REQUIRE(net_alone.step(track.shape(211), n) == Status::ok);
-  for (int p = 0; p < 68; ++p) {
-    const bool stable = p == 27 || p == 28 || p == 29 || p == 30 || p == 36 || p == 39 || p == 42 || p == 45;
-    CAPTURE(p);
-    CHECK((h.landmarks.col(p) - (stable ? n : b).landmarks.col(p)).cwiseAbs().maxCoeff() < 1e-9);
-  }
   const auto prepare_error = [&](const std::vector<netsketch::ComponentMotion>& motion) {
     netsketch::TransferSettings s = follow_settings(0.5);
     s.component_motion = motion;
@@ -346,6 +336,17 @@ TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer
   CHECK(follow_open > 0.9);
   CHECK(follow_brow > 0.9);
   CHECK(follow_brow > paper_brow + 0.3);
+  // Issue 11's amplitude band: the sketch moves about as much as the performer, neither
+  // compressed (the examples' hull) nor exaggerated.
+  const double open_amp = follow_spread(fol_open) / follow_spread(src_open);
+  const double brow_amp = follow_spread(fol_brow) / follow_spread(src_brow);
+  MESSAGE("amplitude, mouth opening / brow height: following " << open_amp << " / " << brow_amp
+          << ", paper " << follow_spread(pap_open) / follow_spread(src_open) << " / "
+          << follow_spread(pap_brow) / follow_spread(src_brow));
+  CHECK(open_amp >= 0.7);
+  CHECK(open_amp <= 1.4);
+  CHECK(brow_amp >= 0.7);
+  CHECK(brow_amp <= 1.4);
 }
 
 TEST_CASE("pipeline/rest_pose: the chosen frame has closed lips and resting brows, on every shipped track") {

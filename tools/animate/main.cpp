@@ -58,7 +58,6 @@ const char* usage =
     "    [--database SRC ...] [--method follow|paper] [--neutral-frame auto|database|N]\n"
     "    [--expression-frames LABEL=F,...] [--levels 1,2,3] [--deformation offset|tps]\n"
     "    [--k auto|N] [--lambda auto|L] [--unexplained-motion U,NAME=U,...] [--gain NAME=G,...]\n"
-    "    [--hold-stable-points 0|1]\n"
     "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--smoothing 0|1] [--fps F]\n"
     "    [--max-frames N] [--data DIR]\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval; identities 1\n"
@@ -67,13 +66,12 @@ const char* usage =
     "  neutral frame onto the target, level 2 reconstructs each component by NET on the target)\n"
     "  or paper (Yang et al.: level 1 blends known-expression frames, level 2 correspondence maps\n"
     "  then NET; docs/results.md compares them). --unexplained-motion U in [0, 1] (follow, default\n"
-    "  0.5): the share of the performer's motion that NET's examples do not explain kept on the\n"
+    "  0.75): the share of the performer's motion that NET's examples do not explain kept on the\n"
     "  target (0: NET's reconstruction alone, 1: Blanz's transfer); NAME=U sets one component's\n"
     "  (defaults: face_contour=0,nose=0,right_brow=1,left_brow=1; names: right_eye, left_eye,\n"
-    "  right_brow, left_brow, nose, mouth, face_contour). --gain NAME=G (follow, G in [0, 100],\n"
-    "  default 1): a component's motion from the target's neutral times G; above 1 it is clamped\n"
-    "  to how far the target's own examples move that component. --hold-stable-points 1 (follow,\n"
-    "  the default): the eye corners and the nose bridge keep no unexplained motion.\n"
+    "  right_brow, left_brow, nose, mouth, face_contour). --gain\n"
+    "  NAME=G (follow, G in [0, 100], default 1): a component's motion from the target's neutral\n"
+    "  times G; above 1 it is clamped to how far the target's own examples move that component.\n"
     "  Frame numbers are the track's (video) frame indices (0 to 2^63-1). --neutral-frame auto\n"
     "  (the default) takes, among the frames whose mouth opening is in the track's lowest tenth,\n"
     "  the one nearest the performer's rest face (mouth width and brow height at their medians\n"
@@ -609,7 +607,7 @@ void check_request(Request& r, const examples::Options& options, const std::stri
   if (r.method == "follow" && !r.known.empty())
     throw std::invalid_argument("--expression-frames: level 1's known expressions of --method paper, "
                                 "but --method is follow (it needs none)");
-  for (const char* option : {"--unexplained-motion", "--gain", "--hold-stable-points"}) {
+  for (const char* option : {"--unexplained-motion", "--gain"}) {
     if (options.has(option) && r.method != "follow")
       throw std::invalid_argument(std::string(option) + ": level 2 of --method follow, but --method is " +
                                   r.method);
@@ -660,7 +658,6 @@ Request parse(int argc, char** argv) {
   r.out = options.required("--out");
   r.method = options.get_choice("--method", "follow", {"follow", "paper"});
   parse_component_motion(r.settings, options);
-  r.settings.hold_stable_points = options.get_flag("--hold-stable-points", r.settings.hold_stable_points);
   const std::string neutral = options.get("--neutral-frame", "auto");
   r.database_neutral = neutral == "database";
   if (neutral != "auto" && neutral != "database")

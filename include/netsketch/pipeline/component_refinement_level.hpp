@@ -66,9 +66,6 @@ class ComponentRefinementLevel {
     keep_.assign(static_cast<std::size_t>(ctx.layout.point_count), static_cast<Scalar>(ctx.settings.unexplained_motion));
     for (std::size_t c = 0; c < count; ++c)
       for (int p : ctx.layout.components[c].points) keep_[static_cast<std::size_t>(p)] = share[c];
-    if (ctx.settings.hold_stable_points)
-      for (Eigen::Index p = 0; p < ctx.layout.point_count; ++p)
-        if (ctx.source.stable(p)) keep_[static_cast<std::size_t>(p)] = Scalar(0);
     reach_ = example_reach(ctx);
   }
 

@@ -67,9 +67,6 @@ class SourceAlignment {
   }
 
   Eigen::Index points() const noexcept { return neutral_.cols(); }
-  /// Whether point p is one of the stable points the head-motion fit holds still (false outside
-  /// [0, points())). Never allocates, never throws.
-  bool stable(Eigen::Index p) const noexcept { return p >= 0 && p < weights_.size() && weights_(p) > Scalar(0); }
   const Face& neutral_canonical() const noexcept { return neutral_canonical_; }
   /// Source neutral pixels -> canonical.
   const Similarity<Scalar, 2>& canonical() const noexcept { return canonical_; }

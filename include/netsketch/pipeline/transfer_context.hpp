@@ -84,28 +84,23 @@ struct TransferSettings {
   std::vector<NETParameters> component_parameters;
   bool refine_components = true;       ///< level 2: Eq. 12 (NET per component) after Eq. 11
   /// ComponentRefinementLevel: the share in [0, 1] of the performer's motion that the examples do
-  /// not explain (level 1's face minus NET's reconstruction) put back on the result. 0 is NET's
-  /// reconstruction alone (the most the target's own; a motion outside the examples' hull is
-  /// compressed), 1 is level 1's face (Blanz's transfer). docs/results.md measures the choice.
-  double unexplained_motion = 0.5;
+  /// not explain (level 1's face minus NET's reconstruction) put back on the result, on every
+  /// component component_motion does not name. 0 is NET's reconstruction alone (the most the
+  /// target's own; a motion outside the examples' hull is compressed), 1 is level 1's face
+  /// (Blanz's transfer). 0.75: the mouth and the eyes follow (an "O" mouth, a blink) with NET's
+  /// share still damping the tracker's noise; all of it folded a sketch's strokes where its
+  /// mouth or eyes are narrow. docs/results.md section 6 measures the choice.
+  double unexplained_motion = 0.75;
   /// ComponentRefinementLevel, per component (by the layout's names; one entry per name): its own
   /// share of unexplained motion, and its expression gain. The defaults:
   /// - the contour and the nose keep none: a face's identity shows most there and an expression
-  ///   moves them least, so the performer's motion there is mostly theirs (their jaw line, their
-  ///   tracker's noise on it);
-  /// - the brows and the eyes keep all of it: the examples' brows and eyelids hardly move (smiles,
-  ///   and six full expressions), so their hull cannot span a performer's (one brow, a blink, the
-  ///   brows of speech) and compresses it; their motion is a shift of the target's own brow and
-  ///   lids. The eye corners stay NET's (hold_stable_points).
-  /// docs/results.md section 6 measures the choice.
+  ///   moves them least, so the performer's motion there is mostly theirs (their jaw line, the
+  ///   head turning out of the image plane, their tracker's noise);
+  /// - the brows keep all of it: the examples' brows hardly move (smiles, and six full
+  ///   expressions), so their hull cannot span a performer's (one brow, the brows of speech) and
+  ///   compresses it; a brow's motion is a shift of the target's own brow.
   std::vector<ComponentMotion> component_motion{
-      {"face_contour", 0.0, 1}, {"nose", 0.0, 1},     {"right_brow", 1.0, 1},
-      {"left_brow", 1.0, 1},    {"right_eye", 1.0, 1}, {"left_eye", 1.0, 1}};
-  /// ComponentRefinementLevel: the stable points of the head-motion fit (SourceAlignment: the
-  /// nose bridge and the eye corners for iBUG 68) keep no unexplained motion, whatever their
-  /// component's share: the fit holds them still, so what still moves them is the tracker's noise
-  /// or the performer's proportions, and every measure in eye distances reads them.
-  bool hold_stable_points = true;
+      {"face_contour", 0.0, 1}, {"nose", 0.0, 1}, {"right_brow", 1.0, 1}, {"left_brow", 1.0, 1}};
   /// Level 2: NET's candidates are the K nearest neighbours of EACH expression label (their
   /// union), not the K nearest overall: the nearest neutral components may all come from one
   /// label (the London smiles, for a London target), and a hull of smiles cannot open a mouth.
