@@ -51,7 +51,7 @@ awk -F, -v OFS=, '
     key = method SUBSEP track
     if (!(key in jobs)) order[++keys] = key
     jobs[key]++
-    if ($col["status"] != "ok") bad[key]++
+    if ($col["status"] != "ok") { bad[key]++; next }  # its measures are empty
     for (m = 1; m <= 6; ++m) {
       name = measure[m]
       v = $col[name]
@@ -81,7 +81,9 @@ awk -F, -v OFS=, '
         if (seen[key, name]) row = row sprintf(",%.3f,%.3f,%.3f", lo[key, name], hi[key, name], sum[key, name] / seen[key, name])
         else row = row ",,,"
       }
-      row = row sprintf(",%.4f,%.4f,%.3f,%d,%d,%d", sum_ours[key] / jobs[key], sum_blanz[key] / jobs[key], worst_ratio[key], folds[key], failed[key], lag[key])
+      ok = jobs[key] - bad[key]
+      if (ok > 0) row = row sprintf(",%.4f,%.4f,%.3f,%d,%d,%d", sum_ours[key] / ok, sum_blanz[key] / ok, worst_ratio[key], folds[key], failed[key], lag[key])
+      else row = row ",,,,,"
       print row
     }
   }' "$out"/follow/batch.csv "$out"/paper/batch.csv "$out"/unsmoothed/batch.csv > "$out/summary.csv"
@@ -90,16 +92,16 @@ awk -F, -v OFS=, '
 # amplitudes the one farthest from 1.
 awk -F, '
   NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i
-            print "| track | method | mouth opening r / amp | mouth width r / amp | brow height r / amp | identity, ours / Blanz (worst ratio) | folds, failed |"
+            print "| track | method | mouth opening r / amp | mouth width r / amp | brow height r / amp | identity, ours / Blanz (worst ratio) | folded frames, failed steps, failed jobs |"
             print "|---|---|---|---|---|---|---|"; next }
   function amp(name,   lo, hi) {
     lo = $col[name "_min"]; hi = $col[name "_max"]
     return (1 - lo > hi - 1 ? lo : hi) " (" $col[name "_mean"] ")"
   }
   function cell(m) { return $col[m "_correlation_min"] " (" $col[m "_correlation_mean"] ") / " amp(m "_amplitude") }
-  { printf "| %s | %s | %s | %s | %s | %s / %s (%s) | %d, %d |\n", $col["track"], $col["method"], cell("mouth"),
+  { printf "| %s | %s | %s | %s | %s | %s / %s (%s) | %d, %d, %d |\n", $col["track"], $col["method"], cell("mouth"),
            cell("width"), cell("brow"), $col["identity_ours_mean"], $col["identity_blanz_mean"],
-           $col["identity_ratio_worst"], $col["folded_frames"], $col["failed_steps"] }
+           $col["identity_ratio_worst"], $col["folded_frames"], $col["failed_steps"], $col["failed_jobs"] }
 ' "$out/summary.csv" > "$out/summary.md"
 cat "$out/summary.md"
 echo "follow_eval: $out/summary.csv, $out/summary.md; one job's plot: $out/follow/pexels_woman.lm68__${ids[0]}/measures.svg"

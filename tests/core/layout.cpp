@@ -117,6 +117,26 @@ TEST_CASE("layout: the seven ibug68 components, each index in exactly one") {
   CHECK(netsketch::find_component(l, "ears") == nullptr);
 }
 
+TEST_CASE("layout: ibug68 closing pairs: the upper point above the lower on a real closed face") {
+  // London 001's neutral: lips and eyes closed or open, never crossed by more than a pixel.
+  const netsketch::Layout l = netsketch::ibug68();
+  REQUIRE(l.closing_pairs.size() == 7);
+  const Eigen::Matrix2Xd face = netsketch_test::london("neutral", "001");
+  for (const auto& pair : l.closing_pairs) {
+    CAPTURE(pair[0]);
+    CHECK(face(1, pair[0]) <= face(1, pair[1]) + 1.0);
+    // Each pair is an upper point of a closing curve (the inner mouth, an eye) with the lower
+    // point below it: the curves' upper and lower interiors, zipped.
+    bool found = false;
+    for (const char* name : {"inner_mouth", "right_eye", "left_eye"}) {
+      const auto& c = *netsketch::find_curve(l, name);
+      for (std::size_t i = 0; i < c.upper.size() && i < c.lower.size(); ++i)
+        found = found || (c.upper[i] == pair[0] && c.lower[i] == pair[1]);
+    }
+    CHECK(found);
+  }
+}
+
 TEST_CASE("layout: ibug68 structure curves, kinds, end points and interior order") {
   Layout l = netsketch::ibug68();
   REQUIRE(l.curves.size() == 8);
@@ -272,6 +292,14 @@ TEST_CASE("layout: invalid layouts are rejected, naming the part and the index")
   SUBCASE("eye corner out of range") {
     l.eye_corners[1] = 68;
     check_rejected(l, p + "eye_corners: index 68 out of range [0, 68)");
+  }
+  SUBCASE("closing pair out of range") {
+    l.closing_pairs.push_back({{62, 68}});
+    check_rejected(l, p + "closing_pairs: index 68 out of range [0, 68)");
+  }
+  SUBCASE("closing pair of a point with itself") {
+    l.closing_pairs.push_back({{62, 62}});
+    check_rejected(l, p + "closing_pairs: a pair of index 62 with itself");
   }
   SUBCASE("a smaller scheme described as data validates") {
     // Not iBUG: a 5-point scheme (eye corners, nose tip, mouth corners), the kind a different

@@ -220,6 +220,40 @@ TEST_CASE("pipeline/hierarchical_transfer: recalibrate is a transfer prepared wi
   CHECK(unprepared.recalibrate(track.shape(0)) == Status::not_initialized);
 }
 
+TEST_CASE("pipeline/transfer_context: a slightly crossed closing pair of the target is closed, a failed fit refused") {
+  auto in = netsketch_test::pipeline_inputs();
+  const double iod = (in.target_neutral.col(45) - in.target_neutral.col(36)).norm();
+  // The lower inner lip 1% of the eye distance above the upper one: closed at their mean height.
+  in.target_neutral(1, 66) = in.target_neutral(1, 62) - 0.01 * iod;
+  FollowL12 t;
+  t.prepare(in, follow_settings(0.75));
+  const auto& ctx = t.context();
+  REQUIRE(ctx.target_closed_pairs.size() == 1);
+  CHECK(ctx.target_closed_pairs[0].upper == 62);
+  CHECK(ctx.target_closed_pairs[0].lower == 66);
+  CHECK(ctx.target_closed_pairs[0].crossing == doctest::Approx(0.01).epsilon(0.01));  // canonical: the head is rolled a little
+  CHECK(ctx.target_neutral(1, 62) == doctest::Approx(ctx.target_neutral(1, 66)));
+  // Beyond max_neutral_crossing: refused, naming the points.
+  in.target_neutral(1, 66) = in.target_neutral(1, 62) - 0.1 * iod;
+  FollowL12 u;
+  CHECK(netsketch_test::message_of([&] { u.prepare(in, follow_settings(0.75)); }, Status::degenerate_input)
+            .find("target neutral: points 62 and 66 cross") != std::string::npos);
+  // The real London faces: 070's mouth is a failed fit (its lower inner lip 13% of the eye
+  // distance above the upper), 067's lips cross by 1.5%, 001's not at all.
+  for (const char* id : {"001", "067", "070"}) {
+    CAPTURE(id);
+    in.target_neutral = netsketch_test::london("neutral", id);
+    FollowL12 v;
+    if (std::string(id) == "070") {
+      CHECK(netsketch_test::message_of([&] { v.prepare(in, follow_settings(0.75)); }, Status::degenerate_input)
+                .find("a failed landmark fit?") != std::string::npos);
+      continue;
+    }
+    v.prepare(in, follow_settings(0.75));
+    CHECK(v.context().target_closed_pairs.empty() == (std::string(id) == "001"));
+  }
+}
+
 TEST_CASE("pipeline/component_refinement_level: a component's own share of unexplained motion") {
   // Globally NET alone, the mouth all kept: the mouth is level 1's, the eyes NET's alone.
   const auto in = netsketch_test::pipeline_inputs();

@@ -76,7 +76,7 @@ TEST_CASE("pipeline/live_transfer: a lost face is held, eased to the neutral, an
   netsketch::LiveSettings ls;  // hold 0.25 s, ease 0.5 s, resume 0.2 s
   live.prepare(in, live_fast_settings(), ls);
   auto out = live.make_output();
-  CHECK(out.landmarks == in.target_neutral);  // before any frame: the neutral face
+  CHECK((out.landmarks - in.target_neutral).cwiseAbs().maxCoeff() < 1e-9);  // before any frame: the neutral face
   const auto& track = netsketch_test::pexels();
   const Eigen::Index open = 188;  // the performer's "O" mouth
   double t = 0;

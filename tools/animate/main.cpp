@@ -249,7 +249,7 @@ struct Performance {
 /// One job: a performance animating one sketch into one directory.
 struct Job {
   std::string name;  // <track stem>__<sketch stem> in a batch, else empty
-  fs::path sketch_path, out;
+  fs::path sketch_path, landmarks_path, out;
   const Performance* performance = nullptr;
   Sketch sketch;
   netsketch::TransferInputs<double> inputs;
@@ -374,7 +374,14 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   const Performance& p = *job.performance;
   const auto start = Clock::now();
   netsketch::LiveTransfer<Transfer> transfer;
-  transfer.prepare(job.inputs, r.settings, r.live);
+  try {
+    transfer.prepare(job.inputs, r.settings, r.live);
+  } catch (const netsketch::invalid_argument& e) {
+    // The target's landmarks are the user's file: name it.
+    if (std::string(e.what()).rfind("target neutral:", 0) == 0)
+      throw std::invalid_argument("--landmarks " + job.landmarks_path.string() + ": " + e.what());
+    throw;
+  }
   // The same transfer unsmoothed, for the smoothing's measures (not timed).
   std::optional<Transfer> plain;
   if (r.live.smoothing) plain.emplace(transfer.transfer());
@@ -382,6 +389,11 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   Outcome outcome;
   outcome.prepare_s = seconds_since(start);
   report.out(formatted("prepared in %.2f s", outcome.prepare_s));
+  // What prepare() changed in the user's landmarks, said rather than done silently.
+  for (const auto& pair : transfer.transfer().context().target_closed_pairs)
+    report.out(formatted("--landmarks %s: points %d and %d crossed by %.4f eye distances (the upper below "
+                         "the lower): taken as closed, at their mean height",
+                         job.landmarks_path.string().c_str(), pair.upper, pair.lower, pair.crossing));
   std::vector<std::pair<std::string, long>> known;
   for (const SourceFrame& k : p.known) known.emplace_back(k.label, k.line);
   const auto animated = [&](long line) {
@@ -967,6 +979,7 @@ std::vector<Job> make_jobs(const std::vector<Input<Performance>>& performances,
       Job job = p.value && sketches[s].value ? make_job(*p.value, *sketches[s].value, db) : Job{};
       job.error = !p.error.empty() ? p.error : sketches[s].error;
       job.sketch_path = r.sketches[s].first;
+      job.landmarks_path = r.sketches[s].second;
       const std::string name = r.tracks[t].stem().string() + "__" + job.sketch_path.stem().string();
       if (batch && !names.insert(name).second)
         throw std::invalid_argument("--track, --sketch: two jobs would write into " +

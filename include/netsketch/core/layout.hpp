@@ -59,6 +59,12 @@ struct Layout {
   std::vector<StructureCurve> curves;
   /// Outer eye corners: [0] the subject's right eye (image left), [1] the subject's left eye.
   std::array<int, 2> eye_corners{{0, 0}};
+  /// Point pairs a closed feature brings together, {upper, lower} (image y grows downwards): a
+  /// closed mouth's inner lips, a closed eye's lids. In a plausible face the upper point is not
+  /// below the lower one; a landmark fit of a closed mouth often crosses them by a pixel or two,
+  /// which folds a sketch's strokes between them once the mouth opens (TransferContext takes
+  /// such a neutral face as closed there).
+  std::vector<std::array<int, 2>> closing_pairs;
 };
 
 namespace detail {
@@ -242,6 +248,21 @@ Status check_layout_impl(const Layout& layout, Report report) {
     });
     return Status::invalid_parameter;
   }
+  for (const auto& pair : layout.closing_pairs) {
+    for (int e : pair)
+      if (e < 0 || e >= n) {
+        report(Status::invalid_parameter, [&] {
+          return prefix() + "closing_pairs: index " + std::to_string(e) + " out of range " + range_text(n);
+        });
+        return Status::invalid_parameter;
+      }
+    if (pair[0] == pair[1]) {
+      report(Status::invalid_parameter, [&] {
+        return prefix() + "closing_pairs: a pair of index " + std::to_string(pair[0]) + " with itself";
+      });
+      return Status::invalid_parameter;
+    }
+  }
   return Status::ok;
 }
 
@@ -319,6 +340,8 @@ inline Layout ibug68() {
       dbl("inner_mouth", 60, 64, {61, 62, 63}, {67, 66, 65}),
   };
   l.eye_corners = {{36, 45}};
+  // Inner lips 61-63 over 67-65; upper lids 37, 38 over 41, 40 and 43, 44 over 47, 46.
+  l.closing_pairs = {{{61, 67}}, {{62, 66}}, {{63, 65}}, {{37, 41}}, {{38, 40}}, {{43, 47}}, {{44, 46}}};
   return l;
 }
 

@@ -77,7 +77,9 @@ class LiveTransfer {
     raw_ = transfer_.make_output();
     held_ = raw_;
     neutral_ = raw_;
-    neutral_.landmarks = in.target_neutral;
+    // The target's neutral as the transfer uses it (a crossed closing pair closed), in pixels.
+    const TransferContext<Scalar>& ctx = transfer_.context();
+    (void)ctx.target_canonical.inverse().apply(ctx.target_neutral, neutral_.landmarks);
     if (neutral_.sketch_points.cols() > 0) neutral_.sketch_points = in.sketch_points;
     neutral_.weights.setZero();
     if (neutral_.weights.size() > 0) neutral_.weights(0) = Scalar(1);  // StructureLevel: "neutral"

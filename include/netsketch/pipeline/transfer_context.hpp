@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -121,6 +122,10 @@ struct TransferSettings {
   /// the points then lag by at most 2.4% of the eye distance, about 3 px of the 300 x 300 frame
   /// (RMS; netsketch-animate reports both, docs/results.md section 4).
   double sketch_regularization = 30;
+  /// How far (eye distances) a closing pair of the target's neutral face (Layout::closing_pairs:
+  /// inner lips, eyelids) may cross and still be taken as closed (TransferContext); beyond it
+  /// prepare() refuses the face as a failed landmark fit.
+  double max_neutral_crossing = 0.05;
 };
 
 /// Everything prepare() derives once and every level reads: the canonical frames of source and
@@ -148,6 +153,7 @@ struct TransferContext {
     const FramedFace<Scalar> target = database->normalize(in.target_neutral, "target neutral");
     target_canonical = target.transform;
     target_neutral = target.face;
+    close_crossed_pairs(s.max_neutral_crossing);
     labels.push_back("neutral");
     source_known.push_back(source.neutral_canonical());
     for (std::size_t i = 0; i < in.source_expressions.size(); ++i) {
@@ -165,6 +171,36 @@ struct TransferContext {
     if (in.sketch_points.cols() > 0) {
       check_shape("sketch points", in.sketch_points);
       (void)target_canonical.apply(in.sketch_points, sketch_canonical);
+    }
+  }
+
+  /// A dlib fit of closed lips often crosses them by a pixel or two (0.3-1.5% of the eye
+  /// distance on 28 of the 82 London faces); the sketch's strokes between them then fold once the
+  /// mouth opens. Up to max_crossing (eye distances) the pair is taken as closed, at its mean
+  /// height; beyond it the fit has failed (one London face crosses by 13%), which no transfer can
+  /// mend: prepare() refuses it, naming the points.
+  void close_crossed_pairs(double max_crossing) {
+    if (!(max_crossing >= 0 && std::isfinite(max_crossing)))
+      detail::raise_invalid_argument("max_neutral_crossing: expected a finite value >= 0, got " +
+                                         std::to_string(max_crossing),
+                                     Status::invalid_parameter);
+    const double iod = static_cast<double>(
+        (target_neutral.col(layout.eye_corners[1]) - target_neutral.col(layout.eye_corners[0])).norm());
+    for (const std::array<int, 2>& pair : layout.closing_pairs) {
+      const int upper = pair[0], lower = pair[1];
+      const double crossing = static_cast<double>(target_neutral(1, upper) - target_neutral(1, lower)) / iod;
+      if (!(crossing > 0)) continue;
+      if (crossing > max_crossing)
+        detail::raise_invalid_argument(
+            "target neutral: points " + std::to_string(upper) + " and " + std::to_string(lower) +
+                " cross: the upper one lies " + std::to_string(crossing) +
+                " eye distances below the lower (at most max_neutral_crossing " +
+                std::to_string(max_crossing) + " is taken for a closed feature): a failed landmark fit?",
+            Status::degenerate_input);
+      const Scalar mid = (target_neutral(1, upper) + target_neutral(1, lower)) / Scalar(2);
+      target_neutral(1, upper) = mid;
+      target_neutral(1, lower) = mid;
+      target_closed_pairs.push_back({upper, lower, crossing});
     }
   }
 
@@ -228,7 +264,14 @@ struct TransferContext {
   Layout layout;
   SourceAlignment<Scalar> source;
   Similarity<Scalar, 2> target_canonical;       ///< target pixels -> canonical
-  Face target_neutral;                          ///< canonical
+  Face target_neutral;                          ///< canonical (crossed closing pairs closed)
+  /// A closing pair of the layout that crossed in the target's neutral face (the upper point
+  /// below the lower), by how much (eye distances), now closed at the pair's mean height.
+  struct ClosedPair {
+    int upper, lower;
+    double crossing;
+  };
+  std::vector<ClosedPair> target_closed_pairs;
   std::vector<std::string> labels;              ///< "neutral", then the known expressions
   std::vector<Face> source_known;               ///< canonical, head motion removed; [0] neutral
   Curves curves;
