@@ -113,7 +113,7 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(pipeline pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/live_transfer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
-                        pipeline/sketch.cpp tools/frame_choice.cpp)
+                        pipeline/sketch.cpp tools/frame_choice.cpp tools/animate_measures.cpp)
   netsketch_unity_group(io io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp io/sketch_io.cpp
                         io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp io/utf8.cpp)
   netsketch_unity_group(no_malloc_models no_malloc/net.cpp no_malloc/models.cpp
