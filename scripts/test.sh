@@ -117,27 +117,13 @@ for t in "${trees[@]}"; do
   mkdir -p "${t%:*}"
   : > "${t%:*}/step-times.txt"
 done
-# Build every tree before any test runs: a compile error anywhere stops the run early. The
-# trees build side by side, each with $jobs jobs: one tree alone leaves a core idle while its
-# last long file compiles (a minute or more per tree, docs/ci.md), and the compiles of both fit
-# in memory (about 2.5 GB each at most). Each line of a tree's output starts with its name.
-build_tree() {
-  local tree=$1 kind=$2
-  step "$tree" configure configure_tree "$tree" "$kind" &&
-    step "$tree" build cmake --build "$tree" -j "$jobs"
-}
-builds=()
+# Build every tree before any test runs: a compile error anywhere stops the run early. One tree
+# at a time: building them side by side (4 compiles on 2 cores) was slower (docs/ci.md).
 for t in "${trees[@]}"; do
   tree=${t%:*} kind=${t##*:}
-  build_tree "$tree" "$kind" 2>&1 | sed -u "s|^|[$(basename "$tree")] |" &
-  builds+=($!)
+  step "$tree" configure configure_tree "$tree" "$kind"
+  step "$tree" build cmake --build "$tree" -j "$jobs"
 done
-built=0
-for pid in "${builds[@]}"; do wait "$pid" || built=1; done
-if ((built)); then
-  echo "test.sh: a build failed (its lines above start with its tree's name)" >&2
-  exit 1
-fi
 rc=0
 for t in "${trees[@]}"; do
   tree=${t%:*} kind=${t##*:}

@@ -238,6 +238,13 @@ TEST_CASE("pipeline/transfer_context: a slightly crossed closing pair of the tar
   FollowL12 u;
   CHECK(netsketch_test::message_of([&] { u.prepare(in, follow_settings(0.75)); }, Status::degenerate_input)
             .find("target neutral: points 62 and 66 cross") != std::string::npos);
+  // close_crossed_pairs false: the face exactly as given, crossed and all.
+  netsketch::TransferSettings as_given = follow_settings(0.75);
+  as_given.close_crossed_pairs = false;
+  FollowL12 w;
+  w.prepare(in, as_given);
+  CHECK(w.context().target_closed_pairs.empty());
+  CHECK(w.context().target_neutral(1, 66) < w.context().target_neutral(1, 62) - 0.05 * 120);  // canonical IOD 120
   // The real London faces: 070's mouth is a failed fit (its lower inner lip 13% of the eye
   // distance above the upper), 067's lips cross by 1.5%, 001's not at all.
   for (const char* id : {"001", "067", "070"}) {

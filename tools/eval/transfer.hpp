@@ -109,7 +109,13 @@ struct TransferOptions {
   int trials = 3;
   std::uint64_t seed = 1;
   ParameterChoice net;  // blanz_net's K and lambda
-  netsketch::TransferSettings pipeline;
+  /// The paper's experiments take the database's own faces as targets, exactly as recorded
+  /// (London 070's failed fit included, as the other methods see it): no closing pair closed.
+  netsketch::TransferSettings pipeline = [] {
+    netsketch::TransferSettings s;
+    s.close_crossed_pairs = false;
+    return s;
+  }();
 };
 
 /// One case's scores, [method][variance], each the mean over trials, and each method's face at

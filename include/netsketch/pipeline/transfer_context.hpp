@@ -126,6 +126,9 @@ struct TransferSettings {
   /// inner lips, eyelids) may cross and still be taken as closed (TransferContext); beyond it
   /// prepare() refuses the face as a failed landmark fit.
   double max_neutral_crossing = 0.05;
+  /// false: the target's neutral face is taken exactly as given, crossed pairs and all (tools/eval
+  /// keeps the paper's experiments on the database's own faces as they were).
+  bool close_crossed_pairs = true;
 };
 
 /// Everything prepare() derives once and every level reads: the canonical frames of source and
@@ -153,7 +156,7 @@ struct TransferContext {
     const FramedFace<Scalar> target = database->normalize(in.target_neutral, "target neutral");
     target_canonical = target.transform;
     target_neutral = target.face;
-    close_crossed_pairs(s.max_neutral_crossing);
+    if (s.close_crossed_pairs) close_closing_pairs(s.max_neutral_crossing);
     labels.push_back("neutral");
     source_known.push_back(source.neutral_canonical());
     for (std::size_t i = 0; i < in.source_expressions.size(); ++i) {
@@ -179,7 +182,7 @@ struct TransferContext {
   /// mouth opens. Up to max_crossing (eye distances) the pair is taken as closed, at its mean
   /// height; beyond it the fit has failed (one London face crosses by 13%), which no transfer can
   /// mend: prepare() refuses it, naming the points.
-  void close_crossed_pairs(double max_crossing) {
+  void close_closing_pairs(double max_crossing) {
     if (!(max_crossing >= 0 && std::isfinite(max_crossing)))
       detail::raise_invalid_argument("max_neutral_crossing: expected a finite value >= 0, got " +
                                          std::to_string(max_crossing),
