@@ -43,7 +43,7 @@ done
 
 # Per method and track: the least, the largest and the mean over the sketches of each measure.
 awk -F, -v OFS=, '
-  FNR == 1 { split(FILENAME, parts, "/"); method = parts[length(parts) - 1] }
+  FNR == 1 { np = split(FILENAME, parts, "/"); method = parts[np - 1] }
   /^#/ { next }
   $1 == "track" { for (i = 1; i <= NF; ++i) col[$i] = i; next }
   {
@@ -60,8 +60,10 @@ awk -F, -v OFS=, '
       if (!((key, name) in lo) || v < lo[key, name]) lo[key, name] = v
       if (!((key, name) in hi) || v > hi[key, name]) hi[key, name] = v
     }
-    ratio = $col["identity_ours"] / $col["identity_blanz"]
-    if (ratio > worst_ratio[key]) worst_ratio[key] = ratio
+    if ($col["identity_blanz"] > 0) {  # 0 for a track whose rigid points never move
+      ratio = $col["identity_ours"] / $col["identity_blanz"]
+      if (ratio > worst_ratio[key]) worst_ratio[key] = ratio
+    }
     sum_ours[key] += $col["identity_ours"]; sum_blanz[key] += $col["identity_blanz"]
     folds[key] += $col["folded_frames"]; failed[key] += $col["failed_steps"]
     if ($col["smoothing_lag"] > lag[key]) lag[key] = $col["smoothing_lag"]

@@ -129,7 +129,7 @@ inline netsketch::SvgDocument stacked_plot(const std::string& title, const std::
     const std::vector<double> ticks = nice_ticks(lo, hi, 4);
     const auto Y = [&](double y) { return y0 + panel_h - (y - lo) / (hi - lo) * panel_h; };
     for (double t : ticks) {
-      svg.line(left, Y(t), left + pw, Y(t), t == 0 ? axis : grid);
+      svg.line(left, Y(t), left + pw, Y(t), std::abs(t) < 1e-9 * (hi - lo) ? axis : grid);
       svg.text(left - 8, Y(t) + 4, tick_label(t), 11, "end");
     }
     for (double t : x_ticks) svg.line(X(t), y0, X(t), y0 + panel_h, grid);

@@ -308,7 +308,7 @@ TEST_CASE("pipeline/component_refinement_level: expression gain damps and exagge
   const Face neutral_mouth = in.target_neutral.middleCols(48, 20);
   const auto& track = netsketch_test::pexels();
   const double canonical_scale = plain.context().target_canonical.scale();
-  int clamped = 0, unclamped = 0;
+  int clamped = 0, unclamped = 0, beyond_reach = 0;
   for (Eigen::Index f = 0; f < track.size(); f += 23) {
     REQUIRE(plain.step(track.shape(f), p) == Status::ok);
     REQUIRE(still.step(track.shape(f), z) == Status::ok);
@@ -326,10 +326,30 @@ TEST_CASE("pipeline/component_refinement_level: expression gain damps and exagge
     CHECK(d3.norm() * canonical_scale == doctest::Approx(expected).epsilon(1e-9));
     CHECK((d3 - d1 * (d3.norm() / std::max(d1.norm(), 1e-300))).cwiseAbs().maxCoeff() < 1e-9);
     (3 * moved > std::max(moved, mouth_reach) ? clamped : unclamped) += 1;
+    beyond_reach += moved > mouth_reach;
   }
   // Both sides of the clamp were reached on the track.
+  MESSAGE("gain 3 on the mouth: " << clamped << " frames clamped, " << unclamped << " not, "
+          << beyond_reach << " beyond the reach ungained");
   CHECK(clamped > 0);
   CHECK(unclamped > 0);
+  // A mouth whose ungained motion is already beyond the reach (the performer's "O" four times
+  // over, all of it kept): gain 3 leaves it as it is, never pulls it back to the reach.
+  const auto mouth_all_kept = [&](double gain) {
+    netsketch::TransferSettings s = follow_settings(0.5);
+    s.component_motion.push_back({"mouth", 1.0, gain});
+    return s;
+  };
+  FollowL12 wide1, wide3;
+  wide1.prepare(in, mouth_all_kept(1));
+  wide3.prepare(in, mouth_all_kept(3));
+  Face far = in.source_neutral;
+  far.middleCols(48, 20) += 4 * (track.shape(188).middleCols(48, 20) - in.source_neutral.middleCols(48, 20));
+  auto w1 = wide1.make_output(), w3 = wide3.make_output();
+  REQUIRE(wide1.step(far, w1) == Status::ok);
+  REQUIRE(wide3.step(far, w3) == Status::ok);
+  CHECK((w1.landmarks.middleCols(48, 20) - neutral_mouth).norm() * canonical_scale > mouth_reach);
+  CHECK((w3.landmarks - w1.landmarks).cwiseAbs().maxCoeff() < 1e-9);
 }
 
 TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer better than the paper's transfer") {

@@ -34,6 +34,7 @@ TEST_CASE("tools/animate: Timeline keeps at most its capacity, evenly spaced, wh
       CHECK(x.source_opening == doctest::Approx(0.001 * x.frame));
       CHECK(x.target_opening == doctest::Approx(0.001 * x.frame));
       CHECK(x.source_raise == doctest::Approx(0.002 * x.frame));
+      CHECK(x.target_raise == doctest::Approx(0.002 * x.frame));
     }
   }
 }

@@ -405,7 +405,8 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   // Before the first good frame the target's neutral face is shown.
   auto out = transfer.make_output();
   auto plain_out = transfer.make_output();
-  Measures measures(transfer.transfer().context(), job.inputs.target_neutral);
+  // The sketch's measures from the neutral the transfer animates (a crossed closing pair closed).
+  Measures measures(transfer.transfer().context(), transfer.make_output().landmarks);
   animate::SmoothingCheck smoothing(
       (job.inputs.target_neutral.col(45) - job.inputs.target_neutral.col(36)).norm());
   std::optional<animate::WarpCheck> warp;

@@ -276,7 +276,9 @@ struct TransferContext {
   };
   std::vector<ClosedPair> target_closed_pairs;
   std::vector<std::string> labels;              ///< "neutral", then the known expressions
-  std::vector<Face> source_known;               ///< canonical, head motion removed; [0] neutral
+  /// canonical, head motion removed; [0] the neutral as prepared (HierarchicalTransfer::
+  /// recalibrate does not change it: only StructureLevel reads it, and it cannot recalibrate)
+  std::vector<Face> source_known;
   Curves curves;
   typename Curves::Parameters sample_t;
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_canonical;  ///< stroke points, canonical
