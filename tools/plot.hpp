@@ -36,6 +36,18 @@ inline std::string tick_label(double v) {
   return buf;
 }
 
+/// A white page of width x height with the title at (left, 24): every plot's start.
+inline netsketch::SvgDocument canvas(double width, double height, double left, const std::string& title) {
+  netsketch::SvgDocument svg(width, height);
+  netsketch::SvgStyle paper = netsketch::SvgStyle::line("none", 0);
+  paper.fill = "white";
+  svg.rect(0, 0, width, height, paper);
+  svg.text(left, 24, title, 15);
+  return svg;
+}
+inline netsketch::SvgStyle grid_style() { return netsketch::SvgStyle::line("#dddddd", 1); }
+inline netsketch::SvgStyle axis_style() { return netsketch::SvgStyle::line("#333333", 1.2); }
+
 /// Draws the series as polylines with dots, axes from 0 (y) and a legend; saves to `file`.
 inline void save_line_plot(const std::filesystem::path& file, const std::string& title,
                            const std::string& x_label, const std::string& y_label,
@@ -56,13 +68,8 @@ inline void save_line_plot(const std::filesystem::path& file, const std::string&
   const auto X = [&](double x) { return left + (x - x_lo) / (x_hi - x_lo) * pw; };
   const auto Y = [&](double y) { return top + ph - y / y_top * ph; };
 
-  netsketch::SvgDocument svg(width, height);
-  netsketch::SvgStyle paper = netsketch::SvgStyle::line("none", 0);
-  paper.fill = "white";
-  svg.rect(0, 0, width, height, paper);
-  svg.text(left, 24, title, 15);
-  const auto grid = netsketch::SvgStyle::line("#dddddd", 1);
-  const auto axis = netsketch::SvgStyle::line("#333333", 1.2);
+  netsketch::SvgDocument svg = canvas(width, height, left, title);
+  const auto grid = grid_style(), axis = axis_style();
   for (double t : y_ticks) {
     svg.line(left, Y(t), left + pw, Y(t), grid);
     svg.text(left - 8, Y(t) + 4, tick_label(t), 11, "end");
@@ -110,13 +117,8 @@ inline netsketch::SvgDocument stacked_plot(const std::string& title, const std::
   if (x_lo > x_hi) x_lo = 0, x_hi = 1;
   if (x_hi == x_lo) x_hi = x_lo + 1;
   const auto X = [&](double x) { return left + (x - x_lo) / (x_hi - x_lo) * pw; };
-  netsketch::SvgDocument svg(width, height);
-  netsketch::SvgStyle paper = netsketch::SvgStyle::line("none", 0);
-  paper.fill = "white";
-  svg.rect(0, 0, width, height, paper);
-  svg.text(left, 24, title, 15);
-  const auto grid = netsketch::SvgStyle::line("#dddddd", 1);
-  const auto axis = netsketch::SvgStyle::line("#333333", 1.2);
+  netsketch::SvgDocument svg = canvas(width, height, left, title);
+  const auto grid = grid_style(), axis = axis_style();
   const std::vector<double> x_ticks = nice_ticks(x_lo, x_hi, 10);
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const Panel& panel = panels[k];
