@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Builds netsketch and runs every test. Each test executable is compiled once, where it checks
 # the most (docs/ci.md has what each part costs):
-#   build/           GCC, Release (-O3; tests at -O2 with asserts on): the tools, examples and
-#                    benchmarks as users build them, the no-allocation test, the tools' and
-#                    examples' tests on the real data, the packaging consumers
+#   build/           GCC, Release (-O3; tests at -O2 with asserts on): the tools and examples
+#                    as users build them, the no-allocation test, the tools' and examples'
+#                    tests on the real data, the packaging consumers
 #   build-sanitize/  clang++-14 under AddressSanitizer + UndefinedBehaviorSanitizer (-O1 -g1): the
 #                    doctest suite (every header, thousands of random problems, the real files)
 # Options:
@@ -11,6 +11,7 @@
 #                                    under the sanitizers, in build-sanitize-all/ only
 #   scripts/test.sh --long           also the tests labelled "long" (the 10^6-frame memory test,
 #                                    about a minute here)
+# The benchmarks are not tests: scripts/bench.sh builds and runs them (CI builds them too).
 # The real data is read from the repository's data/, or from $NETSKETCH_DATA when set.
 # Each step's time is printed and kept in <tree>/step-times.txt; the slowest translation units
 # (from Ninja's log) and tests (from CTest's) follow, so a change can see its own cost. Ninja is
@@ -21,6 +22,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
+# shellcheck source=lib/tree.sh
+source "$root/scripts/lib/tree.sh"
 
 sanitize_all=0
 long=0
@@ -43,7 +46,8 @@ configure_tree() {
   local build=$1 kind=$2 args=()
   case "$kind" in
     release)
-      args+=(-DCMAKE_BUILD_TYPE=Release -DNETSKETCH_TEST_SUITE=OFF) ;;
+      # The benchmarks are not tests: scripts/bench.sh builds (and runs) them in build-bench/.
+      args+=(-DCMAKE_BUILD_TYPE=Release -DNETSKETCH_TEST_SUITE=OFF -DNETSKETCH_BUILD_BENCH=OFF) ;;
     suite-sanitized|all-sanitized)
       # -O1 -g1: about half the compile time of -O2 -g on these template-heavy files; reports
       # still name file and line. The benchmarks are timed, not checked: not built here.
@@ -63,17 +67,7 @@ configure_tree() {
         args+=(-DCMAKE_CXX_COMPILER="$sanitize_cxx")
       fi ;;
   esac
-  # A build directory keeps the generator it was made with.
-  if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja > /dev/null; then
-    args+=(-G Ninja)
-  fi
-  if [ "${NETSKETCH_CCACHE:-1}" != 0 ] && command -v ccache > /dev/null; then
-    args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-    # Paths relative to the clone, so another clone hits the same cache; the test executables'
-    # precompiled headers are cacheable only with these sloppiness settings.
-    export CCACHE_BASEDIR="$root"
-    export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-  fi
+  tree_common_args "$build" "$root"
   mkdir -p "$build"
   cmake -S "$root" -B "$build" "${args[@]}"
 }

@@ -81,44 +81,65 @@ if(NETSKETCH_PRECOMPILED_HEADERS)
   endif()
 endif()
 
-# Unity groups (NETSKETCH_UNITY_TESTS): files that instantiate the same heavy templates for the
-# same scalars compile as one translation unit, so each instantiation is compiled once per group,
-# not once per file (docs/ci.md has the measurement). Groups stay small enough for both cores to
-# stay busy. A file's own helpers therefore carry names unique in its group. A file in no group
-# below compiles alone.
+# Unity groups (NETSKETCH_UNITY_TESTS): test files compile together, so the templates they share
+# (NET, the splines, the hierarchy, the database, Eigen's kernels, for the same scalars) are
+# instantiated and optimised once per group, not once per file. Most of a file's compile is
+# that shared code, so fewer, larger groups cost less in all: the suite in two halves took 903
+# CPU s under clang + ASan + UBSan against about 1480 in eight groups by directory (docs/ci.md).
+# NETSKETCH_UNITY_LAYOUT chooses: "halves" (the default: two balanced units, one per core of CI's
+# 2-core machine, about 4 GB of memory each), "directories" (eight smaller units, for a machine
+# with more cores than memory per core). A file's own helpers carry names unique in the whole
+# suite. A file in no group below compiles alone.
+set(NETSKETCH_UNITY_LAYOUT "halves" CACHE STRING
+    "Test suite unity groups: halves (two units) or directories (eight)")
+set_property(CACHE NETSKETCH_UNITY_LAYOUT PROPERTY STRINGS halves directories)
+if(NOT NETSKETCH_UNITY_LAYOUT MATCHES "^(halves|directories)$")
+  message(FATAL_ERROR "NETSKETCH_UNITY_LAYOUT: expected halves or directories, got "
+                      "'${NETSKETCH_UNITY_LAYOUT}'")
+endif()
 if(NETSKETCH_UNITY_TESTS)
   foreach(t ${netsketch_test_targets})
     set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   endforeach()
-  # netsketch_unity_group(NAME FILE...): FILEs (relative to tests/) compile as one unit.
-  function(netsketch_unity_group name)
+  # netsketch_unity_group(DIRECTORY_GROUP HALF FILE...): FILEs (relative to tests/) compile as one
+  # unit: the unit DIRECTORY_GROUP, or with the halves layout the unit HALF.
+  function(netsketch_unity_group name half)
     foreach(f ${ARGN})
       if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
         message(FATAL_ERROR "tests/CMakeLists.txt: unity group ${name}: no file ${f}")
       endif()
     endforeach()
+    if(NETSKETCH_UNITY_LAYOUT STREQUAL "halves")
+      set(name ${half})
+    endif()
     set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   endfunction()
-  netsketch_unity_group(core_alignment core/alignment.cpp core/layout.cpp core/one_euro_filter.cpp)
-  netsketch_unity_group(core_simplex core/simplex_qp.cpp core/simplex_least_squares.cpp)
-  netsketch_unity_group(deformation_rbf deformation/radial_basis.cpp
+  # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET and
+  # the QP, "geometry" the shape models, splines and alignment.
+  netsketch_unity_group(core_alignment geometry core/alignment.cpp core/layout.cpp
+                        core/one_euro_filter.cpp)
+  netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
+  netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
-  netsketch_unity_group(deformation_parabola deformation/parabola.cpp
+  netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
                         deformation/parabola_offset.cpp deformation/offset.cpp
                         deformation/concepts.cpp)
-  netsketch_unity_group(model_net model/net.cpp model/parameter_selection.cpp
+  netsketch_unity_group(model_net solvers model/net.cpp model/parameter_selection.cpp
                         model/example_database.cpp model/face_matching.cpp model/evaluation.cpp)
-  netsketch_unity_group(model_shape model/active_shape_model.cpp model/morphable_model.cpp
-                        model/displacement_transfer.cpp)
-  netsketch_unity_group(pipeline pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
+  netsketch_unity_group(model_shape geometry model/active_shape_model.cpp
+                        model/morphable_model.cpp model/displacement_transfer.cpp)
+  netsketch_unity_group(pipeline solvers pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/live_transfer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp tools/frame_choice.cpp tools/animate_measures.cpp)
-  netsketch_unity_group(io io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp io/sketch_io.cpp
-                        io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp io/utf8.cpp)
-  netsketch_unity_group(no_malloc_models no_malloc/net.cpp no_malloc/models.cpp
-                        no_malloc/parabola.cpp no_malloc/deformation.cpp)
-  netsketch_unity_group(no_malloc_pipeline no_malloc/pipeline.cpp no_malloc/sketch.cpp)
+  netsketch_unity_group(io solvers io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp
+                        io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp
+                        io/utf8.cpp)
+  # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
+  # without the precompiled header, stays apart).
+  netsketch_unity_group(no_malloc_cases no_malloc_cases no_malloc/net.cpp no_malloc/models.cpp
+                        no_malloc/parabola.cpp no_malloc/deformation.cpp no_malloc/pipeline.cpp
+                        no_malloc/sketch.cpp)
 endif()
 
 if(NOT NETSKETCH_TEST_SUITE_ONLY)

@@ -50,7 +50,7 @@ std::string tem_file_text(const fs::path& p) {
 //  6-8: 0 / 2 / 0 1        line 0: open, 2 points
 //  9-11: 1 / 3 / 0 1 2     line 1: closed, 3 points
 const std::string points3 = "3\n1 2\n3 4\n5 6\n";
-const std::string good = points3 + "2\n0\n2\n0 1\n1\n3\n0 1 2\n";
+const std::string good_tem = points3 + "2\n0\n2\n0 1\n1\n3\n0 1 2\n";
 
 std::vector<fs::path> templates() {
   std::vector<fs::path> files;
@@ -219,7 +219,7 @@ TEST_CASE("io/tem: tolerated variations: CRLF, spaces or tabs, trailing blanks, 
   CHECK(t.lines[0].indices == std::vector<int>{1});
   std::istringstream no_lines("1\n0 0\n0\n");
   CHECK(netsketch::read_tem(no_lines, "points only").lines.empty());
-  std::istringstream good_in(good);
+  std::istringstream good_in(good_tem);
   const Template<> g = netsketch::read_tem(good_in, "good");
   CHECK(g.lines == std::vector<TemplateLine>{{false, {0, 1}}, {true, {0, 1, 2}}});
 }
@@ -332,7 +332,7 @@ TEST_CASE("io/tem: malformed files name the file, the line and the problem") {
                      "expected an integer point index, found '99999999999'");
   }
   SUBCASE("text after the last line") {
-    tem_expect_error(good + "\njunk\n", 13, "expected end of file after 2 lines, found 'junk'");
+    tem_expect_error(good_tem + "\njunk\n", 13, "expected end of file after 2 lines, found 'junk'");
     tem_expect_error(points3 + "0\n0\n", 6, "expected end of file after 0 lines, found '0'");
   }
 }
@@ -365,7 +365,7 @@ TEST_CASE("io/tem: a read error is reported as one, never taken for the end of t
       points3);
   // The whole template, then the failure: what followed was never seen.
   netsketch_test::expect_parse_error(
-      "disk/a.tem", [&] { read_failing(good); }, 12, "read failed after line 11", good);
+      "disk/a.tem", [&] { read_failing(good_tem); }, 12, "read failed after line 11", good_tem);
 }
 
 TEST_CASE("io/tem: a line longer than max_line_length is refused, naming its file and line") {

@@ -12,23 +12,23 @@
 
 using netsketch::CorrespondenceSpline;
 using netsketch::Status;
-using Points = Eigen::Matrix2Xd;
+using SplinePoints = Eigen::Matrix2Xd;
 
 namespace {
-Points random_points(std::mt19937& rng, Eigen::Index n, double scale, double offset) {
+SplinePoints random_points(std::mt19937& rng, Eigen::Index n, double scale, double offset) {
   std::uniform_real_distribution<double> u(-1, 1);
-  return Points::NullaryExpr(2, n, [&] { return offset + scale * u(rng); });
+  return SplinePoints::NullaryExpr(2, n, [&] { return offset + scale * u(rng); });
 }
 }  // namespace
 
 TEST_CASE("pipeline/correspondence_spline: interpolates like ThinPlateSpline with a tiny eta") {
   std::mt19937 rng(5);
   for (int rep = 0; rep < 10; ++rep) {
-    const Points u = random_points(rng, 30, 60, 150), v = u + random_points(rng, 30, 5, 0);
-    const Points q = random_points(rng, 40, 70, 150);
+    const SplinePoints u = random_points(rng, 30, 60, 150), v = u + random_points(rng, 30, 5, 0);
+    const SplinePoints q = random_points(rng, 40, 70, 150);
     CorrespondenceSpline<double> spline(30, 1e-12);
     REQUIRE(spline.fit(u, v) == Status::ok);
-    Points a(2, 40), at_u(2, 30), b(2, 40);
+    SplinePoints a(2, 40), at_u(2, 30), b(2, 40);
     REQUIRE(spline.apply(q, a) == Status::ok);
     REQUIRE(spline.apply(u, at_u) == Status::ok);
     CHECK((at_u - v).cwiseAbs().maxCoeff() < 1e-6);
@@ -45,13 +45,13 @@ TEST_CASE("pipeline/correspondence_spline: affine maps are reproduced for any et
   Eigen::Matrix2d A;
   A << 1.1, 0.2, -0.1, 0.9;
   const Eigen::Vector2d t(5, -3);
-  const Points u = random_points(rng, 25, 50, 100);
-  const Points v = (A * u).colwise() + t;
-  const Points q = random_points(rng, 10, 80, 100);
+  const SplinePoints u = random_points(rng, 25, 50, 100);
+  const SplinePoints v = (A * u).colwise() + t;
+  const SplinePoints q = random_points(rng, 10, 80, 100);
   for (double eta : {1e-6, 1e-2, 10.0}) {
     CorrespondenceSpline<double> spline(25, eta);
     REQUIRE(spline.fit(u, v) == Status::ok);
-    Points out(2, 10);
+    SplinePoints out(2, 10);
     REQUIRE(spline.apply(q, out) == Status::ok);
     CHECK((out - ((A * q).colwise() + t)).cwiseAbs().maxCoeff() < 1e-8);
   }
@@ -65,24 +65,24 @@ TEST_CASE("pipeline/correspondence_spline: affine maps are reproduced for any et
 
 TEST_CASE("pipeline/correspondence_spline: coincident samples, degenerate and bad input") {
   std::mt19937 rng(7);
-  Points u = random_points(rng, 12, 50, 100);
+  SplinePoints u = random_points(rng, 12, 50, 100);
   u.col(5) = u.col(4);  // a closed mouth: upper and lower arcs meet
-  Points v = u;
+  SplinePoints v = u;
   v.col(5) = u.col(4) + Eigen::Vector2d(0, 3);  // ... and open apart in the target
   CorrespondenceSpline<double> spline(12, 1e-3);
   REQUIRE(spline.fit(u, v) == Status::ok);
-  Points out(2, 12);
+  SplinePoints out(2, 12);
   REQUIRE(spline.apply(u, out) == Status::ok);
   CHECK(out.allFinite());
   CHECK((out.col(4) - (u.col(4) + Eigen::Vector2d(0, 1.5))).norm() < 0.5);  // the mean of the two
 
-  Points before = Points::Constant(2, 12, 9.0);
+  SplinePoints before = SplinePoints::Constant(2, 12, 9.0);
   out = before;
-  Points nan = u;
+  SplinePoints nan = u;
   nan(1, 2) = std::nan("");
   CHECK(spline.fit(nan, v) == Status::non_finite_input);
   CHECK(spline.fit(u.leftCols(11), v.leftCols(11)) == Status::size_mismatch);
-  CHECK(spline.fit(Points::Constant(2, 12, 4.0), v) == Status::degenerate_input);
+  CHECK(spline.fit(SplinePoints::Constant(2, 12, 4.0), v) == Status::degenerate_input);
   CHECK(spline.apply(nan, out) == Status::non_finite_input);
   CHECK(out == before);
   CorrespondenceSpline<double> fresh(12, 1e-3);

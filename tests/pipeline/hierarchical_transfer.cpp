@@ -209,7 +209,13 @@ TEST_CASE("pipeline/hierarchical_transfer: level 2's chosen parameters fed back 
   // The selected K and lambda per component, given back as component_parameters (no selection
   // then), must give the same frames; a wrong count is named.
   const auto in = pipeline_inputs();
-  netsketch::TransferSettings selected;  // the default: cross-validation per component
+  netsketch::TransferSettings selected;  // cross-validation per component, as by default
+  // A smaller grid and fewer folds than the default's: the property holds for any selection, and
+  // the default's costs 15 s under the sanitizers.
+  selected.selection.k = {1, 5, 20};
+  selected.selection.lambda = {0.0, 0.1, 1.0};
+  selected.selection.folds = 4;
+  selected.selection.trials = 1;
   Full a;
   a.prepare(in, selected);
   netsketch::TransferSettings fixed = selected;
