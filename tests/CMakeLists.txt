@@ -55,6 +55,14 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
     $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
   add_test(NAME no_malloc COMMAND netsketch_no_malloc)
   list(APPEND netsketch_test_targets netsketch_no_malloc)
+
+  # The finiteness guards under -ffast-math, as many engines build (core/finite.hpp): a NaN
+  # landmark must still be refused there.
+  netsketch_test_executable(netsketch_fast_math fast_math.cpp)
+  target_compile_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
+  target_link_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
+  add_test(NAME fast_math COMMAND netsketch_fast_math)
+  list(APPEND netsketch_test_targets netsketch_fast_math)
 endif()
 
 # Tests build optimised (thousands of random problems) but keep every assert, ours and Eigen's.
@@ -114,11 +122,11 @@ if(NETSKETCH_UNITY_TESTS)
     endif()
     set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   endfunction()
-  # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET and
-  # the QP, "geometry" the shape models, splines and alignment.
-  netsketch_unity_group(core_alignment geometry core/alignment.cpp core/layout.cpp
-                        core/one_euro_filter.cpp)
-  netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
+  # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET, the
+  # QP and the readers, "geometry" the shape models, splines, curves and alignment.
+  netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
+                        core/layout.cpp core/one_euro_filter.cpp)
+  netsketch_unity_group(core_simplex geometry core/simplex_qp.cpp core/simplex_least_squares.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
@@ -137,7 +145,8 @@ if(NETSKETCH_UNITY_TESTS)
                         io/utf8.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
   # without the precompiled header, stays apart).
-  netsketch_unity_group(no_malloc_cases no_malloc_cases no_malloc/net.cpp no_malloc/models.cpp
+  netsketch_unity_group(no_malloc_cases no_malloc_cases no_malloc/core.cpp no_malloc/net.cpp
+                        no_malloc/models.cpp
                         no_malloc/parabola.cpp no_malloc/deformation.cpp no_malloc/pipeline.cpp
                         no_malloc/sketch.cpp)
 endif()

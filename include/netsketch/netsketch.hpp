@@ -7,6 +7,7 @@
 #include <netsketch/status.hpp>
 
 #include <netsketch/core/alignment.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/knn.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/one_euro_filter.hpp>

@@ -2,6 +2,8 @@
 // closed forms, the benefit of recentring in float, the lambda term, and invalid input.
 #include <netsketch/core/simplex_least_squares.hpp>
 
+#include "random_faces.hpp"
+
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
@@ -14,15 +16,7 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// Faces in one frame: a large common part plus per-example detail, like real NET examples.
-MatrixXd face_like(std::mt19937& rng, Index d, Index k, double spread) {
-  std::normal_distribution<double> n01;
-  const VectorXd common = VectorXd::NullaryExpr(d, [&] { return 150.0 + 60.0 * n01(rng); });
-  MatrixXd E(d, k);
-  for (Index j = 0; j < k; ++j)
-    E.col(j) = common + VectorXd::NullaryExpr(d, [&] { return spread * n01(rng); });
-  return E;
-}
+using netsketch_test::face_like;
 
 // The objective of Eq. 3, evaluated in long double as the referee.
 long double net_objective(const MatrixXd& E, const MatrixXd& N, const VectorXd& s,

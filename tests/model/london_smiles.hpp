@@ -1,9 +1,9 @@
 /// @file
 /// The 82 London neutral -> smiling pairs as an ExampleSet in the canonical frame (each pair
-/// normalised with its neutral face's transform), built once per test run; and random
-/// face-like example matrices for the property tests of the linear models.
+/// normalised with its neutral face's transform), built once per test run.
 #pragma once
 
+#include "random_faces.hpp"
 #include "test_data.hpp"
 
 #include <netsketch/core/alignment.hpp>
@@ -27,18 +27,6 @@ inline const netsketch::ExampleSet<double>& london_smiles() {
     return out;
   }();
   return set;
-}
-
-/// d x k faces in one frame: a large common part (coordinates about 150 +- 60, like aligned
-/// faces) plus per-example detail of size `spread`.
-inline Eigen::MatrixXd face_like(std::mt19937& rng, Eigen::Index d, Eigen::Index k, double spread) {
-  std::normal_distribution<double> n01;
-  const Eigen::VectorXd common =
-      Eigen::VectorXd::NullaryExpr(d, [&] { return 150.0 + 60.0 * n01(rng); });
-  Eigen::MatrixXd E(d, k);
-  for (Eigen::Index j = 0; j < k; ++j)
-    E.col(j) = common + Eigen::VectorXd::NullaryExpr(d, [&] { return spread * n01(rng); });
-  return E;
 }
 
 /// A flat d-vector as a 2 x d/2 shape (x0 y0 x1 y1 ...), copied.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
@@ -153,7 +154,7 @@ class Similarity {
   template <typename Report>
   Status assign_impl(Scalar scale, const Rotation& rotation, const Vector& translation,
                      Report report) {
-    if (!std::isfinite(scale) || !all_finite(rotation) || !all_finite(translation)) {
+    if (!netsketch::is_finite(scale) || !all_finite(rotation) || !all_finite(translation)) {
       report(Status::non_finite_input,
              [] { return std::string("similarity: a part is not finite"); });
       return Status::non_finite_input;
@@ -367,7 +368,7 @@ Status procrustes_impl(const Eigen::MatrixBase<S>& source, const Eigen::MatrixBa
   Scalar total = Scalar(0);
   for (Eigen::Index j = 0; j < n; ++j) {
     const Scalar wj = w(j);
-    if (!std::isfinite(wj)) {
+    if (!netsketch::is_finite(wj)) {
       report(Status::non_finite_input,
              [&] { return "weights: weight " + std::to_string(j) + " is not finite"; });
       return Status::non_finite_input;

@@ -2,6 +2,7 @@
 /// The K nearest columns of a matrix to a query vector (NET's neighbour candidates).
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
 
@@ -46,7 +47,7 @@ Neighbours nearest_neighbours(const Eigen::MatrixBase<DC>& columns,
       const double e = static_cast<double>(columns(i, j)) - static_cast<double>(query(i));
       sum += e * e;
     }
-    if (!std::isfinite(sum))
+    if (!netsketch::is_finite(sum))
       detail::raise_invalid_argument("nearest_neighbours: column " + std::to_string(j) +
                                          " or the query is not finite",
                                      Status::non_finite_input);

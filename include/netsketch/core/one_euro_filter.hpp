@@ -4,6 +4,7 @@
 /// fast (lag).
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/status.hpp>
 
@@ -67,7 +68,7 @@ class OneEuroFilter {
     Eigen::MatrixBase<DO>& out = const_cast<Eigen::MatrixBase<DO>&>(out_);
     if (x.rows() != 2 || x.cols() != x_.cols() || out.rows() != 2 || out.cols() != x_.cols())
       return Status::size_mismatch;
-    if (!all_finite(x) || !std::isfinite(time)) return Status::non_finite_input;
+    if (!all_finite(x) || !netsketch::is_finite(time)) return Status::non_finite_input;
     if (!started_) {
       x_ = x.template cast<Scalar>();
       dx_.setZero();

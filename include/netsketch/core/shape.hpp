@@ -2,6 +2,7 @@
 /// Shape<Scalar, N, Dim>: a column per landmark, and the flat-vector view the models work on.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
 
@@ -53,11 +54,11 @@ Eigen::Map<const Shape<Scalar, N, Dim>> map_interleaved(const Scalar* xy,
 /// True when every coordinate is finite. Never allocates, never throws.
 template <typename Derived>
 bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
-  // Written out rather than m.allFinite(): that one builds (x - x) expressions that -ffast-math
-  // may fold to zero, and engines do build with -ffast-math.
+  // Not Eigen's m.allFinite(), which -ffast-math folds to true: is_finite() reads the bits, and
+  // engines do build with -ffast-math (core/finite.hpp).
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
-      if (!std::isfinite(static_cast<double>(m(i, j)))) return false;
+      if (!netsketch::is_finite(m(i, j))) return false;
   return true;
 }
 
@@ -82,7 +83,7 @@ void check_shape(const char* name, const Eigen::MatrixBase<Derived>& shape,
                                    Status::size_mismatch);
   for (Eigen::Index j = 0; j < shape.cols(); ++j)
     for (Eigen::Index i = 0; i < shape.rows(); ++i)
-      if (!std::isfinite(static_cast<double>(shape(i, j))))
+      if (!netsketch::is_finite(shape(i, j)))
         detail::raise_invalid_argument(std::string(name) + ": landmark " + std::to_string(j) +
                                            " is not finite",
                                        Status::non_finite_input);

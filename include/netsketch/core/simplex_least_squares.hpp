@@ -3,6 +3,7 @@
 #pragma once
 
 #include <netsketch/config.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_qp.hpp>
 #include <netsketch/errors.hpp>
@@ -71,7 +72,7 @@ class SimplexLeastSquares {
   [[nodiscard]] Status set_examples(const Eigen::MatrixBase<DE>& E, const Eigen::MatrixBase<DN>& N,
                                     const Eigen::MatrixBase<DT>& t, Scalar lambda) noexcept {
     const Eigen::Index k = qp_.size();
-    if (!std::isfinite(lambda) || lambda < 0) return Status::invalid_parameter;
+    if (!netsketch::is_finite(lambda) || lambda < 0) return Status::invalid_parameter;
     if (E.rows() != d_ || E.cols() != k) return Status::size_mismatch;
     if (!all_finite(E)) return Status::non_finite_input;
     const bool neutral_term = lambda > 0;

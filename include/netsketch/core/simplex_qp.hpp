@@ -3,6 +3,7 @@
 #pragma once
 
 #include <netsketch/config.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/status.hpp>
 #include <netsketch/errors.hpp>
 
@@ -100,7 +101,7 @@ class SimplexQP {
     for (Eigen::Index j = 0; j < k_; ++j)
       for (Eigen::Index i = 0; i < k_; ++i) {
         const Scalar v = static_cast<Scalar>(H(i, j));
-        if (!std::isfinite(v)) return Status::non_finite_input;
+        if (!netsketch::is_finite(v)) return Status::non_finite_input;
         hmax = std::max(hmax, std::abs(v));
       }
     // "Clearly" asymmetric or indefinite means beyond sqrt(eps) relative: a Gram matrix formed
@@ -161,7 +162,7 @@ class SimplexQP {
     Scalar fmax = 0;
     for (Eigen::Index i = 0; i < k_; ++i) {
       const Scalar v = static_cast<Scalar>(f(i));
-      if (!std::isfinite(v)) return Status::non_finite_input;
+      if (!netsketch::is_finite(v)) return Status::non_finite_input;
       fmax = std::max(fmax, std::abs(v));
     }
     fw_ = f.template cast<Scalar>() + center_shift_;
@@ -213,7 +214,7 @@ class SimplexQP {
   static bool all_finite_(const M& m) noexcept {
     for (Eigen::Index j = 0; j < m.cols(); ++j)
       for (Eigen::Index i = 0; i < m.rows(); ++i)
-        if (!std::isfinite(m(i, j))) return false;
+        if (!netsketch::is_finite(m(i, j))) return false;
     return true;
   }
 

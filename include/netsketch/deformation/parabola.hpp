@@ -4,6 +4,7 @@
 /// parameters (the U and V point sets of Eq. 9-10) and re-synthesised into landmarks.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
@@ -289,7 +290,7 @@ class StructureCurves {
       detail::raise_invalid_argument("settings.max_iterations: expected at least 1, got " +
                                          std::to_string(settings_.max_iterations),
                                      Status::invalid_parameter);
-    if (!std::isfinite(settings_.apex_regularization) || settings_.apex_regularization < 0.0)
+    if (!netsketch::is_finite(settings_.apex_regularization) || settings_.apex_regularization < 0.0)
       detail::raise_invalid_argument(
           "settings.apex_regularization: expected a finite number >= 0, got " +
               std::to_string(settings_.apex_regularization),
@@ -441,7 +442,7 @@ class StructureCurves {
     if (k < 0 || k >= curve_count() || arc < 0 || arc >= arc_count(k))
       return Status::invalid_parameter;
     if (const Status s = check_curve_params(params, k); s != Status::ok) return s;
-    if (!std::isfinite(t)) return Status::non_finite_input;
+    if (!netsketch::is_finite(t)) return Status::non_finite_input;
     out = frame(params, k).to_image(detail::arc_point(arc_param(params, k, arc), t));
     return Status::ok;
   }
@@ -662,7 +663,7 @@ class StructureCurves {
     // an infinite distance (overflow of b - a) is rejected too.
     const Scalar dist = std::hypot(b.x() - a.x(), b.y() - a.y());
     return !(dist > Scalar(64) * std::numeric_limits<Scalar>::epsilon() * ref) ||
-           !(dist > Scalar(0)) || !std::isfinite(dist);
+           !(dist > Scalar(0)) || !netsketch::is_finite(dist);
   }
 
   template <typename P>

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <netsketch/config.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/concepts.hpp>
 #include <netsketch/detail/report.hpp>
@@ -255,7 +256,7 @@ class RadialBasis {
     for (Eigen::Index j = 0; j < n_; ++j)
       for (int i = 0; i < Dim; ++i) {
         const Scalar v = static_cast<Scalar>(target(i, j)) - source_s_(i, j);
-        finite = finite && std::isfinite(v);
+        finite = finite && netsketch::is_finite(v);
         ws.scratch.col(i) += solve_operator_.col(j) * static_cast<Real>(v);
       }
     if (!finite || !all_finite(ws.scratch)) return Status::overflow;
@@ -373,18 +374,18 @@ class RadialBasis {
     }
     for (Eigen::Index j = 0; j < source.cols(); ++j)
       for (Eigen::Index i = 0; i < Dim; ++i)
-        if (!std::isfinite(static_cast<double>(source(i, j)))) {
+        if (!netsketch::is_finite(source(i, j))) {
           report(Status::non_finite_input,
                  [&] { return "source: landmark " + to_string(j) + " is not finite"; });
           return Status::non_finite_input;
         }
-    if (!(regularization >= 0) || !std::isfinite(regularization)) {
+    if (!(regularization >= 0) || !netsketch::is_finite(regularization)) {
       report(Status::invalid_parameter, [&] {
         return "regularization: expected a finite value >= 0, got " + to_string(regularization);
       });
       return Status::invalid_parameter;
     }
-    if (!(kernel.shape > 0) || !std::isfinite(kernel.shape)) {
+    if (!(kernel.shape > 0) || !netsketch::is_finite(kernel.shape)) {
       report(Status::invalid_parameter, [&] {
         return std::string("kernel ") + Kernel::name +
                ": shape: expected a finite value > 0, got " + to_string(kernel.shape);
@@ -546,7 +547,7 @@ class RadialBasis {
     RealMatrix residual = bordered * op_c;
     residual.topRows(nc_) -= RealMatrix::Identity(nc_, nc_);
     const Real scale = std::max(Real(1), bordered.cwiseAbs().maxCoeff() * op_c.cwiseAbs().maxCoeff());
-    if (!op_c.allFinite() || !(residual.cwiseAbs().maxCoeff() <= std::sqrt(eps_()) * scale))
+    if (!all_finite(op_c) || !(residual.cwiseAbs().maxCoeff() <= std::sqrt(eps_()) * scale))
       raise_singular_();
 
     // Fold the averaging of coincident targets in: columns per landmark, 1/count each.

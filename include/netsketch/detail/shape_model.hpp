@@ -3,6 +3,7 @@
 /// matrix and of a per-frame shape, and the flat <-> 2 x n index map. Not API.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/status.hpp>
 
@@ -43,7 +44,7 @@ Status check_example_matrix(const char* name, const Eigen::MatrixBase<D>& exampl
   }
   for (Eigen::Index j = 0; j < examples.cols(); ++j)
     for (Eigen::Index i = 0; i < examples.rows(); ++i)
-      if (!std::isfinite(static_cast<double>(examples(i, j)))) {
+      if (!netsketch::is_finite(examples(i, j))) {
         report(Status::non_finite_input, [&] {
           return std::string(name) + ": example " + to_string(j) + ", landmark " +
                  to_string(i / 2) + " is not finite";
@@ -61,8 +62,8 @@ Status check_frame(const Eigen::MatrixBase<DS>& noisy, const Eigen::MatrixBase<D
   if (noisy.rows() != 2 || noisy.cols() != points || out.rows() != 2 || out.cols() != points)
     return Status::size_mismatch;
   for (Eigen::Index j = 0; j < points; ++j)
-    if (!std::isfinite(static_cast<double>(noisy(0, j))) ||
-        !std::isfinite(static_cast<double>(noisy(1, j))))
+    if (!netsketch::is_finite(noisy(0, j)) ||
+        !netsketch::is_finite(noisy(1, j)))
       return Status::non_finite_input;
   return Status::ok;
 }
@@ -95,7 +96,7 @@ Status check_model_face(const char* name, const Eigen::MatrixBase<D>& face, Eige
   }
   for (Eigen::Index j = 0; j < face.cols(); ++j)
     for (Eigen::Index i = 0; i < 2; ++i)
-      if (!std::isfinite(static_cast<double>(face(i, j)))) {
+      if (!netsketch::is_finite(face(i, j))) {
         report(Status::non_finite_input, [&] {
           return std::string(name) + ": landmark " + to_string(j) + " is not finite";
         });

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <string>
 #include <string_view>
@@ -102,7 +103,7 @@ SvgNumber scan_svg_number(std::string_view s, std::size_t& i, double& value) noe
   const std::from_chars_result r =
       std::from_chars(s.data() + first, s.data() + j, v, std::chars_format::general);
   i = j;
-  if (r.ec != std::errc() || r.ptr != s.data() + j || !std::isfinite(v))
+  if (r.ec != std::errc() || r.ptr != s.data() + j || !netsketch::is_finite(v))
     return SvgNumber::out_of_range;
   value = static_cast<double>(v);
   return SvgNumber::ok;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/example_pair.hpp>
@@ -265,7 +266,7 @@ inline DatabaseSource parse_database_source(const std::string& spec) {
         bad("seed: expected an unsigned 64-bit integer, found " + detail::shown(value));
     } else if (key == "identity_scale") {
       if (!detail::parse_number(value, source.identity_scale) ||
-          !std::isfinite(source.identity_scale) || source.identity_scale < 0.0)
+          !netsketch::is_finite(source.identity_scale) || source.identity_scale < 0.0)
         bad("identity_scale: expected a finite number >= 0, found " + detail::shown(value));
     } else if (key == "jitter") {
       if (!detail::parse_number(value, source.recipe_jitter) ||

@@ -14,6 +14,7 @@
 #include <istream>
 #include <limits>
 #include <map>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/example_pair.hpp>
@@ -143,7 +144,7 @@ IctModel<Scalar> read_ict_model(std::istream& in, const std::string& name) {
       if (!detail::parse_number(tok[k + 1], v))
         fail(reader.line(),
              row + ": " + what + ": expected a number, found " + detail::shown(tok[k + 1]));
-      if (!std::isfinite(v))
+      if (!netsketch::is_finite(v))
         fail(reader.line(), row + ": " + what + " is not finite (" + detail::shown(tok[k + 1]) +
                                 ")");
       shape(static_cast<Eigen::Index>(k % 3), static_cast<Eigen::Index>(k / 3)) = v;
@@ -192,7 +193,7 @@ IctModel<Scalar> read_ict_model(std::istream& in, const std::string& name) {
     Shape3 d = r.shape - neutral;
     for (Eigen::Index j = 0; j < d.cols(); ++j)
       for (Eigen::Index i = 0; i < 3; ++i)
-        if (!std::isfinite(d(i, j)))
+        if (!netsketch::is_finite(d(i, j)))
           fail(r.line, "row " + detail::shown(r.name) + ": its difference from " +
                            std::string(neutral_name) + " (line " + std::to_string(neutral_line) +
                            ") is not finite: the values are too large");
@@ -403,16 +404,16 @@ std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>&
   if (identities > ict_max_identities)
     bad("identities: expected at most " + std::to_string(ict_max_identities) +
         " (ict_max_identities), got " + std::to_string(identities));
-  if (!(settings.identity_scale >= 0.0) || !std::isfinite(settings.identity_scale))
+  if (!(settings.identity_scale >= 0.0) || !netsketch::is_finite(settings.identity_scale))
     bad("identity_scale: expected a finite number >= 0, got " +
         std::to_string(settings.identity_scale));
   if (!(settings.recipe_jitter >= 0.0 && settings.recipe_jitter <= 1.0))
     bad("recipe_jitter: expected a number in [0, 1], got " +
         std::to_string(settings.recipe_jitter));
-  if (!(settings.eye_distance > 0.0) || !std::isfinite(settings.eye_distance))
+  if (!(settings.eye_distance > 0.0) || !netsketch::is_finite(settings.eye_distance))
     bad("eye_distance: expected a finite number > 0, got " +
         std::to_string(settings.eye_distance));
-  if (!std::isfinite(settings.eye_center_x) || !std::isfinite(settings.eye_center_y))
+  if (!netsketch::is_finite(settings.eye_center_x) || !netsketch::is_finite(settings.eye_center_y))
     bad("eye_center: expected finite coordinates");
   detail::check_ict_model(model);
   const auto recipes = detail::resolve_ict_recipes(model, settings.recipes);
@@ -422,7 +423,7 @@ std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>&
   const double dx = neutral(0, 45) - neutral(0, 36), dy = neutral(1, 45) - neutral(1, 36);
   const double model_eye_distance = std::hypot(dx, dy);
   const double scale = settings.eye_distance / model_eye_distance;
-  if (!(model_eye_distance > 0.0) || !std::isfinite(scale))
+  if (!(model_eye_distance > 0.0) || !netsketch::is_finite(scale))
     raise_invalid_argument("ict model " + model.source +
                                ": the neutral face's outer eye corners 36 and 45 coincide in the "
                                "image plane, so it has no pixel scale",

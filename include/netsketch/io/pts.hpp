@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -91,7 +92,7 @@ Shape<Scalar> read_pts_(std::istream& in, const std::string& name, Eigen::Index 
       if (!detail::parse_number(tok[static_cast<std::size_t>(k)], v))
         fail(reader.line(), "point " + std::to_string(i) + ": expected a number for " + axis[k] +
                                 ", found " + detail::shown(tok[static_cast<std::size_t>(k)]));
-      if (!std::isfinite(v))
+      if (!netsketch::is_finite(v))
         fail(reader.line(), "point " + std::to_string(i) + ": " + axis[k] + " is not finite (" +
                                 detail::shown(tok[static_cast<std::size_t>(k)]) + ")");
       if (!detail::within_coordinate_limit(v))

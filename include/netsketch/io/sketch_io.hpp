@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/svg_path.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/detail/utf8.hpp>
@@ -75,9 +76,9 @@ Sketch<Scalar> sketch_from_template(const Template<Scalar>& t,
     detail::append_number(text, value);
     detail::raise_invalid_argument(text, Status::invalid_parameter);
   };
-  if (!std::isfinite(options.width) || options.width < 0) bad_option("width", options.width);
-  if (!std::isfinite(options.height) || options.height < 0) bad_option("height", options.height);
-  if (!std::isfinite(options.stroke_width) || options.stroke_width <= 0)
+  if (!netsketch::is_finite(options.width) || options.width < 0) bad_option("width", options.width);
+  if (!netsketch::is_finite(options.height) || options.height < 0) bad_option("height", options.height);
+  if (!netsketch::is_finite(options.stroke_width) || options.stroke_width <= 0)
     bad_option("stroke_width", options.stroke_width);
 
   Sketch<Scalar> sketch;
@@ -290,10 +291,10 @@ void add_svg_strokes_(const XmlEvent& e, const std::string& file, const std::str
           append_number(t, st.width);
           return t;
         }());
-  if (!std::isfinite(width) || width <= 0)
+  if (!netsketch::is_finite(width) || width <= 0)
     raise_parse_error(file, e.line,
                       label + ": the transform makes the stroke width " +
-                          (std::isfinite(width) ? "0 (a singular matrix)" : "infinite"));
+                          (netsketch::is_finite(width) ? "0 (a singular matrix)" : "infinite"));
   std::string lower = st.color;
   for (char& c : lower) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
   if (lower == "none")
@@ -613,7 +614,7 @@ std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& opt
         "sketch: width, height: expected the canvas size (> 0) for the SVG, got " +
             detail::number_text_(sketch.width) + " x " + detail::number_text_(sketch.height),
         Status::invalid_parameter);
-  if (!std::isfinite(options.landmark_radius) || options.landmark_radius < 0)
+  if (!netsketch::is_finite(options.landmark_radius) || options.landmark_radius < 0)
     detail::raise_invalid_argument(
         "SketchSvgOptions::landmark_radius: expected a finite number >= 0 (0: automatic), got " +
             detail::number_text_(options.landmark_radius),

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -54,8 +55,8 @@ Status check_template_(const Template<Scalar>& t, Report report) {
     return Status::degenerate_input;
   }
   for (Eigen::Index j = 0; j < p; ++j)
-    if (!std::isfinite(static_cast<double>(t.points(0, j))) ||
-        !std::isfinite(static_cast<double>(t.points(1, j)))) {
+    if (!netsketch::is_finite(t.points(0, j)) ||
+        !netsketch::is_finite(t.points(1, j))) {
       report(Status::non_finite_input,
              [&] { return "template: point " + std::to_string(j) + " is not finite"; });
       return Status::non_finite_input;
@@ -176,7 +177,7 @@ Template<Scalar> read_tem(std::istream& in, const std::string& name) {
       if (!detail::parse_number(tok[k], v))
         fail(reader.line(), point + ": expected a number for " + axis[k] + ", found " +
                                 detail::shown(tok[k]));
-      if (!std::isfinite(v))
+      if (!netsketch::is_finite(v))
         fail(reader.line(),
              point + ": " + axis[k] + " is not finite (" + detail::shown(tok[k]) + ")");
       if (!detail::within_coordinate_limit(v))

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <istream>
 #include <memory>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -217,7 +218,7 @@ class TrackReader {
       if (!detail::parse_number(tokens_[k], v))
         fail(std::string(axis) + std::to_string(landmark) + ": expected a number, found " +
              detail::shown(tokens_[k]));
-      if (!std::isfinite(v))
+      if (!netsketch::is_finite(v))
         fail(std::string(axis) + std::to_string(landmark) + " is not finite (" +
              detail::shown(tokens_[k]) + ")");
       if (!detail::within_coordinate_limit(v))

@@ -3,6 +3,7 @@
 /// to the target's neutral face.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/shape_model.hpp>
@@ -67,7 +68,7 @@ class DisplacementTransfer {
     // Checked before writing, so an overflow leaves out untouched without a staging buffer.
     for (Eigen::Index j = 0; j < points(); ++j)
       for (Eigen::Index i = 0; i < 2; ++i)
-        if (!std::isfinite(static_cast<double>(value_(source_expression, i, j))))
+        if (!netsketch::is_finite(value_(source_expression, i, j)))
           return Status::overflow;
     Eigen::MatrixBase<DO>& out = const_cast<Eigen::MatrixBase<DO>&>(out_);  // Maps, blocks
     for (Eigen::Index j = 0; j < points(); ++j)

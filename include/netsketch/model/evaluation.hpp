@@ -3,6 +3,8 @@
 /// component's area (Eq. 14), and the Gaussian landmark noise of its experiments.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
+#include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
 
@@ -44,7 +46,7 @@ double mean_squared_error(const Eigen::MatrixBase<DA>& reconstruction,
 /// negative or non-finite variance. Never allocates.
 template <typename D, typename Rng>
 void add_gaussian_noise(Eigen::MatrixBase<D>& shape, double variance, Rng& rng) {
-  if (!std::isfinite(variance) || variance < 0)
+  if (!netsketch::is_finite(variance) || variance < 0)
     detail::raise_invalid_argument("add_gaussian_noise: variance: expected a finite value >= 0, got " +
                                        std::to_string(variance),
                                    Status::invalid_parameter);
@@ -66,7 +68,7 @@ double polygon_area(const Eigen::MatrixBase<D>& points) {
     detail::raise_invalid_argument(
         "polygon_area: expected 2 x m points, got " + std::to_string(points.rows()) + " rows",
         Status::size_mismatch);
-  if (!points.allFinite())
+  if (!all_finite(points))
     detail::raise_invalid_argument("polygon_area: a coordinate is not finite",
                                    Status::non_finite_input);
   const Eigen::Index m = points.cols();
@@ -97,9 +99,9 @@ double square_difference_rate(const Eigen::MatrixBase<DN>& neutral,
             std::to_string(neutral.rows()) + " x " + std::to_string(neutral.cols()) + " and " +
             std::to_string(expression.rows()) + " x " + std::to_string(expression.cols()),
         Status::size_mismatch);
-  if (!neutral.allFinite() || !expression.allFinite())
+  if (!all_finite(neutral) || !all_finite(expression))
     detail::raise_invalid_argument(std::string("square_difference_rate: ") +
-                                       (neutral.allFinite() ? "expression" : "neutral") +
+                                       (all_finite(neutral) ? "expression" : "neutral") +
                                        ": a coordinate is not finite",
                                    Status::non_finite_input);
   if (points.size() < 3)

@@ -2,6 +2,7 @@
 /// NET<Deformation>: the neighbor-expression transfer model (Eq. 3-4, special case 2 = Eq. 8).
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/errors.hpp>
@@ -129,7 +130,7 @@ class NET {
     // Representable in the Scalar too: 1e39 is a finite double but beyond float (the cast
     // would be undefined, in practice +inf, which the QP rejects as an anonymous
     // invalid_parameter).
-    if (!std::isfinite(p.lambda) || p.lambda < 0 ||
+    if (!netsketch::is_finite(p.lambda) || p.lambda < 0 ||
         p.lambda > static_cast<double>(std::numeric_limits<Scalar>::max()))
       detail::raise_invalid_argument("NET: lambda: expected a finite value >= 0 (in the model's "
                                          "Scalar), got " + std::to_string(p.lambda),

@@ -2,6 +2,7 @@
 /// Choosing NET's K and lambda by leave-one-out cross-validation inside the example database.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/errors.hpp>
@@ -57,11 +58,11 @@ inline void check_selection_settings(const SelectionSettings& s) {
       raise_invalid_argument("select_parameters: k: expected values >= 1, got " + std::to_string(k),
                              Status::invalid_parameter);
   for (double l : s.lambda)
-    if (!std::isfinite(l) || l < 0)
+    if (!netsketch::is_finite(l) || l < 0)
       raise_invalid_argument("select_parameters: lambda: expected finite values >= 0, got " +
                                  std::to_string(l),
                              Status::invalid_parameter);
-  if (!std::isfinite(s.variance) || s.variance < 0)
+  if (!netsketch::is_finite(s.variance) || s.variance < 0)
     raise_invalid_argument("select_parameters: variance: expected a finite value >= 0, got " +
                                std::to_string(s.variance),
                            Status::invalid_parameter);

@@ -2,6 +2,7 @@
 /// SimplexReconstruction: the per-frame half shared by NET and blendshapes (Eq. 3-6 on faces).
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/status.hpp>
@@ -62,7 +63,7 @@ class SimplexReconstruction {
     for (Eigen::Index j = 0; j < n; ++j)
       for (Eigen::Index i = 0; i < 2; ++i) {
         const Scalar v = static_cast<Scalar>(signal(i, j));
-        if (!std::isfinite(v)) return Status::non_finite_input;
+        if (!netsketch::is_finite(v)) return Status::non_finite_input;
         signal_(2 * j + i) = v;
       }
     // Solve into a member scratch so a failed frame leaves weights_ as they were.

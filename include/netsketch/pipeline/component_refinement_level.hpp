@@ -3,6 +3,7 @@
 /// level 1's face reconstructed by its NET on the target (Eq. 12 without Eq. 11's maps).
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/pipeline/component_nets.hpp>
@@ -54,7 +55,7 @@ class ComponentRefinementLevel {
         check_share("component_motion '" + m.component + "': unexplained_motion", *m.unexplained_motion);
         share[c] = static_cast<Scalar>(*m.unexplained_motion);
       }
-      if (!(m.gain >= 0 && std::isfinite(m.gain)))
+      if (!(m.gain >= 0 && netsketch::is_finite(m.gain)))
         detail::raise_invalid_argument("component_motion '" + m.component +
                                            "': gain: expected a finite value >= 0, got " +
                                            std::to_string(m.gain),

@@ -3,6 +3,7 @@
 /// BOTH change (level 2's T_exp, Eq. 9-10), without allocating.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -41,7 +42,7 @@ class CorrespondenceSpline {
       detail::raise_invalid_argument("CorrespondenceSpline: n: expected at least 3 points, got " +
                                          std::to_string(n),
                                      Status::degenerate_input);
-    if (!std::isfinite(regularization) || regularization <= 0)
+    if (!netsketch::is_finite(regularization) || regularization <= 0)
       detail::raise_invalid_argument(
           "CorrespondenceSpline: regularization: expected a finite value > 0, got " +
               std::to_string(regularization),
@@ -92,7 +93,7 @@ class CorrespondenceSpline {
     lu_.compute(system_);
     solution_.noalias() = lu_.solve(rhs_);
     for (Eigen::Index i = 0; i < solution_.size(); ++i)
-      if (!std::isfinite(solution_.data()[i])) return Status::not_converged;
+      if (!netsketch::is_finite(solution_.data()[i])) return Status::not_converged;
     coefficients_ = solution_;
     centre_ = centre;
     spread_ = spread;

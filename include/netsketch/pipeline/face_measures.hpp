@@ -4,6 +4,8 @@
 /// (rest_pose.hpp) and the tools' following measures (docs/results.md) use these definitions.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
+
 #include <Eigen/Core>
 
 #include <cmath>
@@ -25,8 +27,8 @@ struct FaceMeasures {
   double eye_opening = std::numeric_limits<double>::quiet_NaN();
 
   bool finite() const noexcept {
-    return std::isfinite(mouth_opening) && std::isfinite(mouth_width) &&
-           std::isfinite(brow_height) && std::isfinite(eye_opening);
+    return netsketch::is_finite(mouth_opening) && netsketch::is_finite(mouth_width) &&
+           netsketch::is_finite(brow_height) && netsketch::is_finite(eye_opening);
   }
 };
 
@@ -38,7 +40,7 @@ FaceMeasures measure_face(const Eigen::MatrixBase<D>& f) noexcept {
   if (f.rows() != 2 || f.cols() != 68) return m;
   const auto p = [&](int i) { return f.col(i).template cast<double>().eval(); };
   const double iod = (p(45) - p(36)).norm();
-  if (!(iod > 0) || !std::isfinite(iod)) return m;
+  if (!(iod > 0) || !netsketch::is_finite(iod)) return m;
   m.mouth_opening = (p(62) - p(66)).norm() / iod;
   m.mouth_width = (p(48) - p(54)).norm() / iod;
   m.brow_height = ((p(19)(1) + p(24)(1)) - (p(37)(1) + p(44)(1))) / 2 / iod;

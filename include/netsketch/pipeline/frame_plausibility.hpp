@@ -5,6 +5,7 @@
 #pragma once
 
 #include <netsketch/core/alignment.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -108,7 +109,7 @@ class FramePlausibility {
   /// allocates, never throws.
   template <typename D>
   static bool usable_for_statistics(const Eigen::MatrixBase<D>& f, const Layout& layout) noexcept {
-    return f.rows() == 2 && f.cols() == layout.point_count && f.allFinite() &&
+    return f.rows() == 2 && f.cols() == layout.point_count && all_finite(f) &&
            (f.col(layout.eye_corners[1]) - f.col(layout.eye_corners[0])).norm() > 0;
   }
 
@@ -121,7 +122,7 @@ class FramePlausibility {
     if (orientation(frame) != orientation_) return FrameVerdict::mirrored;
     if (shift_.far(shift(frame)) || log_size_.far(log_size(frame))) return FrameVerdict::far_pose;
     const double d = shape_distance(frame);
-    if (!std::isfinite(d) || shape_.far(d)) return FrameVerdict::far_shape;
+    if (!netsketch::is_finite(d) || shape_.far(d)) return FrameVerdict::far_shape;
     return FrameVerdict::plausible;
   }
   template <typename D>
@@ -159,7 +160,7 @@ class FramePlausibility {
 
   template <typename D>
   bool readable(const Eigen::MatrixBase<D>& f) const noexcept {
-    return f.rows() == 2 && f.cols() == layout_.point_count && f.allFinite();
+    return f.rows() == 2 && f.cols() == layout_.point_count && all_finite(f);
   }
   template <typename D>
   double eye_distance(const Eigen::MatrixBase<D>& f) const noexcept {
@@ -263,14 +264,14 @@ class FramePlausibility {
     std::vector<double> distances;
     for (const Face* f : usable) {
       const double d = shape_distance(*f);
-      if (std::isfinite(d)) distances.push_back(d);
+      if (netsketch::is_finite(d)) distances.push_back(d);
     }
     shape_ = spread_of(distances, settings_.shape_floor);
   }
 
   static void check_settings(const PlausibilitySettings& s) {
     const auto positive = [](const char* name, double v, bool below_one) {
-      if (!(v > 0 && std::isfinite(v) && (!below_one || v < 1)))
+      if (!(v > 0 && netsketch::is_finite(v) && (!below_one || v < 1)))
         detail::raise_invalid_argument(std::string("frame plausibility: ") + name + ": expected a " +
                                            (below_one ? "value in (0, 1)" : "finite value > 0") +
                                            ", got " + std::to_string(v),

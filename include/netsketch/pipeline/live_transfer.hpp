@@ -4,6 +4,7 @@
 /// and then eased back to the target's neutral, and a returning face blended in without a jump.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/one_euro_filter.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -99,7 +100,7 @@ class LiveTransfer {
                             Output& out) noexcept {
     if (!prepared()) return Status::not_initialized;
     if (!same_sizes(out)) return Status::size_mismatch;
-    if (!(time > last_time_) || !std::isfinite(time)) return Status::invalid_parameter;
+    if (!(time > last_time_) || !netsketch::is_finite(time)) return Status::invalid_parameter;
     Status s = Status::ok;
     if (live_.smoothing) {
       s = filter_.filter(frame_pixels, time, smoothed_);
@@ -131,7 +132,7 @@ class LiveTransfer {
   [[nodiscard]] Status lost(double time, Output& out) noexcept {
     if (!prepared()) return Status::not_initialized;
     if (!same_sizes(out)) return Status::size_mismatch;
-    if (!(time > last_time_) || !std::isfinite(time)) return Status::invalid_parameter;
+    if (!(time > last_time_) || !netsketch::is_finite(time)) return Status::invalid_parameter;
     mark_lost(time);
     out = shown_;
     return Status::ok;
@@ -167,7 +168,7 @@ class LiveTransfer {
       if (!valid(s))
         bad("region_smoothing '" + name + "': expected min_cutoff, d_cutoff > 0 and beta >= 0, all finite");
     for (double t : {live.hold_seconds, live.ease_seconds, live.resume_seconds})
-      if (!(t >= 0 && std::isfinite(t)))
+      if (!(t >= 0 && netsketch::is_finite(t)))
         bad("hold_seconds, ease_seconds and resume_seconds: expected finite values >= 0, got " +
             std::to_string(t));
   }

@@ -3,6 +3,7 @@
 /// feature points.
 #pragma once
 
+#include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
@@ -31,7 +32,7 @@ class RenderLevel {
       detail::raise_invalid_argument("level 3: the sketch has no stroke points",
                                      Status::degenerate_input);
     const double eta = ctx.settings.sketch_regularization;
-    if (!std::isfinite(eta) || eta < 0)
+    if (!netsketch::is_finite(eta) || eta < 0)
       detail::raise_invalid_argument("sketch_regularization: expected a finite value >= 0, got " +
                                          std::to_string(eta),
                                      Status::invalid_parameter);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <netsketch/core/alignment.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_database.hpp>
@@ -133,8 +134,8 @@ class RestPose {
                                          std::to_string(s.rest_opening_quantile) + " and " +
                                          std::to_string(s.candidate_quantile),
                                      Status::invalid_parameter);
-    if (!(s.opening_weight >= 0 && std::isfinite(s.opening_weight)) ||
-        !(s.spread_floor > 0 && std::isfinite(s.spread_floor)))
+    if (!(s.opening_weight >= 0 && netsketch::is_finite(s.opening_weight)) ||
+        !(s.spread_floor > 0 && netsketch::is_finite(s.spread_floor)))
       detail::raise_invalid_argument("RestPoseSettings: opening_weight >= 0 and spread_floor > 0, "
                                          "both finite, got " + std::to_string(s.opening_weight) +
                                          " and " + std::to_string(s.spread_floor),

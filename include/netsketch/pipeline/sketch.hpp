@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -78,8 +79,8 @@ struct Sketch {
   [[nodiscard]] Status assign_points(const Eigen::MatrixBase<D>& points) noexcept {
     if (points.rows() != 2 || points.cols() != point_count()) return Status::size_mismatch;
     for (Eigen::Index j = 0; j < points.cols(); ++j)
-      if (!std::isfinite(static_cast<double>(points(0, j))) ||
-          !std::isfinite(static_cast<double>(points(1, j))))
+      if (!netsketch::is_finite(points(0, j)) ||
+          !netsketch::is_finite(points(1, j)))
         return Status::non_finite_input;
     Eigen::Index at = 0;
     for (auto& s : strokes) {
@@ -115,7 +116,7 @@ Status check_sketch_(const Sketch<Scalar>& sketch, Report report) {
   const double canvas[2] = {sketch.width, sketch.height};
   const char* canvas_name[2] = {"width", "height"};
   for (int k = 0; k < 2; ++k)
-    if (!std::isfinite(canvas[k]) || canvas[k] < 0) {
+    if (!netsketch::is_finite(canvas[k]) || canvas[k] < 0) {
       report(Status::invalid_parameter, [&] {
         return std::string("sketch: ") + canvas_name[k] +
                ": expected a finite canvas size >= 0 (0: unknown), got " + number_text_(canvas[k]);
@@ -144,14 +145,14 @@ Status check_sketch_(const Sketch<Scalar>& sketch, Report report) {
       return Status::size_mismatch;
     }
     for (Eigen::Index j = 0; j < n; ++j)
-      if (!std::isfinite(static_cast<double>(s.points(0, j))) ||
-          !std::isfinite(static_cast<double>(s.points(1, j)))) {
+      if (!netsketch::is_finite(s.points(0, j)) ||
+          !netsketch::is_finite(s.points(1, j))) {
         report(Status::non_finite_input, [&] {
           return stroke_label_(i, s.name) + ": point " + std::to_string(j) + " is not finite";
         });
         return Status::non_finite_input;
       }
-    if (!std::isfinite(s.width) || s.width <= 0) {
+    if (!netsketch::is_finite(s.width) || s.width <= 0) {
       report(Status::invalid_parameter, [&] {
         return stroke_label_(i, s.name) + ": width: expected a finite number > 0, got " +
                number_text_(s.width);
@@ -160,8 +161,8 @@ Status check_sketch_(const Sketch<Scalar>& sketch, Report report) {
     }
   }
   for (Eigen::Index j = 0; j < sketch.landmarks.cols(); ++j)
-    if (!std::isfinite(static_cast<double>(sketch.landmarks(0, j))) ||
-        !std::isfinite(static_cast<double>(sketch.landmarks(1, j)))) {
+    if (!netsketch::is_finite(sketch.landmarks(0, j)) ||
+        !netsketch::is_finite(sketch.landmarks(1, j))) {
       report(Status::non_finite_input,
              [&] { return "sketch: landmark " + std::to_string(j) + " is not finite"; });
       return Status::non_finite_input;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <netsketch/core/alignment.hpp>
+#include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/parabola.hpp>
@@ -183,7 +184,7 @@ struct TransferContext {
   /// height; beyond it the fit has failed (one London face crosses by 13%), which no transfer can
   /// mend: prepare() refuses it, naming the points.
   void close_closing_pairs(double max_crossing) {
-    if (!(max_crossing >= 0 && std::isfinite(max_crossing)))
+    if (!(max_crossing >= 0 && netsketch::is_finite(max_crossing)))
       detail::raise_invalid_argument("max_neutral_crossing: expected a finite value >= 0, got " +
                                          std::to_string(max_crossing),
                                      Status::invalid_parameter);
@@ -298,9 +299,9 @@ struct TransferContext {
     };
     // The neutral frame itself (scale 1, no shift) must be plausible.
     if (!(b.min_scale > 0 && b.min_scale <= 1)) bad("min_scale", "a value in (0, 1]", b.min_scale);
-    if (!(b.max_scale >= 1 && std::isfinite(b.max_scale)))
+    if (!(b.max_scale >= 1 && netsketch::is_finite(b.max_scale)))
       bad("max_scale", "a finite value >= 1", b.max_scale);
-    if (!(b.max_shift > 0 && std::isfinite(b.max_shift)))
+    if (!(b.max_shift > 0 && netsketch::is_finite(b.max_shift)))
       bad("max_shift", "a finite value > 0", b.max_shift);
   }
   static Eigen::Index checked_samples(Eigen::Index m) {

@@ -1,0 +1,56 @@
+/// @file
+/// is_finite(x): a finiteness test that -ffast-math cannot remove.
+///
+/// Under -ffast-math (its -ffinite-math-only part) GCC and Clang may assume that no value is NaN
+/// or infinite, and they fold std::isfinite(x) to true, `x != x` to false and Eigen's
+/// allFinite() to true. Engines do build with -ffast-math, and then every guard that keeps a lost
+/// face's NaN landmarks out of the transfer (and keeps the last good output on screen) would
+/// vanish. is_finite() reads the number's bits instead: an IEEE 754 value is NaN or infinite
+/// exactly when its exponent bits are all ones, and no floating-point assumption applies to an
+/// integer. Every finiteness check in netsketch's headers goes through it.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+namespace netsketch {
+
+/// True when x is neither NaN nor infinite, whatever the floating-point flags. Integers are
+/// always finite. Never allocates, never throws.
+template <typename T>
+bool is_finite(T x) noexcept {
+  static_assert(std::is_arithmetic_v<T>, "is_finite: expected an arithmetic type");
+  if constexpr (std::is_integral_v<T>) {
+    return true;
+  } else if constexpr (sizeof(T) == 4 && std::numeric_limits<T>::digits == 24) {  // binary32
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &x, sizeof bits);
+    return (bits & 0x7f800000u) != 0x7f800000u;
+  } else if constexpr (sizeof(T) == 8 && std::numeric_limits<T>::digits == 53) {  // binary64
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &x, sizeof bits);
+    return (bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+  } else if constexpr (std::numeric_limits<T>::digits == 64 && sizeof(T) >= 10) {
+    // x87 extended (long double on x86, little-endian): 64 significand bits, then the sign and
+    // the 15 exponent bits.
+    std::uint16_t top = 0;
+    std::memcpy(&top, reinterpret_cast<const unsigned char*>(&x) + 8, sizeof top);
+    return (top & 0x7fffu) != 0x7fffu;
+  } else if constexpr (std::numeric_limits<T>::digits == 113 && sizeof(T) == 16) {
+    // binary128 (long double on AArch64 and others): the sign and 15 exponent bits lead.
+    std::uint16_t top = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    std::memcpy(&top, &x, sizeof top);
+#else
+    std::memcpy(&top, reinterpret_cast<const unsigned char*>(&x) + 14, sizeof top);
+#endif
+    return (top & 0x7fffu) != 0x7fffu;
+  } else {
+    static_assert(sizeof(T) == 0, "is_finite: unsupported floating-point format");
+    return false;
+  }
+}
+
+}  // namespace netsketch
