@@ -9,14 +9,39 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(NETSKETCH_TOP_LEVEL OFF)
 endif()
-option(NETSKETCH_BUILD_TESTS "Build the tests (ctest)" ${NETSKETCH_TOP_LEVEL})
+# The tests need doctest and the benchmarks Google Benchmark. Left at their defaults, the options
+# build them when netsketch is the top-level project and the package is installed, and say so
+# when it is not: a plain configure (to install the headers, say) needs neither. Asked for
+# explicitly (-DNETSKETCH_BUILD_TESTS=ON) with the package missing, the configure fails, naming it.
+set(netsketch_tests_default OFF)
+set(netsketch_bench_default OFF)
+if(NETSKETCH_TOP_LEVEL)
+  find_package(doctest QUIET)
+  find_package(benchmark QUIET)
+  if(doctest_FOUND)
+    set(netsketch_tests_default ON)
+  elseif(NOT DEFINED NETSKETCH_BUILD_TESTS)
+    message(STATUS "netsketch: doctest not found: the tests are not built (Debian: doctest-dev, "
+                   "or scripts/install-deps.sh; then -DNETSKETCH_BUILD_TESTS=ON)")
+  endif()
+  if(benchmark_FOUND)
+    set(netsketch_bench_default ON)
+  elseif(NOT DEFINED NETSKETCH_BUILD_BENCH)
+    message(STATUS "netsketch: Google Benchmark not found: the benchmarks are not built (Debian: "
+                   "libbenchmark-dev; then -DNETSKETCH_BUILD_BENCH=ON)")
+  endif()
+endif()
+option(NETSKETCH_BUILD_TESTS "Build the tests (ctest)" ${netsketch_tests_default})
 # Which tests: the doctest suite (netsketch_tests), and the rest (the no-malloc executable, the
 # tools', examples' and packaging tests). scripts/test.sh builds the suite under the sanitizers
 # in one tree and the rest optimised in another, so each is compiled once (docs/ci.md).
 option(NETSKETCH_TEST_SUITE "With the tests: the doctest suite" ON)
 option(NETSKETCH_TEST_SUITE_ONLY "With the tests: only the doctest suite" OFF)
 option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NETSKETCH_TOP_LEVEL})
-option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${NETSKETCH_TOP_LEVEL})
+option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${netsketch_bench_default})
+# Install rules (headers, the CMake package) only for the top-level project: an engine that
+# add_subdirectory()s netsketch installs its own program, not our headers.
+option(NETSKETCH_INSTALL "Generate netsketch's install rules" ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_PRECOMPILED_HEADERS "Precompile Eigen and doctest for the test executables" ON)
 # Test files that instantiate the same templates compile together (tests/CMakeLists.txt): about a
 # quarter less compile time in a full build; OFF rebuilds only the edited test file.
@@ -29,7 +54,10 @@ set(NETSKETCH_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH
 set(NETSKETCH_REFERENCE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "The reference data (../shared/data): compared with data/, and its videos for netsketch-track")
 
-find_package(Eigen3 NO_MODULE REQUIRED)
+# An engine may bring its own Eigen target (its own copy, or a patched one): use it as it is.
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 NO_MODULE REQUIRED)
+endif()
 # Before any target: the install paths below must be known when the target's interface is set.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -38,7 +66,16 @@ add_library(netsketch INTERFACE)
 add_library(netsketch::netsketch ALIAS netsketch)
 target_compile_features(netsketch INTERFACE cxx_std_17)
 target_link_libraries(netsketch INTERFACE Eigen3::Eigen)
-target_include_directories(netsketch INTERFACE
+# For a project that add_subdirectory()s netsketch our headers are system headers, as Eigen's
+# are: its warning flags (-Werror, -Wconversion, ...) are for its own code. Our own targets see
+# them as ordinary headers, so our warnings do apply to them. (An installed package's imported
+# target is a system include for its consumers anyway.)
+if(NETSKETCH_TOP_LEVEL)
+  set(netsketch_include_kind "")
+else()
+  set(netsketch_include_kind SYSTEM)
+endif()
+target_include_directories(netsketch ${netsketch_include_kind} INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
@@ -62,19 +99,21 @@ function(netsketch_warnings target)
 endfunction()
 
 # --- install + export: find_package(netsketch) -------------------------------------------------
-install(TARGETS netsketch EXPORT netsketchTargets)
-install(DIRECTORY include/netsketch DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT netsketchTargets NAMESPACE netsketch::
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
-configure_package_config_file(cmake/netsketchConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/netsketchConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
-# Header-only: any architecture may use the installed package.
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/netsketchConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
-install(FILES ${PROJECT_BINARY_DIR}/netsketchConfig.cmake
-              ${PROJECT_BINARY_DIR}/netsketchConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+if(NETSKETCH_INSTALL)
+  install(TARGETS netsketch EXPORT netsketchTargets)
+  install(DIRECTORY include/netsketch DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT netsketchTargets NAMESPACE netsketch::
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+  configure_package_config_file(cmake/netsketchConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/netsketchConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+  # Header-only: any architecture may use the installed package.
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/netsketchConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/netsketchConfig.cmake
+                ${PROJECT_BINARY_DIR}/netsketchConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
+endif()
 
 if(NETSKETCH_BUILD_TESTS)
   enable_testing()

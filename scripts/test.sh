@@ -67,6 +67,8 @@ configure_tree() {
         args+=(-DCMAKE_CXX_COMPILER="$sanitize_cxx")
       fi ;;
   esac
+  # Asked for explicitly: a missing doctest is then a configure error, not a tree without tests.
+  args+=(-DNETSKETCH_BUILD_TESTS=ON)
   tree_common_args "$build" "$root"
   mkdir -p "$build"
   cmake -S "$root" -B "$build" "${args[@]}"
@@ -125,7 +127,7 @@ for t in "${trees[@]}"; do
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   fi
-  (cd "$tree" && step "$tree" test ctest --output-on-failure -j "$jobs" "${ctest_select[@]}") || rc=1
+  (cd "$tree" && step "$tree" test ctest --output-on-failure --no-tests=error -j "$jobs" "${ctest_select[@]}") || rc=1
 done
 for t in "${trees[@]}"; do report "${t%:*}"; done
 exit "$rc"

@@ -63,6 +63,28 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
   target_link_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
   add_test(NAME fast_math COMMAND netsketch_fast_math)
   list(APPEND netsketch_test_targets netsketch_fast_math)
+
+  # Every header under -fno-exceptions, as console and Unreal builds are: the validators return
+  # a Status, a set-up error writes its message and aborts (not a silent abort).
+  netsketch_test_executable(netsketch_no_exceptions no_exceptions.cpp)
+  target_compile_options(netsketch_no_exceptions PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions> $<$<CXX_COMPILER_ID:MSVC>:/EHs-c->)
+  add_test(NAME no_exceptions
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_no_exceptions>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/no_exceptions.cmake)
+  list(APPEND netsketch_test_targets netsketch_no_exceptions)
+
+  # One program, two units: one built without exceptions and linked first (an engine's runtime),
+  # one with them (a tool). Each must keep its own set-up checks, so the tool's catch is reached:
+  # the ABI namespace (config.hpp) keeps their inline functions apart. Never one unity unit.
+  netsketch_test_executable(netsketch_abi_mix abi_mix/without_exceptions.cpp
+                            abi_mix/with_exceptions.cpp)
+  set_source_files_properties(abi_mix/without_exceptions.cpp abi_mix/with_exceptions.cpp
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  set_source_files_properties(abi_mix/without_exceptions.cpp PROPERTIES
+    COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions>;$<$<CXX_COMPILER_ID:MSVC>:/EHs-c->")
+  add_test(NAME abi_mix COMMAND netsketch_abi_mix)
+  list(APPEND netsketch_test_targets netsketch_abi_mix)
 endif()
 
 # Tests build optimised (thousands of random problems) but keep every assert, ours and Eigen's.
@@ -152,7 +174,9 @@ if(NETSKETCH_UNITY_TESTS)
 endif()
 
 if(NOT NETSKETCH_TEST_SUITE_ONLY)
-  # Packaging: a consumer through find_package() after install, and one through add_subdirectory().
+  # Packaging: a consumer through find_package() after install, and one through add_subdirectory()
+  # that brings its own Eigen target (pointing at the Eigen this tree uses).
+  get_target_property(netsketch_eigen_include_dir Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
   foreach(mode find_package add_subdirectory)
     add_test(NAME consumer_${mode}
       COMMAND ${CMAKE_COMMAND}
@@ -161,6 +185,7 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
         -DNETSKETCH_BINARY_DIR=${PROJECT_BINARY_DIR}
         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
         -DCXX=${CMAKE_CXX_COMPILER}
+        -DEIGEN_INCLUDE_DIR=${netsketch_eigen_include_dir}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/consumers/run_consumer.cmake)
     set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
   endforeach()

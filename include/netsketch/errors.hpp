@@ -5,11 +5,13 @@
 #include <netsketch/config.hpp>
 #include <netsketch/status.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Thrown by offline calls for bad arguments. The message names the argument, what was expected
 /// and what was given ("source: expected 68 landmarks, got 67").
@@ -40,17 +42,28 @@ class parse_error : public std::runtime_error {
 
 namespace detail {
 
+/// Without exceptions a set-up error cannot be thrown: its message goes to stderr
+/// ("netsketch: <what>") and the process aborts, so what went wrong is not lost. Only the
+/// throwing set-up calls get here; the per-frame calls return a Status.
+[[noreturn]] NETSKETCH_COLD inline void abort_with_message(const std::string& what) noexcept {
+  std::fputs("netsketch: ", stderr);
+  std::fputs(what.c_str(), stderr);
+  std::fputc('\n', stderr);
+  std::fflush(stderr);
+  std::abort();
+}
+
 /// Out of line and cold: keeps string building away from the code that calls it.
 [[noreturn]] NETSKETCH_COLD inline void raise_invalid_argument(const std::string& what,
                                                                Status status) {
 #if NETSKETCH_HAS_EXCEPTIONS
   throw netsketch::invalid_argument(what, status);
 #else
-  (void)what;
   (void)status;
-  std::abort();
+  abort_with_message(what);
 #endif
 }
 
 }  // namespace detail
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -5,6 +5,7 @@
 #include <netsketch/config.hpp>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Outcome of a call that does not throw. Per-frame calls leave their outputs untouched unless the
 /// status is `ok`.
@@ -40,4 +41,5 @@ constexpr const char* to_string(Status s) noexcept {
   return "unknown";
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
@@ -19,6 +20,7 @@
 #include <type_traits>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// x -> s R x + t with s > 0 and R a proper rotation (det +1): the transform the paper aligns faces
 /// with. Dim is 2 (faces in the image) or 3 (the ICT model). The members are private so that every
@@ -693,4 +695,5 @@ NormalizedPair<typename A::Scalar, A::ColsAtCompileTime> normalize_pair(
   return out;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -10,12 +10,15 @@
 /// integer. Every finiteness check in netsketch's headers goes through it.
 #pragma once
 
+#include <netsketch/config.hpp>
+
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <type_traits>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// True when x is neither NaN nor infinite, whatever the floating-point flags. Integers are
 /// always finite. Never allocates, never throws.
@@ -53,4 +56,5 @@ bool is_finite(T x) noexcept {
   }
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

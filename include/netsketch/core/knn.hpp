@@ -2,6 +2,7 @@
 /// The K nearest columns of a matrix to a query vector (NET's neighbour candidates).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -16,6 +17,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The k nearest neighbours, nearest first, with their squared Euclidean distances.
 struct Neighbours {
@@ -64,4 +66,5 @@ Neighbours nearest_neighbours(const Eigen::MatrixBase<DC>& columns,
   return out;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <netsketch/config.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -13,6 +14,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 // A layout is plain data rather than code (eos's landmark mappers are the model): an 80-point ASM
 // scheme or a MediaPipe subset is described by filling in another Layout, and everything
@@ -345,4 +347,5 @@ inline Layout ibug68() {
   return l;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -4,6 +4,7 @@
 /// fast (lag).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/status.hpp>
@@ -13,6 +14,7 @@
 #include <cmath>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The filter's knobs. Speeds are in `unit`s per second (a point's 2D speed over `unit`, e.g.
 /// the face's eye distance in pixels), so the settings do not depend on the image's size.
@@ -109,4 +111,5 @@ class OneEuroFilter {
   bool started_ = false;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

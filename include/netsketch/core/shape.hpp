@@ -2,6 +2,7 @@
 /// Shape<Scalar, N, Dim>: a column per landmark, and the flat-vector view the models work on.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -12,6 +13,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// N landmarks in Dim dimensions, one column per landmark. Column-major storage makes the memory
 /// an engine's interleaved `x0 y0 x1 y1 ...` buffer, so `map_interleaved` views it without a copy.
@@ -89,4 +91,5 @@ void check_shape(const char* name, const Eigen::MatrixBase<Derived>& shape,
                                        Status::non_finite_input);
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -15,6 +15,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Solves, for a new s every frame,
 ///   min_a ||E a - s||^2 + lambda ||N a - t||^2   s.t.  a_i >= 0, sum_i a_i = 1          (Eq. 3)
@@ -179,4 +180,5 @@ class SimplexLeastSquares {
   bool ready_ = false;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

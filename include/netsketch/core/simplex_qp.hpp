@@ -14,6 +14,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Solves   min_a 1/2 a^T H a + f^T a   subject to   a_i >= 0,  sum_i a_i = 1
 /// for a symmetric positive SEMI-definite K x K matrix H (rank deficiency is normal here: more
@@ -582,4 +583,5 @@ class SimplexQP {
   bool warm_valid_ = false;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -11,6 +11,7 @@
 #include <utility>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// A deformation policy learns a map from its fixed source points to target points and applies
 /// it to any query points. Every policy (Offset, ThinPlateSpline, RadialBasis, ParabolaOffset)
@@ -105,4 +106,5 @@ template <typename P>
 concept Deformation = is_deformation_v<P>;
 #endif
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

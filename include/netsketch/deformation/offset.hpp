@@ -2,6 +2,7 @@
 /// Offset: the displacement transfer F(S) = S + (S_exp - S_neu), the simplest expression function.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/concepts.hpp>
 #include <netsketch/errors.hpp>
@@ -12,6 +13,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Learns the per-point displacement from the source points (a neighbour's neutral face) to the
 /// target points (its expression face) and adds it to query points in the same layout: Blanz's
@@ -80,4 +82,5 @@ class Offset {
   Points source_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -4,6 +4,7 @@
 /// parameters (the U and V point sets of Eq. 9-10) and re-synthesised into landmarks.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
@@ -23,6 +24,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 // The curve model.
 //
@@ -732,4 +734,5 @@ class StructureCurves {
   Eigen::Index arc_total_ = 0;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// parameters (W_tar^exp = W_tar^neu + (W_i^exp - W_i^neu)) kept in each curve's own frame.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/concepts.hpp>
@@ -19,6 +20,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The deformation on structure-curve parameters. Learned from a neighbour's neutral face (the
 /// source) and its expression face (the target of fit); applied to any other face of the layout.
@@ -231,4 +233,5 @@ class ParabolaOffset {
   std::vector<std::vector<int>> anchored_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

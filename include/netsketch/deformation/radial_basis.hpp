@@ -25,6 +25,7 @@
 #include <utility>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Radial kernels phi, as functor types (no virtuals). Each takes the SQUARED distance r2 (so
 /// that no kernel needs a square root it can avoid) and carries a shape parameter `shape` (an
@@ -703,4 +704,5 @@ class RadialBasis<Kernel, Scalar_, N, Dim>::Evaluator {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> panels_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,11 +3,13 @@
 /// regularisation eta), with a precomputed evaluator for fixed query points.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/deformation/radial_basis.hpp>
 
 #include <Eigen/Core>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The thin-plate spline T(x) = affine(x) + sum_j w_j phi(|x - u_j|), phi(r) = r^2 log r,
 /// minimising sum_m |v_m - T(u_m)|^2 + eta * bending energy (Eq. 9-10): the bordered system
@@ -55,4 +57,5 @@ class ThinPlateSpline : public RadialBasis<kernels::ThinPlate, Scalar_, N, Dim> 
   }
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

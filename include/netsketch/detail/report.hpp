@@ -3,11 +3,14 @@
 /// the same code without the validator ever building a message.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
 #include <string>
 
-namespace netsketch::detail {
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+namespace detail {
 
 // A checker is written once as `template <class Report> Status check_x(..., Report report)`; at
 // every failure it calls `report(status, [&] { return message; })` and then returns the status.
@@ -29,4 +32,6 @@ struct RaiseIssue {
   }
 };
 
-}  // namespace netsketch::detail
+}  // namespace detail
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch

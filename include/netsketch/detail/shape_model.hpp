@@ -3,6 +3,7 @@
 /// matrix and of a per-frame shape, and the flat <-> 2 x n index map. Not API.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/status.hpp>
@@ -13,7 +14,9 @@
 #include <string>
 #include <type_traits>
 
-namespace netsketch::detail {
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+namespace detail {
 
 /// Offline arithmetic runs in at least double whatever the per-frame Scalar is: a decomposition
 /// is paid once, and float should lose digits only where it must (per frame).
@@ -105,4 +108,6 @@ Status check_model_face(const char* name, const Eigen::MatrixBase<D>& face, Eige
   return Status::ok;
 }
 
-}  // namespace netsketch::detail
+}  // namespace detail
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <string>
@@ -15,7 +16,9 @@
 #include <type_traits>
 #include <vector>
 
-namespace netsketch::detail {
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+namespace detail {
 
 /// An affine map x' = a x + c y + e, y' = b x + d y + f (SVG's matrix(a b c d e f)).
 struct SvgAffine {
@@ -430,4 +433,6 @@ std::vector<SvgSubpath> parse_svg_path(const SvgValue& v) {
   return out;
 }
 
-}  // namespace netsketch::detail
+}  // namespace detail
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch

@@ -22,6 +22,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 // The readers' limits: one place, documented in docs/data.md ("Formats read"), so that every
 // reader refuses the same things with the same words.
@@ -45,9 +46,12 @@ inline constexpr std::size_t max_line_length = std::size_t(1) << 20;
 /// bounds its size instead; a sketch of 10^5 strokes is ~10 MB.
 inline constexpr std::size_t max_svg_size = std::size_t(1) << 28;
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch
 
-namespace netsketch::detail {
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+namespace detail {
 
 /// Out of line and cold, like raise_invalid_argument.
 [[noreturn]] NETSKETCH_COLD inline void raise_parse_error(const std::string& file, long line,
@@ -55,10 +59,7 @@ namespace netsketch::detail {
 #if NETSKETCH_HAS_EXCEPTIONS
   throw netsketch::parse_error(file, line, what);
 #else
-  (void)file;
-  (void)line;
-  (void)what;
-  std::abort();
+  abort_with_message(file + ":" + std::to_string(line) + ": " + what);
 #endif
 }
 
@@ -68,8 +69,7 @@ namespace netsketch::detail {
 #if NETSKETCH_HAS_EXCEPTIONS
   throw std::runtime_error(what);
 #else
-  (void)what;
-  std::abort();
+  abort_with_message(what);
 #endif
 }
 
@@ -257,4 +257,6 @@ inline std::string coordinate_limit_text() {
   return text + "] px (netsketch::max_coordinate)";
 }
 
-}  // namespace netsketch::detail
+}  // namespace detail
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch

@@ -5,12 +5,16 @@
 /// Not API.
 #pragma once
 
+#include <netsketch/config.hpp>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
-namespace netsketch::detail {
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+namespace detail {
 
 /// Why a byte sequence is not acceptable text.
 enum class TextIssue {
@@ -124,4 +128,6 @@ inline std::string describe_text_problem(std::string_view s, const TextProblem& 
   return "valid text";
 }
 
-}  // namespace netsketch::detail
+}  // namespace detail
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <netsketch/config.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/detail/utf8.hpp>
 #include <string>
@@ -12,7 +13,9 @@
 #include <utility>
 #include <vector>
 
-namespace netsketch::detail {
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+namespace detail {
 
 /// One attribute of a start tag; `value` has its entities decoded.
 struct XmlAttribute {
@@ -381,4 +384,6 @@ inline void append_xml_escaped(std::string& out, std::string_view s) {
   }
 }
 
-}  // namespace netsketch::detail
+}  // namespace detail
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch

@@ -3,6 +3,7 @@
 /// and numbers.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -18,6 +19,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// One CSV field: text as given, or a number in the shortest form that reads back exactly
 /// (std::to_chars: locale-free, 0.1 stays "0.1", a double keeps all 17 significant digits it
@@ -147,4 +149,5 @@ class CsvTable {
   std::vector<std::vector<CsvField>> rows_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

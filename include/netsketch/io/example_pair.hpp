@@ -3,10 +3,13 @@
 /// readers (pair directories, the ICT model) produce them.
 #pragma once
 
+#include <netsketch/config.hpp>
+
 #include <Eigen/Core>
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// One example pair as read from a source, before any alignment: both faces in the source's pixel
 /// frame (x right, y down, like dlib's output), with the same landmarks in the same order.
@@ -23,4 +26,5 @@ struct ExamplePair {
   std::string origin;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -25,6 +26,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// What read_pair_directory found: the pairs, and the identities it could not pair.
 template <typename Scalar = double>
@@ -344,4 +346,5 @@ std::vector<ExamplePair<Scalar>> read_database_source(const std::string& spec) {
   return generate_ict_pairs<Scalar>(model, source.identities, source.seed, settings);
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -14,6 +14,7 @@
 #include <istream>
 #include <limits>
 #include <map>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
@@ -27,6 +28,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Landmarks per ICT model shape (the iBUG 68 layout).
 inline constexpr int ict_landmark_count = 68;
@@ -493,4 +495,5 @@ std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>&
   return pairs;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/text_io.hpp>
@@ -19,6 +20,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 // The reader is strict on purpose: landmark files are test oracles and training data, and a
 // silently half-read file (a truncated copy, a stray token) would poison every result downstream.
@@ -181,4 +183,5 @@ void write_pts(const std::filesystem::path& file, const Eigen::MatrixBase<D>& sh
   if (!out) detail::raise_io_error(file.string() + ": writing failed");
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/svg_path.hpp>
 #include <netsketch/detail/text_io.hpp>
@@ -28,6 +29,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 // ---------------------------------------------------------------------------------------------
 // WebMorph / Psychomorph templates
@@ -745,4 +747,5 @@ void write_sketch_svg(const std::filesystem::path& file, const Sketch<Scalar>& s
   if (!out) detail::raise_io_error(file.string() + ": write failed");
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

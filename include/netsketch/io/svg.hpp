@@ -2,6 +2,7 @@
 /// A small SVG writer for what the tools draw: faces, sketches, panels and plots.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/detail/xml.hpp>
 #include <netsketch/errors.hpp>
 
@@ -15,6 +16,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Stroke style of one SVG element.
 struct SvgStyle {
@@ -134,4 +136,5 @@ class SvgDocument {
   std::vector<std::string> body_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

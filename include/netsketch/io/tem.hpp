@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/text_io.hpp>
@@ -21,6 +22,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// One polyline of a template: the points it passes through, in order. `closed` asks for a
 /// segment from the last point back to the first; the London templates never set it and close a
@@ -282,4 +284,5 @@ void write_tem(const std::filesystem::path& file, const Template<Scalar>& t) {
   if (!out) detail::raise_io_error(file.string() + ": writing failed");
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <istream>
 #include <memory>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/text_io.hpp>
@@ -24,6 +25,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// A tracked performance: the video frames in which a face was found, strictly increasing, and
 /// the landmarks of each.
@@ -303,4 +305,5 @@ void write_track(const std::filesystem::path& file, const Track<Scalar>& track) 
   if (!out) detail::raise_io_error(file.string() + ": writing failed");
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

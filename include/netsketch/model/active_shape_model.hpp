@@ -3,6 +3,7 @@
 /// per-frame fit keeps each mode within a box of +-clamp standard deviations.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/shape_model.hpp>
@@ -19,6 +20,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The ASM's two parameters (the paper keeps 95% of the variance; a box of 3 standard
 /// deviations is Cootes' usual plausibility limit).
@@ -265,4 +267,5 @@ class ActiveShapeModel {
   Eigen::Index clamped_ = 0;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

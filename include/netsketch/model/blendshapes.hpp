@@ -2,6 +2,7 @@
 /// Blendshapes: NET's special case 1 (Eq. 5-6), a face's own expression examples blended.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/simplex_reconstruction.hpp>
@@ -13,6 +14,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Special case 1 ("known face, unknown expression"): the target's own expression examples
 /// S_1..S_K are known, and a new expression is a = argmin ||s - sum a_i S_i||^2 on the simplex
@@ -82,4 +84,5 @@ class Blendshapes {
   Reconstruction reconstruction_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// to the target's neutral face.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
@@ -15,6 +16,7 @@
 #include <cmath>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Blanz's displacement transfer, the paper's simplest baseline: per landmark,
 ///   out = target_neutral + (source_expression - source_neutral).
@@ -102,4 +104,5 @@ class DisplacementTransfer {
   Face source_neutral_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

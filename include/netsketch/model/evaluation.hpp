@@ -3,6 +3,7 @@
 /// component's area (Eq. 14), and the Gaussian landmark noise of its experiments.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -16,6 +17,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// MSE = (1/N) sum_i ||f_i - r_i||^2 over the N landmarks (columns) of two Dim x N shapes
 /// (Eq. 13): the squared distance per point, summed over x and y, so Gaussian noise of variance
@@ -126,4 +128,5 @@ double square_difference_rate(const Eigen::MatrixBase<DN>& neutral,
   return (polygon_area(b) - area_neutral) / area_neutral;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -2,6 +2,7 @@
 /// ExampleDatabase: example pairs in pixels, aligned into the canonical frame and per component.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
@@ -16,6 +17,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// A face in a model frame and the similarity that took it there from pixels.
 template <typename Scalar>
@@ -230,4 +232,5 @@ class ExampleDatabase {
   std::vector<Similarity<Scalar, 2>> transforms_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -2,6 +2,7 @@
 /// ExampleSet: the example pairs {neutral, expression} the models learn from, all in one frame.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -13,6 +14,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Example pairs in one common frame (the canonical face frame, or one component's frame), each
 /// with its identity and expression label. NET, the morphable model and the ASM learn from an
@@ -149,4 +151,5 @@ class ExampleSet {
   std::vector<Face> neutral_, expression_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -4,6 +4,7 @@
 /// move least with expression.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -19,6 +20,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The `count` landmarks whose mean squared displacement between neutral and expression faces,
 /// over every pair of `examples`, is smallest, in increasing index order. The pairs must share a
@@ -149,4 +151,5 @@ class ProcrustesMatcher {
   std::vector<double> radius_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// affine hull of all example expression faces.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/shape_model.hpp>
@@ -17,6 +18,7 @@
 #include <limits>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The morphable model of the paper's comparison (Eq. 1-2): every frame,
 ///   a = argmin_a ||E a - s||^2   s.t.  sum_i a_i = 1,     reconstruction E a,
@@ -164,4 +166,5 @@ class MorphableModel {
   Vector weights_, weights_scratch_;  // a (K), committed by swap on success
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

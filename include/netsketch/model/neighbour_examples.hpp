@@ -3,6 +3,7 @@
 /// functions F_i applied to it (the synthesised examples F_i(S_tar^neu) of Eq. 3-4).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/knn.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/concepts.hpp>
@@ -15,6 +16,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The default way NET builds a neighbour's expression function: `Deformation(source_neutral)`
 /// (Offset, ParabolaOffset with iBUG 68, a ThinPlateSpline with eta 0). Pass any callable
@@ -92,4 +94,5 @@ NeighbourExamples<typename Deformation::Scalar> synthesize_neighbour_examples(
   return out;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

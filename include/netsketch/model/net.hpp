@@ -2,6 +2,7 @@
 /// NET<Deformation>: the neighbor-expression transfer model (Eq. 3-4, special case 2 = Eq. 8).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
@@ -19,6 +20,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// NET's two free parameters. The paper uses k = 10, lambda = 1; they do not transfer to other
 /// data by themselves (docs/results.md), which is what select_parameters() is for.
@@ -164,4 +166,5 @@ class NET {
   Reconstruction reconstruction_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -2,6 +2,7 @@
 /// Choosing NET's K and lambda by leave-one-out cross-validation inside the example database.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
@@ -23,6 +24,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The grid and the experiment of select_parameters().
 struct SelectionSettings {
@@ -189,4 +191,5 @@ Selection select_parameters(const ExampleSet<typename Deformation::Scalar>& exam
   return out;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -2,6 +2,7 @@
 /// SimplexReconstruction: the per-frame half shared by NET and blendshapes (Eq. 3-6 on faces).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Reconstructs a 2 x n face as a convex combination of k example faces: solves Eq. 3 with
 /// SimplexLeastSquares and writes Eq. 4, keeping the weights and the residual ||E a - s||^2.
@@ -93,4 +95,5 @@ class SimplexReconstruction {
   Scalar residual_ = 0;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

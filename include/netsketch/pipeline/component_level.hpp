@@ -3,6 +3,7 @@
 /// thin-plate-spline correspondence maps (Eq. 11) and refined by NET (Eq. 12).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/errors.hpp>
@@ -17,6 +18,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Offline: T_neu (source neutral curve samples -> target neutral curve samples) applied to the
 /// source neutral landmarks, and one NET<Deformation> per component of the layout
@@ -79,4 +81,5 @@ class ComponentLevel {
   ComponentNets<Deformation> nets_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

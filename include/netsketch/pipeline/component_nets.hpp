@@ -5,6 +5,7 @@
 /// performer's displacement.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/knn.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/net.hpp>
@@ -20,6 +21,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Offline: per component of the layout, the database's pairs restricted to it
 /// (ExampleDatabase::component), the candidates (TransferSettings::neighbours_per_label: the
@@ -143,4 +145,5 @@ class ComponentNets {
   std::vector<Component> components_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

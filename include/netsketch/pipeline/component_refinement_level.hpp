@@ -3,6 +3,7 @@
 /// level 1's face reconstructed by its NET on the target (Eq. 12 without Eq. 11's maps).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/errors.hpp>
@@ -17,6 +18,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Offline: one NET<Deformation> per component (ComponentNets). Per frame: the face the level
 /// before wrote (DisplacementLevel's: the performer's motion on the target's neutral) taken as
@@ -146,4 +148,5 @@ class ComponentRefinementLevel {
   std::vector<Scalar> reach_;  // per component: example_reach()
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// BOTH change (level 2's T_exp, Eq. 9-10), without allocating.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -16,6 +17,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The regularised thin-plate spline T with T(u_m) ~ v_m (Eq. 9-10, phi(r) = r^2 log r) for n
 /// correspondences whose SOURCE points change every frame: ThinPlateSpline factors its system
@@ -144,4 +146,5 @@ class CorrespondenceSpline {
   bool fitted_ = false;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

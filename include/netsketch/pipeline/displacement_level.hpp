@@ -3,12 +3,14 @@
 /// the target (docs/design.md, "Two transfers").
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 #include <netsketch/status.hpp>
 
 #include <Eigen/Core>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Per frame: the target's face = its neutral + the frame's displacement from the source's
 /// neutral, both canonical (head motion removed, eye corners on the canonical frame's, so the
@@ -39,4 +41,5 @@ class DisplacementLevel {
   }
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -2,6 +2,7 @@
 /// choose_expression_frames: which frames of a performance show the known expressions best.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -18,6 +19,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 namespace detail {
 
@@ -149,9 +151,11 @@ std::vector<ExpressionFrame> choose_expression_frames(
                                   examples, labels, min_score);
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The frame that looks most neutral: least Procrustes distance (a similarity fitted on all
 /// points) to the mean neutral face of the examples. Across one performance the identity is
@@ -191,4 +195,5 @@ Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic
   return plausibility ? choose_neutral_frame(frames_pixels, examples, *plausibility) : -1;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -4,6 +4,7 @@
 /// (rest_pose.hpp) and the tools' following measures (docs/results.md) use these definitions.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 
 #include <Eigen/Core>
@@ -12,6 +13,7 @@
 #include <limits>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Each measure is over the face's own IOD, |p36 - p45| (outer eye corners), 0-based iBUG 68:
 /// - mouth_opening = |p62 - p66| (inner lips' middles);
@@ -49,4 +51,5 @@ FaceMeasures measure_face(const Eigen::MatrixBase<D>& f) noexcept {
   return m;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -4,6 +4,7 @@
 /// of exemplar frames (expression_frames.hpp) take only plausible frames.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
@@ -20,6 +21,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// What FramePlausibility::judge says of a frame, first failed check first.
 enum class FrameVerdict {
@@ -296,4 +298,5 @@ class FramePlausibility {
   double median_shape_eyes_ = 1;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// offline prepare() and a per-frame step() (METHOD.md, "Hierarchical expression transfer").
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/pipeline/component_level.hpp>
@@ -20,6 +21,7 @@
 #include <type_traits>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 namespace detail {
 /// Whether a level reads level 1's curve samples (TransferFrame::source_samples, target_samples),
@@ -172,4 +174,5 @@ class HierarchicalTransfer {
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

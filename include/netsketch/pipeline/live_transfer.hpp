@@ -4,6 +4,7 @@
 /// and then eased back to the target's neutral, and a returning face blended in without a jump.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/one_euro_filter.hpp>
 #include <netsketch/core/shape.hpp>
@@ -20,6 +21,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The live behaviour's knobs. Times are in seconds, the smoothing's speeds in the performer's
 /// neutral eye distances per second.
@@ -212,4 +214,5 @@ class LiveTransfer {
   double lost_since_ = 0, resume_since_ = 0, last_time_ = -INFINITY;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// feature points.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/errors.hpp>
@@ -15,6 +16,7 @@
 #include <string>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Offline: a thin-plate spline on the target's neutral feature points (canonical) and its
 /// evaluator for the sketch's stroke points, which never change: a frame's warp is one product.
@@ -51,4 +53,5 @@ class RenderLevel {
   std::optional<typename ThinPlateSpline<Scalar>::Evaluator> evaluator_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

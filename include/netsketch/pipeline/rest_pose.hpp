@@ -5,6 +5,7 @@
 /// shifts the whole animation.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
@@ -22,6 +23,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The choice's knobs.
 struct RestPoseSettings {
@@ -180,4 +182,5 @@ Eigen::Index choose_rest_frame(const std::vector<Shape<Scalar, Eigen::Dynamic, 2
   return best;
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

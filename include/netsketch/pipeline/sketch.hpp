@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/detail/text_io.hpp>
@@ -16,6 +17,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// How a stroke's points are read.
 enum class StrokeKind {
@@ -188,4 +190,5 @@ void check_sketch(const Sketch<Scalar>& sketch) {
   (void)detail::check_sketch_(sketch, detail::RaiseIssue{});
 }
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -3,6 +3,7 @@
 /// the head motion (a similarity on the stable points) taken out.
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
@@ -16,6 +17,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Head motion is not expression: every frame is first moved by the similarity that best fits
 /// its stable points (nose bridge and eye corners for iBUG 68) onto the source neutral frame's,
@@ -106,4 +108,5 @@ class SourceAlignment {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

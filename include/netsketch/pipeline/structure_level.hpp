@@ -3,6 +3,7 @@
 /// source's known expressions (METHOD.md, "Level 1").
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/deformation/parabola_offset.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/blendshapes.hpp>
@@ -17,6 +18,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// Offline: the target's known expressions synthesised by special case 2 (Eq. 8) with
 /// ParabolaOffset F_i (a neighbour's change of structure-curve parameters, in each curve's own
@@ -92,4 +94,5 @@ class StructureLevel {
   Face scratch_;
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch

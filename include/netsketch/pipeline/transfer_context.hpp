@@ -4,6 +4,7 @@
 /// (TransferFrame).
 #pragma once
 
+#include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/layout.hpp>
@@ -24,6 +25,7 @@
 #include <vector>
 
 namespace netsketch {
+inline namespace NETSKETCH_ABI {
 
 /// The offline inputs of HierarchicalTransfer::prepare, all in pixels of their own images.
 template <typename Scalar>
@@ -325,4 +327,5 @@ struct TransferFrame {
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch;  ///< level 3: warped stroke points, canonical
 };
 
+}  // namespace NETSKETCH_ABI
 }  // namespace netsketch
