@@ -55,36 +55,6 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
     $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
   add_test(NAME no_malloc COMMAND netsketch_no_malloc)
   list(APPEND netsketch_test_targets netsketch_no_malloc)
-
-  # The finiteness guards under -ffast-math, as many engines build (core/finite.hpp): a NaN
-  # landmark must still be refused there.
-  netsketch_test_executable(netsketch_fast_math fast_math.cpp)
-  target_compile_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
-  target_link_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
-  add_test(NAME fast_math COMMAND netsketch_fast_math)
-  list(APPEND netsketch_test_targets netsketch_fast_math)
-
-  # Every header under -fno-exceptions, as console and Unreal builds are: the validators return
-  # a Status, a set-up error writes its message and aborts (not a silent abort).
-  netsketch_test_executable(netsketch_no_exceptions no_exceptions.cpp)
-  target_compile_options(netsketch_no_exceptions PRIVATE
-    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions> $<$<CXX_COMPILER_ID:MSVC>:/EHs-c->)
-  add_test(NAME no_exceptions
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_no_exceptions>
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/no_exceptions.cmake)
-  list(APPEND netsketch_test_targets netsketch_no_exceptions)
-
-  # One program, two units: one built without exceptions and linked first (an engine's runtime),
-  # one with them (a tool). Each must keep its own set-up checks, so the tool's catch is reached:
-  # the ABI namespace (config.hpp) keeps their inline functions apart. Never one unity unit.
-  netsketch_test_executable(netsketch_abi_mix abi_mix/without_exceptions.cpp
-                            abi_mix/with_exceptions.cpp)
-  set_source_files_properties(abi_mix/without_exceptions.cpp abi_mix/with_exceptions.cpp
-    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-  set_source_files_properties(abi_mix/without_exceptions.cpp PROPERTIES
-    COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions>;$<$<CXX_COMPILER_ID:MSVC>:/EHs-c->")
-  add_test(NAME abi_mix COMMAND netsketch_abi_mix)
-  list(APPEND netsketch_test_targets netsketch_abi_mix)
 endif()
 
 # Tests build optimised (thousands of random problems) but keep every assert, ours and Eigen's.
@@ -148,7 +118,7 @@ if(NETSKETCH_UNITY_TESTS)
   # QP and the readers, "geometry" the shape models, splines, curves and alignment.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp)
-  netsketch_unity_group(core_simplex geometry core/simplex_qp.cpp core/simplex_least_squares.cpp)
+  netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp

@@ -1,14 +1,16 @@
-# Command-line tools: netsketch-eval (the paper's model experiments).
-add_executable(netsketch-eval eval/main.cpp)
-target_link_libraries(netsketch-eval PRIVATE netsketch::netsketch Threads::Threads)
-target_compile_definitions(netsketch-eval PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
-netsketch_warnings(netsketch-eval)
-
+# Command-line tools. netsketch-animate first: the longest compile starts first (Ninja starts
+# ready steps in the order they are defined; docs/ci.md).
 # netsketch-animate: the main job (a sketch animated by a tracked performance).
 add_executable(netsketch-animate animate/main.cpp)
 target_link_libraries(netsketch-animate PRIVATE netsketch::netsketch Threads::Threads)
 target_compile_definitions(netsketch-animate PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
 netsketch_warnings(netsketch-animate)
+
+# netsketch-eval (the paper's model experiments).
+add_executable(netsketch-eval eval/main.cpp)
+target_link_libraries(netsketch-eval PRIVATE netsketch::netsketch Threads::Threads)
+target_compile_definitions(netsketch-eval PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
+netsketch_warnings(netsketch-eval)
 
 # Under AddressSanitizer an address-space limit (ulimit -v) stops the program before main (its
 # shadow memory is terabytes of address space): the memory tests say so to their scripts.

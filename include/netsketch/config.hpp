@@ -20,7 +20,7 @@
 // print and abort), so the two builds' inline functions must not share names: a program that
 // mixes an engine's runtime unit (-fno-exceptions) with a tool's (exceptions on) would otherwise
 // get one of the two versions at the linker's choice, and a catch that is never reached
-// (tests/abi_mix/).
+// (tests/engine_builds/abi_mix/).
 #if NETSKETCH_HAS_EXCEPTIONS
 #define NETSKETCH_ABI abi_v0
 #else

@@ -1,5 +1,5 @@
 // is_finite() against std::isfinite, which is exact in this build (no -ffast-math; the same
-// guards under -ffast-math are tests/fast_math.cpp): every special value, and random bit
+// guards under -ffast-math are tests/engine_builds/fast_math.cpp): every special value, and random bit
 // patterns of every kind (NaNs with any payload, infinities, subnormals, normals).
 #include <doctest/doctest.h>
 

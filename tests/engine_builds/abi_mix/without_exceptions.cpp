@@ -4,7 +4,7 @@
 #include <netsketch/core/shape.hpp>
 
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
-#error "tests/abi_mix/without_exceptions.cpp must be compiled with -fno-exceptions"
+#error "tests/engine_builds/abi_mix/without_exceptions.cpp must be compiled with -fno-exceptions"
 #endif
 
 int valid_shape_without_exceptions() {

@@ -1,4 +1,4 @@
-# Runs tests/no_exceptions.cpp's executable (EXE) in each mode: "status" must print ok and exit
+# Runs tests/engine_builds/no_exceptions.cpp's executable (EXE) in each mode: "status" must print ok and exit
 # 0; "setup" and "parse" must fail (abort) with netsketch's message on stderr.
 function(expect mode want_ok message)
   execute_process(COMMAND ${EXE} ${mode} RESULT_VARIABLE rc OUTPUT_VARIABLE out

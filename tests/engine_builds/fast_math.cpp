@@ -31,7 +31,7 @@ TEST_CASE("fast_math: this executable is built with -ffast-math") {
 #if defined(__FAST_MATH__) && defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
   CHECK(true);
 #else
-  FAIL("tests/fast_math.cpp must be compiled with -ffast-math");
+  FAIL("tests/engine_builds/fast_math.cpp must be compiled with -ffast-math");
 #endif
 }
 

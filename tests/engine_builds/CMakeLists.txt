@@ -1,0 +1,43 @@
+# The library as engines build it, each a small executable with its own flags (docs/design.md):
+#   fast_math       the finiteness guards under -ffast-math (core/finite.hpp)
+#   no_exceptions   every header under -fno-exceptions; a set-up error prints, then aborts
+#   abi_mix         one program, a unit without exceptions (linked first) and one with them:
+#                   each keeps its own set-up checks (the ABI namespace, config.hpp)
+# The top-level CMakeLists.txt adds this directory after the tools: Ninja starts ready steps in
+# the order they are defined, and these short compiles then fill the end of the build instead of
+# delaying the long ones (docs/ci.md).
+
+find_package(doctest REQUIRED)
+
+# engine_build_test(NAME SOURCE...): a test executable like tests/CMakeLists.txt's (the library,
+# doctest, tests/ on the include path, the real data, our warnings, asserts on, -O2 in Release).
+function(engine_build_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE netsketch::netsketch doctest::doctest)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  netsketch_warnings(${name})
+  target_compile_options(${name} PRIVATE
+    -UNDEBUG $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O2>)
+endfunction()
+
+# -ffast-math, as many engines build: a NaN landmark must still be refused.
+engine_build_test(netsketch_fast_math fast_math.cpp)
+target_compile_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
+target_link_options(netsketch_fast_math PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffast-math>)
+add_test(NAME fast_math COMMAND netsketch_fast_math)
+
+# -fno-exceptions, as console and Unreal builds are.
+engine_build_test(netsketch_no_exceptions no_exceptions.cpp)
+target_compile_options(netsketch_no_exceptions PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions> $<$<CXX_COMPILER_ID:MSVC>:/EHs-c->)
+add_test(NAME no_exceptions
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_no_exceptions>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/no_exceptions.cmake)
+
+# Both in one program; the unit without exceptions first on the link line, so that without the
+# ABI namespace the linker would keep its versions.
+engine_build_test(netsketch_abi_mix abi_mix/without_exceptions.cpp abi_mix/with_exceptions.cpp)
+set_source_files_properties(abi_mix/without_exceptions.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions>;$<$<CXX_COMPILER_ID:MSVC>:/EHs-c->")
+add_test(NAME abi_mix COMMAND netsketch_abi_mix)
