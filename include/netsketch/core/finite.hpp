@@ -5,13 +5,15 @@
 /// or infinite, and they fold std::isfinite(x) to true, `x != x` to false and Eigen's
 /// allFinite() to true. Engines do build with -ffast-math, and then every guard that keeps a lost
 /// face's NaN landmarks out of the transfer (and keeps the last good output on screen) would
-/// vanish. is_finite() reads the number's bits instead: an IEEE 754 value is NaN or infinite
-/// exactly when its exponent bits are all ones, and no floating-point assumption applies to an
-/// integer. Every finiteness check in netsketch's headers goes through it.
+/// vanish. is_finite() then reads the number's bits instead (is_finite_bits): an IEEE 754 value
+/// is NaN or infinite exactly when its exponent bits are all ones, and no floating-point
+/// assumption applies to an integer. Every finiteness check in netsketch's headers goes through
+/// is_finite().
 #pragma once
 
 #include <netsketch/config.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -20,11 +22,11 @@
 namespace netsketch {
 inline namespace NETSKETCH_ABI {
 
-/// True when x is neither NaN nor infinite, whatever the floating-point flags. Integers are
-/// always finite. Never allocates, never throws.
+/// True when x is neither NaN nor infinite, read from its bits: exact whatever the
+/// floating-point flags. Integers are always finite. Never allocates, never throws.
 template <typename T>
-bool is_finite(T x) noexcept {
-  static_assert(std::is_arithmetic_v<T>, "is_finite: expected an arithmetic type");
+bool is_finite_bits(T x) noexcept {
+  static_assert(std::is_arithmetic_v<T>, "is_finite_bits: expected an arithmetic type");
   if constexpr (std::is_integral_v<T>) {
     return true;
   } else if constexpr (sizeof(T) == 4 && std::numeric_limits<T>::digits == 24) {  // binary32
@@ -51,9 +53,26 @@ bool is_finite(T x) noexcept {
 #endif
     return (top & 0x7fffu) != 0x7fffu;
   } else {
-    static_assert(sizeof(T) == 0, "is_finite: unsupported floating-point format");
+    static_assert(sizeof(T) == 0, "is_finite_bits: unsupported floating-point format");
     return false;
   }
+}
+
+/// True when x is neither NaN nor infinite, whatever the floating-point flags: the bit test
+/// where -ffinite-math-only (part of -ffast-math) is on, std::isfinite otherwise, where it is
+/// exact and about 4% of a following step faster (bench_frame BM_Step, docs/benchmarks.md).
+/// Either version is correct wherever the linker takes it from. Never allocates, never throws.
+template <typename T>
+bool is_finite(T x) noexcept {
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+  return is_finite_bits(x);
+#else
+  if constexpr (std::is_integral_v<T>) {
+    return true;
+  } else {
+    return std::isfinite(x);
+  }
+#endif
 }
 
 }  // namespace NETSKETCH_ABI
