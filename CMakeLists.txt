@@ -9,10 +9,23 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(NETSKETCH_TOP_LEVEL OFF)
 endif()
-# The tests need doctest and the benchmarks Google Benchmark. Left at their defaults, the options
-# build them when netsketch is the top-level project and the package is installed, and say so
-# when it is not: a plain configure (to install the headers, say) needs neither. Asked for
-# explicitly (-DNETSKETCH_BUILD_TESTS=ON) with the package missing, the configure fails, naming it.
+# The tests need doctest and the benchmarks Google Benchmark. Until the user sets them, the two
+# options follow what is installed, at every configure: on when netsketch is the top-level
+# project and the package is found, off (saying so) when it is not, so a plain configure (to
+# install the headers, say) needs neither, and installing the package later turns them on.
+# Set by the user (-DNETSKETCH_BUILD_TESTS=ON), an option is theirs: a missing package is then a
+# configure error naming it.
+# netsketch_auto_option(NAME DOC DEFAULT): NAME follows DEFAULT until the user changes it.
+function(netsketch_auto_option name doc default)
+  if(DEFINED CACHE{${name}} AND NOT "${${name}}" STREQUAL "${${name}_AUTO}")
+    # The user's value (a -D without a type leaves the entry untyped).
+    set_property(CACHE ${name} PROPERTY TYPE BOOL)
+    set_property(CACHE ${name} PROPERTY HELPSTRING "${doc}")
+    return()
+  endif()
+  set(${name} ${default} CACHE BOOL "${doc}" FORCE)
+  set(${name}_AUTO ${default} CACHE INTERNAL "the value netsketch_auto_option last chose")
+endfunction()
 set(netsketch_tests_default OFF)
 set(netsketch_bench_default OFF)
 if(NETSKETCH_TOP_LEVEL)
@@ -20,25 +33,28 @@ if(NETSKETCH_TOP_LEVEL)
   find_package(benchmark QUIET)
   if(doctest_FOUND)
     set(netsketch_tests_default ON)
-  elseif(NOT DEFINED NETSKETCH_BUILD_TESTS)
-    message(STATUS "netsketch: doctest not found: the tests are not built (Debian: doctest-dev, "
-                   "or scripts/install-deps.sh; then -DNETSKETCH_BUILD_TESTS=ON)")
   endif()
   if(benchmark_FOUND)
     set(netsketch_bench_default ON)
-  elseif(NOT DEFINED NETSKETCH_BUILD_BENCH)
-    message(STATUS "netsketch: Google Benchmark not found: the benchmarks are not built (Debian: "
-                   "libbenchmark-dev; then -DNETSKETCH_BUILD_BENCH=ON)")
   endif()
 endif()
-option(NETSKETCH_BUILD_TESTS "Build the tests (ctest)" ${netsketch_tests_default})
+netsketch_auto_option(NETSKETCH_BUILD_TESTS "Build the tests (ctest)" ${netsketch_tests_default})
+netsketch_auto_option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs"
+                      ${netsketch_bench_default})
+if(NETSKETCH_TOP_LEVEL AND NOT doctest_FOUND AND NOT NETSKETCH_BUILD_TESTS)
+  message(STATUS "netsketch: doctest not found: the tests are not built (Debian: doctest-dev, "
+                 "or scripts/install-deps.sh)")
+endif()
+if(NETSKETCH_TOP_LEVEL AND NOT benchmark_FOUND AND NOT NETSKETCH_BUILD_BENCH)
+  message(STATUS "netsketch: Google Benchmark not found: the benchmarks are not built (Debian: "
+                 "libbenchmark-dev)")
+endif()
 # Which tests: the doctest suite (netsketch_tests), and the rest (the no-malloc executable, the
 # tools', examples' and packaging tests). scripts/test.sh builds the suite under the sanitizers
 # in one tree and the rest optimised in another, so each is compiled once (docs/ci.md).
 option(NETSKETCH_TEST_SUITE "With the tests: the doctest suite" ON)
 option(NETSKETCH_TEST_SUITE_ONLY "With the tests: only the doctest suite" OFF)
 option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NETSKETCH_TOP_LEVEL})
-option(NETSKETCH_BUILD_BENCH "Build the Google Benchmark programs" ${netsketch_bench_default})
 # Install rules (headers, the CMake package) only for the top-level project: an engine that
 # add_subdirectory()s netsketch installs its own program, not our headers.
 option(NETSKETCH_INSTALL "Generate netsketch's install rules" ${NETSKETCH_TOP_LEVEL})
@@ -56,7 +72,7 @@ set(NETSKETCH_REFERENCE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PA
 
 # An engine may bring its own Eigen target (its own copy, or a patched one): use it as it is.
 if(NOT TARGET Eigen3::Eigen)
-  find_package(Eigen3 3.3 NO_MODULE REQUIRED)
+  find_package(Eigen3 NO_MODULE REQUIRED)  # no version: Eigen 5 refuses a "3.3" request
 endif()
 # Before any target: the install paths below must be known when the target's interface is set.
 include(GNUInstallDirs)
@@ -70,10 +86,18 @@ target_link_libraries(netsketch INTERFACE Eigen3::Eigen)
 # are: its warning flags (-Werror, -Wconversion, ...) are for its own code. Our own targets see
 # them as ordinary headers, so our warnings do apply to them. (An installed package's imported
 # target is a system include for its consumers anyway.)
-if(NETSKETCH_TOP_LEVEL)
-  set(netsketch_include_kind "")
-else()
+# NETSKETCH_SYSTEM_INCLUDES overrides (fuzz/ sets it OFF: it holds the readers to -Werror).
+if(NOT DEFINED NETSKETCH_SYSTEM_INCLUDES)
+  if(NETSKETCH_TOP_LEVEL)
+    set(NETSKETCH_SYSTEM_INCLUDES OFF)
+  else()
+    set(NETSKETCH_SYSTEM_INCLUDES ON)
+  endif()
+endif()
+if(NETSKETCH_SYSTEM_INCLUDES)
   set(netsketch_include_kind SYSTEM)
+else()
+  set(netsketch_include_kind "")
 endif()
 target_include_directories(netsketch ${netsketch_include_kind} INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -13,6 +13,8 @@ endif()
 # The library's target and warning flags, without its tests, examples or benchmarks (they are off
 # for a non-top-level project). The fuzz targets are held to -Werror like the tests.
 option(NETSKETCH_WERROR "Treat warnings as errors on netsketch's own targets" ON)
+# The headers as ordinary (not system) includes: the readers being fuzzed get our warnings too.
+set(NETSKETCH_SYSTEM_INCLUDES OFF)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. netsketch EXCLUDE_FROM_ALL)
 
 # -O1 keeps the sanitizers' reports readable and the execs fast; no NDEBUG, so Eigen's own bounds

@@ -155,7 +155,8 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
         -DNETSKETCH_BINARY_DIR=${PROJECT_BINARY_DIR}
         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
         -DCXX=${CMAKE_CXX_COMPILER}
-        -DEIGEN_INCLUDE_DIR=${netsketch_eigen_include_dir}
+        "-DEIGEN_INCLUDE_DIR=${netsketch_eigen_include_dir}"
+        -DEIGEN3_DIR=${Eigen3_DIR}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/consumers/run_consumer.cmake)
     set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
   endforeach()

@@ -21,7 +21,13 @@ endfunction()
 set(consumer_src ${NETSKETCH_SOURCE_DIR}/tests/consumers/${MODE})
 set(prefix ${WORK_DIR}/prefix)
 if(MODE STREQUAL "find_package")
-  run(out ${CMAKE_COMMAND} -S ${NETSKETCH_SOURCE_DIR} -B ${WORK_DIR}/netsketch
+  # The Eigen this tree found (Eigen3_DIR), so a machine with Eigen outside the default paths
+  # does not fail here for the wrong reason.
+  set(eigen_hint "")
+  if(EIGEN3_DIR)
+    set(eigen_hint -DEigen3_DIR=${EIGEN3_DIR})
+  endif()
+  run(out ${CMAKE_COMMAND} -S ${NETSKETCH_SOURCE_DIR} -B ${WORK_DIR}/netsketch ${eigen_hint}
       -DCMAKE_CXX_COMPILER=${CXX} -DNETSKETCH_BUILD_EXAMPLES=OFF
       -DCMAKE_DISABLE_FIND_PACKAGE_doctest=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
   foreach(skipped "doctest not found: the tests are not built"

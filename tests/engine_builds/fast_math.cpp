@@ -1,6 +1,7 @@
-// Built with -ffast-math (tests/CMakeLists.txt), as many engines build: the guards that keep a
-// lost face's NaN landmarks out of the transfer must hold there. With std::isfinite they did not:
-// -ffinite-math-only folds it to true, and every check below that expects a refusal failed.
+// Built with -ffast-math (tests/engine_builds/CMakeLists.txt), as many engines build: the guards
+// that keep a lost face's NaN landmarks out of the transfer must hold there. With std::isfinite
+// they did not: -ffinite-math-only folds it to true, and every check below that expects a refusal
+// failed.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 

@@ -1,7 +1,8 @@
-// Built with -fno-exceptions (tests/CMakeLists.txt), as console and Unreal builds are: every
-// header, the readers and writers included, compiles there; the per-frame validators return a
-// Status; a set-up error, which would throw, writes its message to stderr and aborts instead of
-// dying silently. tests/engine_builds/no_exceptions.cmake runs each mode and checks exit and message.
+// Built with -fno-exceptions (tests/engine_builds/CMakeLists.txt), as console and Unreal builds
+// are: every header, the readers and writers included, compiles there; the per-frame validators
+// return a Status; a set-up error, which would throw, writes its message to stderr and aborts
+// instead of dying silently. tests/engine_builds/no_exceptions.cmake runs each mode and checks
+// exit and message.
 //   netsketch_no_exceptions status   per-frame calls on bad input: prints "ok", exits 0
 //   netsketch_no_exceptions setup    a 3-point face given as a source neutral: aborts
 //   netsketch_no_exceptions parse    a .pts without its header: aborts

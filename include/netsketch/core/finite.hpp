@@ -61,7 +61,10 @@ bool is_finite_bits(T x) noexcept {
 /// True when x is neither NaN nor infinite, whatever the floating-point flags: the bit test
 /// where -ffinite-math-only (part of -ffast-math) is on, std::isfinite otherwise, where it is
 /// exact and about 4% of a following step faster (bench_frame BM_Step, docs/benchmarks.md).
-/// Either version is correct wherever the linker takes it from. Never allocates, never throws.
+/// Either version is correct wherever the linker takes it from. The choice follows the
+/// command line's flags (__FINITE_MATH_ONLY__): code that turns fast-math on for one function
+/// (`#pragma GCC optimize("fast-math")`, `__attribute__((optimize(...)))`) and checks there
+/// should call is_finite_bits. Never allocates, never throws.
 template <typename T>
 bool is_finite(T x) noexcept {
 #if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__

@@ -1,6 +1,7 @@
-// Compiled with -fno-exceptions and linked FIRST into netsketch_abi_mix (tests/CMakeLists.txt):
-// an engine's runtime translation unit. It instantiates the throwing set-up checks, which here
-// abort, so its object carries that version of every inline function they use.
+// Compiled with -fno-exceptions and linked FIRST into netsketch_abi_mix
+// (tests/engine_builds/CMakeLists.txt): an engine's runtime translation unit. It instantiates the
+// throwing set-up checks, which here abort, so its object carries that version of every inline
+// function they use.
 #include <netsketch/core/shape.hpp>
 
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
