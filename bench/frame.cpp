@@ -13,6 +13,7 @@
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -120,6 +121,31 @@ void BM_Recalibrate(benchmark::State& state) {
   }
 }
 
+// Set-up, what an engine pays once per target against once per performer: the rig (the NETs'
+// neighbour searches and F_i fits, the target's known expressions, the sketch warp; fixed K and
+// lambda here, a cross-validated selection adds to the rig only) and a performer on it (the
+// calibration and copies of the levels' per-frame parts).
+template <typename Transfer>
+void BM_BuildRig(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  for (auto _ : state) {
+    const typename Transfer::Rig rig(data.inputs, bench_settings());
+    benchmark::DoNotOptimize(&rig);
+  }
+}
+
+template <typename Transfer>
+void BM_CreatePerformer(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  const auto rig = std::make_shared<const typename Transfer::Rig>(data.inputs, bench_settings());
+  for (auto _ : state) {
+    const typename Transfer::Performer performer(rig, data.inputs.source_neutral, data.inputs.source_expressions);
+    benchmark::DoNotOptimize(&performer);
+  }
+}
+
 template <typename S>
 using L1 = netsketch::StructureLevel<S>;
 template <typename S>
@@ -140,6 +166,10 @@ BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<doub
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_LiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Recalibrate, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_CreatePerformer, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_CreatePerformer, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>, L2<float>, L3<float>>)->Unit(benchmark::kMicrosecond);
 

@@ -129,7 +129,7 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(model_shape geometry model/active_shape_model.cpp
                         model/morphable_model.cpp model/displacement_transfer.cpp)
   netsketch_unity_group(pipeline solvers pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
-                        pipeline/live_transfer.cpp
+                        pipeline/live_transfer.cpp pipeline/performer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp tools/frame_choice.cpp tools/animate_measures.cpp)
   netsketch_unity_group(io solvers io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp

@@ -3,6 +3,7 @@
 #   no_exceptions   every header under -fno-exceptions; a set-up error prints, then aborts
 #   abi_mix         one program, a unit without exceptions (linked first) and one with them:
 #                   each keeps its own set-up checks (the ABI namespace, config.hpp)
+#   threads         performers of one rig stepped in parallel under ThreadSanitizer
 # The top-level CMakeLists.txt adds this directory after the tools: Ninja starts ready steps in
 # the order they are defined, and these short compiles then fill the end of the build instead of
 # delaying the long ones (docs/ci.md).
@@ -41,3 +42,22 @@ engine_build_test(netsketch_abi_mix abi_mix/without_exceptions.cpp abi_mix/with_
 set_source_files_properties(abi_mix/without_exceptions.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions>;$<$<CXX_COMPILER_ID:MSVC>:/EHs-c->")
 add_test(NAME abi_mix COMMAND netsketch_abi_mix)
+
+# -fsanitize=thread: performers on one shared rig in parallel threads (pipeline/performer.hpp).
+# -O1, as ThreadSanitizer's documentation advises; GCC and Clang both ship its runtime (Debian's
+# libtsan2 comes with g++-12).
+# ThreadSanitizer does not combine with AddressSanitizer: a tree built under it (scripts/test.sh
+# --sanitize-all) leaves this test to build/, and says so.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
+  message(STATUS "netsketch: the threads test is left out of this tree (ThreadSanitizer cannot "
+                 "combine with CMAKE_CXX_FLAGS' AddressSanitizer); a tree without it runs it")
+elseif(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  find_package(Threads REQUIRED)
+  engine_build_test(netsketch_threads threads.cpp)
+  target_compile_options(netsketch_threads PRIVATE -fsanitize=thread -O1 -g)
+  target_link_options(netsketch_threads PRIVATE -fsanitize=thread)
+  target_link_libraries(netsketch_threads PRIVATE Threads::Threads)
+  add_test(NAME threads COMMAND netsketch_threads)
+  # A race is a ThreadSanitizer report, which must fail the test, not only print.
+  set_tests_properties(threads PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+endif()

@@ -100,6 +100,7 @@ TEST_CASE("pipeline/displacement_level: level 1 alone is the displacement transf
   auto out = transfer.make_output();
   CHECK(out.weights.size() == 0);
   const auto& ctx = transfer.context();
+  const netsketch::SourceAlignment<double>& source = transfer.calibration().alignment;
   const auto& track = netsketch_test::pexels();
   double largest = 0;
   for (Eigen::Index f = 0; f < track.size(); f += 97) {
@@ -108,8 +109,8 @@ TEST_CASE("pipeline/displacement_level: level 1 alone is the displacement transf
     // to the target's canonical neutral, back in the target's pixels.
     Face aligned(2, 68), expected(2, 68);
     netsketch::Similarity<double, 2> head;
-    REQUIRE(ctx.source.align(track.shape(f), aligned, head) == Status::ok);
-    const Face canonical = ctx.target_neutral + aligned - ctx.source.neutral_canonical();
+    REQUIRE(source.align(track.shape(f), aligned, head) == Status::ok);
+    const Face canonical = ctx.target_neutral + aligned - source.neutral_canonical();
     REQUIRE(ctx.target_canonical.inverse().apply(canonical, expected) == Status::ok);
     largest = std::max(largest, (out.landmarks - expected).cwiseAbs().maxCoeff());
   }

@@ -128,7 +128,7 @@ TEST_CASE("pipeline/hierarchical_transfer: the animated target follows the real 
   auto out = transfer.make_output();
   const auto& track = pexels();
   std::vector<double> source, target;
-  const netsketch::SourceAlignment<double>& align = transfer.context().source;
+  const netsketch::SourceAlignment<double>& align = transfer.calibration().alignment;
   for (Eigen::Index f = 0; f < track.size(); f += 2) {
     REQUIRE(transfer.step(track.shape(f), out) == Status::ok);
     REQUIRE(out.landmarks.allFinite());

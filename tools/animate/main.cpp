@@ -289,16 +289,16 @@ struct Measures {
   std::optional<Face> first;  // the track's first frame (Blanz's reference)
   animate::Timeline timeline;  // measures.svg
 
-  Measures(const netsketch::TransferContext<double>& ctx, const Face& target_neutral)
-      : timeline(netsketch::measure_face(ctx.source.neutral_canonical()), netsketch::measure_face(target_neutral)) {}
+  Measures(const netsketch::SourceAlignment<double>& source, const Face& target_neutral)
+      : timeline(netsketch::measure_face(source.neutral_canonical()), netsketch::measure_face(target_neutral)) {}
 
   /// One frame; a frame the source alignment rejects is left out.
-  void add(const netsketch::TransferContext<double>& ctx, long number, const Face& frame,
+  void add(const netsketch::SourceAlignment<double>& source_alignment, long number, const Face& frame,
            const Face& target, const Face& target_neutral) {
     if (!first) first = frame;
     Face aligned(2, frame.cols());
     netsketch::Similarity<double, 2> head;
-    if (ctx.source.align(frame, aligned, head) != netsketch::Status::ok) return;
+    if (source_alignment.align(frame, aligned, head) != netsketch::Status::ok) return;
     const netsketch::FaceMeasures source = netsketch::measure_face(aligned);
     const netsketch::FaceMeasures animated = netsketch::measure_face(target);
     mouth.add(source.mouth_opening, animated.mouth_opening);
@@ -406,7 +406,7 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   auto out = transfer.make_output();
   auto plain_out = transfer.make_output();
   // The sketch's measures from the neutral the transfer animates (a crossed closing pair closed).
-  Measures measures(transfer.transfer().context(), transfer.make_output().landmarks);
+  Measures measures(transfer.transfer().calibration().alignment, transfer.make_output().landmarks);
   animate::SmoothingCheck smoothing(
       (job.inputs.target_neutral.col(45) - job.inputs.target_neutral.col(36)).norm());
   std::optional<animate::WarpCheck> warp;
@@ -444,7 +444,7 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
     if (plain && plain->step(frame, plain_out) == netsketch::Status::ok && s == netsketch::Status::ok)
       smoothing.add(out.landmarks, plain_out.landmarks);
     writer.frame(line, number, frame, out.landmarks, out.sketch_points);
-    measures.add(transfer.transfer().context(), number, frame, out.landmarks, job.inputs.target_neutral);
+    measures.add(transfer.transfer().calibration().alignment, number, frame, out.landmarks, job.inputs.target_neutral);
     if (warp && s == netsketch::Status::ok) {
       outcome.folded_frames += warp->folded_points(transfer.transfer().frame().face) > 0;
       outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.transfer().frame().face));

@@ -123,6 +123,10 @@ class NET {
     return Eigen::Map<const Face>(neighbours_.synthesized.col(j).data(), 2, target_.cols());
   }
   const NeighbourExamples<Scalar>& examples() const noexcept { return neighbours_; }
+  /// The per-frame half (the QP on the synthesised examples, its warm start, the last weights):
+  /// a copy of it reconstructs exactly as reconstruct() does, so a NET shared read-only by
+  /// several performers gives each its own (ComponentNets::State).
+  const Reconstruction& reconstruction() const noexcept { return reconstruction_; }
   const NETParameters& parameters() const noexcept { return parameters_; }
   const Face& target_neutral() const noexcept { return target_; }
   Eigen::Index points() const noexcept { return target_.cols(); }

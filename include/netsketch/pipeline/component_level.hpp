@@ -7,8 +7,10 @@
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/errors.hpp>
+#include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/component_nets.hpp>
 #include <netsketch/pipeline/correspondence_spline.hpp>
+#include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
 #include <Eigen/Core>
@@ -43,41 +45,58 @@ class ComponentLevel {
 
   using Component = typename ComponentNets<Deformation>::Component;
 
-  /// Allocates; throws netsketch::invalid_argument for an F_i that cannot be built or a spline
-  /// that cannot be fitted on the neutral curves.
-  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>&) {
+  /// A performer's part: T_neu applied to their neutral, T_exp (fitted every frame), the NETs'
+  /// QPs and buffers.
+  struct State {
+    Face mapped_neutral, mapped, moved;
+    std::optional<CorrespondenceSpline<Scalar>> spline;
+    typename ComponentNets<Deformation>::State nets;
+  };
+
+  /// The rig's part: the NETs. Allocates; throws netsketch::invalid_argument for an F_i that
+  /// cannot be built.
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database) {
+    nets_.prepare(ctx, database);
+  }
+
+  /// Allocates; throws netsketch::invalid_argument for a spline that cannot be fitted on the
+  /// neutral curves.
+  State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>& calibration,
+                   TransferFrame<Scalar>&) const {
     const Eigen::Index samples = ctx.sample_count();
-    const Face source_samples = ctx.sample_curves(ctx.source_known[0]);
+    const Face& source_neutral = calibration.known[0];
+    const Face source_samples = ctx.sample_curves(source_neutral);
     const Face target_samples = ctx.sample_curves(ctx.target_neutral);
     CorrespondenceSpline<Scalar> neutral_map(samples, ctx.settings.curve_regularization);
+    State state;
     Status s = neutral_map.fit(source_samples, target_samples);
-    mapped_neutral_.setZero(2, ctx.layout.point_count);
-    if (s == Status::ok) s = neutral_map.apply(ctx.source_known[0], mapped_neutral_);
+    state.mapped_neutral.setZero(2, ctx.layout.point_count);
+    if (s == Status::ok) s = neutral_map.apply(source_neutral, state.mapped_neutral);
     if (s != Status::ok)
       detail::raise_invalid_argument("level 2: T_neu: " + std::string(to_string(s)), s);
-    spline_.emplace(samples, ctx.settings.curve_regularization);
-    mapped_.setZero(2, ctx.layout.point_count);
-    moved_.setZero(2, ctx.layout.point_count);
-    nets_.prepare(ctx);
+    state.spline.emplace(samples, ctx.settings.curve_regularization);
+    state.mapped.setZero(2, ctx.layout.point_count);
+    state.moved.setZero(2, ctx.layout.point_count);
+    state.nets = nets_.make_state();
+    return state;
   }
 
   /// Per frame. Never allocates, never throws.
-  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) noexcept {
-    Status s = spline_->fit(frame.source_samples, frame.target_samples);
+  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
+                            State& state, TransferFrame<Scalar>& frame) const noexcept {
+    Status s = state.spline->fit(frame.source_samples, frame.target_samples);
     if (s != Status::ok) return s;
-    s = spline_->apply(frame.source, mapped_);
+    s = state.spline->apply(frame.source, state.mapped);
     if (s != Status::ok) return s;
-    moved_ = ctx.target_neutral + mapped_ - mapped_neutral_;  // Eq. 11
-    frame.face = moved_;
+    state.moved = ctx.target_neutral + state.mapped - state.mapped_neutral;  // Eq. 11
+    frame.face = state.moved;
     if (!ctx.settings.refine_components) return Status::ok;
-    return nets_.refine(moved_, frame.face);  // Eq. 12
+    return nets_.refine(state.moved, frame.face, state.nets);  // Eq. 12
   }
 
   const std::vector<Component>& components() const noexcept { return nets_.components(); }
 
  private:
-  std::optional<CorrespondenceSpline<Scalar>> spline_;
-  Face mapped_neutral_, mapped_, moved_;
   ComponentNets<Deformation> nets_;
 };
 

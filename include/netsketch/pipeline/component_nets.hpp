@@ -8,6 +8,7 @@
 #include <netsketch/config.hpp>
 #include <netsketch/core/knn.hpp>
 #include <netsketch/errors.hpp>
+#include <netsketch/model/example_database.hpp>
 #include <netsketch/model/net.hpp>
 #include <netsketch/model/parameter_selection.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
@@ -28,19 +29,30 @@ inline namespace NETSKETCH_ABI {
 /// union over labels of each label's component.k nearest neutral components), K and lambda by
 /// cross-validation unless fixed or given per component, and the component's NET on the target.
 /// Per frame: each component of a canonical face through its NET, in the component's
-/// neutral-centred frame, written back in place.
+/// neutral-centred frame, written back in place. The NETs are the rig's and are only read; what a
+/// frame changes (each QP's warm start and factor, the buffers) is a performer's State.
 template <typename Deformation>
 class ComponentNets {
  public:
   using Scalar = typename Deformation::Scalar;
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  using Reconstruction = typename NET<Deformation>::Reconstruction;
 
   struct Component {
     std::vector<int> points;
     Similarity<Scalar, 2> to_frame, from_frame;  // face canonical <-> component frame
     std::optional<NET<Deformation>> net;
-    Face in, out;
     NETParameters parameters;
+  };
+
+  /// A performer's part, per component: a copy of its NET's QP (the copy a frame warm-starts
+  /// and refactors; H and the examples are copied with it, a few KB) and the point buffers.
+  struct State {
+    struct PerComponent {
+      Reconstruction reconstruction;
+      Face in, out;
+    };
+    std::vector<PerComponent> components;
   };
 
   /// The label of the rest pairs prepare() adds when asked.
@@ -52,7 +64,8 @@ class ComponentNets {
   /// moves nothing, so its synthesised example is the target's own neutral). Without them every
   /// synthesised example is a full expression and a face at rest, or half way to one, can only be
   /// reconstructed as a blend of full expressions: the motion's amplitude is compressed.
-  void prepare(const TransferContext<Scalar>& ctx, bool with_rest = false) {
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database,
+               bool with_rest = false) {
     const std::vector<NETParameters>& given = ctx.settings.component_parameters;
     if (!given.empty() && given.size() != ctx.layout.components.size())
       detail::raise_invalid_argument("component_parameters: expected one per component (" +
@@ -62,8 +75,8 @@ class ComponentNets {
     components_.clear();
     for (std::size_t c = 0; c < ctx.layout.components.size(); ++c) {
       const int index = static_cast<int>(c);
-      const FramedFace<Scalar> target = ctx.database->component_frame(ctx.target_neutral, index);
-      const ExampleSet<Scalar> pairs = ctx.database->component(index);
+      const FramedFace<Scalar> target = database.component_frame(ctx.target_neutral, index);
+      const ExampleSet<Scalar> pairs = database.component(index);
       const ExampleSet<Scalar> examples =
           candidates(ctx, with_rest ? with_rest_pairs(pairs) : pairs, target.face);
       Component comp;
@@ -83,29 +96,40 @@ class ComponentNets {
       }
       comp.parameters.k = std::min(comp.parameters.k, examples.size());
       comp.net.emplace(examples, target.face, comp.parameters);
-      comp.in.setZero(2, static_cast<Eigen::Index>(comp.points.size()));
-      comp.out = comp.in;
       components_.push_back(std::move(comp));
     }
   }
 
+  /// A performer's State: each NET's QP as the NET built it (a cold start). Allocates.
+  State make_state() const {
+    State state;
+    for (const Component& comp : components_) {
+      Face buffer = Face::Zero(2, static_cast<Eigen::Index>(comp.points.size()));
+      state.components.push_back({comp.net->reconstruction(), buffer, buffer});
+    }
+    return state;
+  }
+
   /// Per frame: every component's points of `face` replaced by the NET reconstruction of the
   /// same points of `moved` (both canonical, 2 x points; a point two components share ends with
-  /// the later one's). Points of no component are left as they are. Never allocates, never
-  /// throws; `face` is partly written on error.
-  [[nodiscard]] Status refine(const Face& moved, Face& face) noexcept {
-    if (moved.cols() != face.cols()) return Status::size_mismatch;
-    for (Component& comp : components_) {
+  /// the later one's), with a performer's `state` (make_state()). Points of no component are
+  /// left as they are. Never allocates, never throws; `face` is partly written on error.
+  [[nodiscard]] Status refine(const Face& moved, Face& face, State& state) const noexcept {
+    if (moved.cols() != face.cols() || state.components.size() != components_.size())
+      return Status::size_mismatch;
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      const Component& comp = components_[c];
+      typename State::PerComponent& own = state.components[c];
       for (std::size_t j = 0; j < comp.points.size(); ++j)
-        comp.in.col(static_cast<Eigen::Index>(j)) = moved.col(comp.points[j]);
-      Status s = comp.to_frame.apply(comp.in, comp.in);
+        own.in.col(static_cast<Eigen::Index>(j)) = moved.col(comp.points[j]);
+      Status s = comp.to_frame.apply(own.in, own.in);
       if (s != Status::ok) return s;
-      s = comp.net->reconstruct(comp.in, comp.out);  // Eq. 12
+      s = own.reconstruction.reconstruct(own.in, own.out);  // Eq. 12
       if (s != Status::ok) return s;
-      s = comp.from_frame.apply(comp.out, comp.out);
+      s = comp.from_frame.apply(own.out, own.out);
       if (s != Status::ok) return s;
       for (std::size_t j = 0; j < comp.points.size(); ++j)
-        face.col(comp.points[j]) = comp.out.col(static_cast<Eigen::Index>(j));
+        face.col(comp.points[j]) = own.out.col(static_cast<Eigen::Index>(j));
     }
     return Status::ok;
   }

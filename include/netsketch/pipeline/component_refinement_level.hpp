@@ -7,7 +7,9 @@
 #include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/errors.hpp>
+#include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/component_nets.hpp>
+#include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
 #include <Eigen/Core>
@@ -37,10 +39,16 @@ class ComponentRefinementLevel {
   using Component = typename ComponentNets<Deformation>::Component;
   static constexpr int level = 2;
 
-  /// Allocates; throws netsketch::invalid_argument for an F_i that cannot be built, an
+  /// A performer's part: the NETs' QPs and a buffer.
+  struct State {
+    typename ComponentNets<Deformation>::State nets;
+    Face moved;
+  };
+
+  /// The rig's part. Allocates; throws netsketch::invalid_argument for an F_i that cannot be built, an
   /// unexplained_motion outside [0, 1], a gain negative or not finite, or a component_motion
   /// entry naming a component the layout does not have (or naming one twice).
-  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>&) {
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database) {
     const std::size_t count = ctx.layout.components.size();
     check_share("unexplained_motion", ctx.settings.unexplained_motion);
     std::vector<Scalar> share(count, static_cast<Scalar>(ctx.settings.unexplained_motion));
@@ -64,23 +72,28 @@ class ComponentRefinementLevel {
                                        Status::invalid_parameter);
       gain_[c] = static_cast<Scalar>(m.gain);
     }
-    nets_.prepare(ctx, /*with_rest=*/true);
-    moved_.setZero(2, ctx.layout.point_count);
+    nets_.prepare(ctx, database, /*with_rest=*/true);
     keep_.assign(static_cast<std::size_t>(ctx.layout.point_count), static_cast<Scalar>(ctx.settings.unexplained_motion));
     for (std::size_t c = 0; c < count; ++c)
       for (int p : ctx.layout.components[c].points) keep_[static_cast<std::size_t>(p)] = share[c];
     reach_ = example_reach(ctx);
   }
 
+  State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
+                   TransferFrame<Scalar>&) const {
+    return {nets_.make_state(), Face::Zero(2, ctx.layout.point_count)};
+  }
+
   /// Per frame. Never allocates, never throws.
-  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) noexcept {
+  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
+                            State& state, TransferFrame<Scalar>& frame) const noexcept {
     if (!ctx.settings.refine_components) return Status::ok;
-    moved_ = frame.face;
-    const Status s = nets_.refine(moved_, frame.face);
+    state.moved = frame.face;
+    const Status s = nets_.refine(state.moved, frame.face, state.nets);
     if (s != Status::ok) return s;
     // What the examples do not explain, partly kept (the share of its component).
     for (Eigen::Index j = 0; j < frame.face.cols(); ++j)
-      frame.face.col(j) += keep_[static_cast<std::size_t>(j)] * (moved_.col(j) - frame.face.col(j));
+      frame.face.col(j) += keep_[static_cast<std::size_t>(j)] * (state.moved.col(j) - frame.face.col(j));
     apply_gains(ctx.target_neutral, frame.face);
     return Status::ok;
   }
@@ -142,7 +155,6 @@ class ComponentRefinementLevel {
   }
 
   ComponentNets<Deformation> nets_;
-  Face moved_;
   std::vector<Scalar> keep_;   // per point: its component's unexplained-motion share
   std::vector<Scalar> gain_;   // per component
   std::vector<Scalar> reach_;  // per component: example_reach()

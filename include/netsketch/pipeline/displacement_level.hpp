@@ -4,6 +4,8 @@
 #pragma once
 
 #include <netsketch/config.hpp>
+#include <netsketch/model/example_database.hpp>
+#include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 #include <netsketch/status.hpp>
 
@@ -29,14 +31,23 @@ class DisplacementLevel {
   /// HierarchicalTransfer::recalibrate can replace it live.
   static constexpr bool recalibrates_live = true;
 
-  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
+  /// A performer's part: nothing (the calibration's neutral is all it reads).
+  struct State {};
+
+  /// The rig's part: nothing to derive.
+  void prepare(const TransferContext<Scalar>&, const ExampleDatabase<Scalar>&) {}
+
+  State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
+                   TransferFrame<Scalar>& frame) const {
     frame.face = ctx.target_neutral;
     frame.weights.resize(0);
+    return {};
   }
 
   /// Per frame. Never allocates, never throws.
-  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) noexcept {
-    frame.face = ctx.target_neutral + (frame.source - ctx.source.neutral_canonical());
+  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>& calibration,
+                            State&, TransferFrame<Scalar>& frame) const noexcept {
+    frame.face = ctx.target_neutral + (frame.source - calibration.alignment.neutral_canonical());
     return Status::ok;
   }
 };

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,41 +56,26 @@ class LiveTransfer {
 
   /// Offline: the transfer's prepare(), then the filters and the neutral output. Allocates;
   /// throws netsketch::invalid_argument for a transfer's bad input, invalid smoothing settings
-  /// (naming the region) or a negative or non-finite time.
+  /// (naming the region) or a negative or non-finite time. Nothing changes when it throws.
   void prepare(const TransferInputs<Scalar>& in, const TransferSettings& settings = {},
                const LiveSettings& live = {}) {
     check(live);
-    transfer_.prepare(in, settings);
-    live_ = live;
-    const Layout& layout = transfer_.context().layout;
-    const auto iod = static_cast<double>(
-        (in.source_neutral.col(layout.eye_corners[1]) - in.source_neutral.col(layout.eye_corners[0])).norm());
-    filter_.resize(layout.point_count, iod);
-    for (Eigen::Index j = 0; j < layout.point_count; ++j) filter_.set(j, live.smoothing_default);
-    for (const auto& region : live.region_smoothing) {
-      const std::string& name = region.first;  // a named variable: lambdas cannot capture bindings
-      const auto c = std::find_if(layout.components.begin(), layout.components.end(),
-                                  [&](const Component& comp) { return comp.name == name; });
-      if (c == layout.components.end())
-        detail::raise_invalid_argument("region_smoothing: the layout '" + layout.name +
-                                           "' has no component '" + name + "'",
-                                       Status::invalid_parameter);
-      for (int p : c->points) filter_.set(p, region.second);
-    }
-    smoothed_.setZero(2, layout.point_count);
-    raw_ = transfer_.make_output();
-    held_ = raw_;
-    neutral_ = raw_;
-    // The target's neutral as the transfer uses it (a crossed closing pair closed), in pixels.
-    const TransferContext<Scalar>& ctx = transfer_.context();
-    (void)ctx.target_canonical.inverse().apply(ctx.target_neutral, neutral_.landmarks);
-    if (neutral_.sketch_points.cols() > 0) neutral_.sketch_points = in.sketch_points;
-    neutral_.weights.setZero();
-    if (neutral_.weights.size() > 0) neutral_.weights(0) = Scalar(1);  // StructureLevel: "neutral"
-    shown_ = neutral_;
-    state_ = State::lost;  // nothing tracked yet: the neutral face is shown ...
-    lost_since_ = -INFINITY;  // ... as if lost long ago
-    last_time_ = -INFINITY;   // a prepared-again transfer starts a new clock
+    Transfer transfer;
+    transfer.prepare(in, settings);
+    adopt(std::move(transfer), in.source_neutral, live);
+  }
+
+  /// Offline: one live performer on a rig built before (Transfer::prepare(rig, ...)): an engine
+  /// builds the rig once and gives each performer its own LiveTransfer. Allocates; throws as
+  /// above; nothing changes when it throws.
+  void prepare(std::shared_ptr<const typename Transfer::Rig> rig,
+               const Shape<Scalar, Eigen::Dynamic, 2>& source_neutral,
+               const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& source_expressions = {},
+               const LiveSettings& live = {}) {
+    check(live);
+    Transfer transfer;
+    transfer.prepare(std::move(rig), source_neutral, source_expressions);
+    adopt(std::move(transfer), source_neutral, live);
   }
 
   Output make_output() const { return neutral_; }
@@ -159,6 +145,49 @@ class LiveTransfer {
 
  private:
   enum class State { tracking, lost, resuming };
+
+  // The filters and the neutral output for a prepared transfer, all built before anything is
+  // replaced.
+  void adopt(Transfer&& transfer, const Shape<Scalar, Eigen::Dynamic, 2>& source_neutral,
+             const LiveSettings& live) {
+    const Layout& layout = transfer.context().layout;
+    const auto iod = static_cast<double>(
+        (source_neutral.col(layout.eye_corners[1]) - source_neutral.col(layout.eye_corners[0])).norm());
+    OneEuroFilter<Scalar> filter;
+    filter.resize(layout.point_count, iod);
+    for (Eigen::Index j = 0; j < layout.point_count; ++j) filter.set(j, live.smoothing_default);
+    for (const auto& region : live.region_smoothing) {
+      const std::string& name = region.first;  // a named variable: lambdas cannot capture bindings
+      const auto c = std::find_if(layout.components.begin(), layout.components.end(),
+                                  [&](const Component& comp) { return comp.name == name; });
+      if (c == layout.components.end())
+        detail::raise_invalid_argument("region_smoothing: the layout '" + layout.name +
+                                           "' has no component '" + name + "'",
+                                       Status::invalid_parameter);
+      for (int p : c->points) filter.set(p, region.second);
+    }
+    // The target's neutral as the transfer uses it (a crossed closing pair closed), in pixels.
+    Output neutral = transfer.make_output();
+    const TransferContext<Scalar>& ctx = transfer.context();
+    const Similarity<Scalar, 2> to_pixels = ctx.target_canonical.inverse();
+    (void)to_pixels.apply(ctx.target_neutral, neutral.landmarks);
+    if (neutral.sketch_points.cols() > 0) (void)to_pixels.apply(ctx.sketch_canonical, neutral.sketch_points);
+    neutral.weights.setZero();
+    if (neutral.weights.size() > 0) neutral.weights(0) = Scalar(1);  // StructureLevel: "neutral"
+
+    const Eigen::Index points = layout.point_count;
+    transfer_ = std::move(transfer);
+    live_ = live;
+    filter_ = std::move(filter);
+    smoothed_.setZero(2, points);
+    raw_ = neutral;
+    held_ = neutral;
+    neutral_ = neutral;
+    shown_ = neutral;
+    state_ = State::lost;     // nothing tracked yet: the neutral face is shown ...
+    lost_since_ = -INFINITY;  // ... as if lost long ago
+    last_time_ = -INFINITY;   // a prepared-again transfer starts a new clock
+  }
 
   static void check(const LiveSettings& live) {
     const auto bad = [](const std::string& what) {

@@ -7,6 +7,8 @@
 #include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/errors.hpp>
+#include <netsketch/model/example_database.hpp>
+#include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
 #include <Eigen/Core>
@@ -29,7 +31,10 @@ class RenderLevel {
   using Scalar = Scalar_;
   static constexpr int level = 3;
 
-  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
+  /// A performer's part: nothing (the warp is one product with the rig's evaluator).
+  struct State {};
+
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>&) {
     if (ctx.sketch_canonical.cols() == 0)
       detail::raise_invalid_argument("level 3: the sketch has no stroke points",
                                      Status::degenerate_input);
@@ -40,11 +45,17 @@ class RenderLevel {
                                      Status::invalid_parameter);
     spline_.emplace(ctx.target_neutral, eta);
     evaluator_.emplace(spline_->make_evaluator(ctx.sketch_canonical));
+  }
+
+  State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
+                   TransferFrame<Scalar>& frame) const {
     frame.sketch = ctx.sketch_canonical;
+    return {};
   }
 
   /// Per frame. Never allocates, never throws.
-  [[nodiscard]] Status step(const TransferContext<Scalar>&, TransferFrame<Scalar>& frame) noexcept {
+  [[nodiscard]] Status step(const TransferContext<Scalar>&, const SourceCalibration<Scalar>&, State&,
+                            TransferFrame<Scalar>& frame) const noexcept {
     return evaluator_->apply(frame.face, frame.sketch);
   }
 

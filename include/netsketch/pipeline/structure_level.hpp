@@ -7,7 +7,9 @@
 #include <netsketch/deformation/parabola_offset.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/blendshapes.hpp>
+#include <netsketch/model/example_database.hpp>
 #include <netsketch/model/net.hpp>
+#include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
 #include <Eigen/Core>
@@ -34,13 +36,20 @@ class StructureLevel {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   static constexpr int level = 1;
 
-  /// Allocates; throws netsketch::invalid_argument when the database has no pair of a known
-  /// expression's label (naming it) or a curve fit fails.
-  void prepare(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) {
-    const ExampleSet<Scalar>& all = ctx.database->examples();
+  /// A performer's part: the blend over their known expressions' curve samples and buffers.
+  struct State {
+    std::optional<Blendshapes<Scalar>> blend;
+    typename StructureCurves<Scalar>::Parameters params;
+    Face scratch;
+  };
+
+  /// The rig's part: the target's known expressions and their curve samples. Allocates; throws
+  /// netsketch::invalid_argument when the database has no pair of a known expression's label
+  /// (naming it) or a curve fit fails.
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database) {
+    const ExampleSet<Scalar>& all = database.examples();
     target_faces_.clear();
     target_samples_.clear();
-    std::vector<Face> source_samples;
     for (std::size_t i = 0; i < ctx.labels.size(); ++i) {
       Face target = ctx.target_neutral;
       if (i > 0) {
@@ -55,25 +64,41 @@ class StructureLevel {
       }
       target_faces_.push_back(target);
       target_samples_.push_back(ctx.sample_curves(target));
-      source_samples.push_back(ctx.sample_curves(ctx.source_known[i]));
     }
-    blend_.emplace(source_samples);
-    params_ = ctx.curves.make_parameters();
-    scratch_.setZero(2, ctx.sample_count());
+  }
+
+  /// Allocates; throws netsketch::invalid_argument without a frame for each known expression, or
+  /// when a known frame's curves cannot be fitted.
+  State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>& calibration,
+                   TransferFrame<Scalar>& frame) const {
+    if (calibration.known.size() != ctx.labels.size())
+      detail::raise_invalid_argument(
+          "level 1: source expressions: expected one frame per known expression (" +
+              std::to_string(ctx.labels.size() - 1) + "), got " +
+              std::to_string(calibration.known.size() - 1),
+          Status::size_mismatch);
+    std::vector<Face> source_samples;
+    for (const Face& known : calibration.known) source_samples.push_back(ctx.sample_curves(known));
+    State state;
+    state.blend.emplace(source_samples);
+    state.params = ctx.curves.make_parameters();
+    state.scratch.setZero(2, ctx.sample_count());
     frame.source_samples.setZero(2, ctx.sample_count());
     frame.target_samples.setZero(2, ctx.sample_count());
     frame.face = ctx.target_neutral;
     frame.weights.setZero(static_cast<Eigen::Index>(ctx.labels.size()));
+    return state;
   }
 
   /// Per frame. Never allocates, never throws; `frame` is left partly written on error (the
   /// transfer commits nothing then).
-  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, TransferFrame<Scalar>& frame) noexcept {
-    Status s = ctx.sample_curves(frame.source, params_, frame.source_samples);
+  [[nodiscard]] Status step(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
+                            State& state, TransferFrame<Scalar>& frame) const noexcept {
+    Status s = ctx.sample_curves(frame.source, state.params, frame.source_samples);
     if (s != Status::ok) return s;
-    s = blend_->reconstruct(frame.source_samples, scratch_);
+    s = state.blend->reconstruct(frame.source_samples, state.scratch);
     if (s != Status::ok) return s;
-    frame.weights = blend_->weights();
+    frame.weights = state.blend->weights();
     frame.target_samples.setZero();
     frame.face.setZero();
     for (std::size_t i = 0; i < target_faces_.size(); ++i) {
@@ -89,9 +114,6 @@ class StructureLevel {
 
  private:
   std::vector<Face> target_faces_, target_samples_;
-  std::optional<Blendshapes<Scalar>> blend_;
-  typename StructureCurves<Scalar>::Parameters params_;
-  Face scratch_;
 };
 
 }  // namespace NETSKETCH_ABI

@@ -1,7 +1,7 @@
 /// @file
-/// What the hierarchy's levels share: the offline inputs and settings (TransferInputs,
-/// TransferSettings), the prepared data (TransferContext) and one frame's working state
-/// (TransferFrame).
+/// What the hierarchy's levels share: the offline inputs and settings (RigInputs,
+/// TransferInputs, TransferSettings), the rig's prepared data (TransferContext) and one frame's
+/// working state (TransferFrame).
 #pragma once
 
 #include <netsketch/config.hpp>
@@ -14,7 +14,6 @@
 #include <netsketch/model/example_database.hpp>
 #include <netsketch/model/net.hpp>
 #include <netsketch/model/parameter_selection.hpp>
-#include <netsketch/pipeline/source_alignment.hpp>
 
 #include <Eigen/Core>
 
@@ -27,18 +26,29 @@
 namespace netsketch {
 inline namespace NETSKETCH_ABI {
 
-/// The offline inputs of HierarchicalTransfer::prepare, all in pixels of their own images.
+/// The offline inputs of a TransferRig: everything that depends only on the database, the target
+/// and its sketch, in the target's pixels.
 template <typename Scalar>
-struct TransferInputs {
+struct RigInputs {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   /// Example pairs of other people; align them with ExpressionAlignment::stable_points so they
-  /// match the head-motion-free source frames. Must outlive prepare() only.
+  /// match the head-motion-free source frames. Read while the rig is built, never after: it need
+  /// not outlive the rig's construction.
   const ExampleDatabase<Scalar>* database = nullptr;
-  Face source_neutral;                          ///< the performer's neutral frame
-  std::vector<std::string> expression_labels;   ///< the known expressions of level 1 ...
-  std::vector<Face> source_expressions;         ///< ... and the performer's frame for each
+  /// StructureLevel (the paper's level 1): the known expressions, by the database's labels; a
+  /// performer gives one frame for each (TransferInputs::source_expressions).
+  std::vector<std::string> expression_labels;
   Face target_neutral;                          ///< the sketch's neutral feature points
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_points;  ///< stroke points (level 3), may be empty
+};
+
+/// The offline inputs of HierarchicalTransfer::prepare: the rig's, and the performer's
+/// calibration frames, in pixels of their own images.
+template <typename Scalar>
+struct TransferInputs : RigInputs<Scalar> {
+  using Face = Shape<Scalar, Eigen::Dynamic, 2>;
+  Face source_neutral;                          ///< the performer's neutral frame
+  std::vector<Face> source_expressions;         ///< one frame per expression_labels entry
 };
 
 /// The head motions a tracker really reports, relative to the source neutral frame's head. With
@@ -134,45 +144,28 @@ struct TransferSettings {
   bool close_crossed_pairs = true;
 };
 
-/// Everything prepare() derives once and every level reads: the canonical frames of source and
-/// target, the known expressions, the structure curves and their sampling.
+/// Everything a TransferRig derives once from its RigInputs and every level reads: the target's
+/// canonical frame and neutral face, the known expressions' labels, the structure curves and their
+/// sampling, the sketch's points. Depends on no performer; immutable once built, so any number of
+/// performers (and threads) read one.
 template <typename Scalar>
 struct TransferContext {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   using Curves = StructureCurves<Scalar>;
 
-  TransferContext(const TransferInputs<Scalar>& in, const TransferSettings& s)
+  TransferContext(const RigInputs<Scalar>& in, const TransferSettings& s)
       : settings(s),
-        database(checked_database(in.database)),
-        layout(database->layout()),
-        source(in.source_neutral, layout),
+        layout(checked_database(in.database).layout()),
         curves(layout),
         sample_t(Curves::interior_parameters(checked_samples(s.curve_samples))) {
     check_shape("target neutral", in.target_neutral, layout.point_count);
     check_head_motion_bounds(s.head_motion);
-    if (in.expression_labels.size() != in.source_expressions.size())
-      detail::raise_invalid_argument(
-          "expression_labels: expected one per source expression frame (" +
-              std::to_string(in.source_expressions.size()) + "), got " +
-              std::to_string(in.expression_labels.size()),
-          Status::size_mismatch);
-    const FramedFace<Scalar> target = database->normalize(in.target_neutral, "target neutral");
+    const FramedFace<Scalar> target = in.database->normalize(in.target_neutral, "target neutral");
     target_canonical = target.transform;
     target_neutral = target.face;
     if (s.close_crossed_pairs) close_closing_pairs(s.max_neutral_crossing);
     labels.push_back("neutral");
-    source_known.push_back(source.neutral_canonical());
-    for (std::size_t i = 0; i < in.source_expressions.size(); ++i) {
-      const std::string name = "source expression '" + in.expression_labels[i] + "'";
-      check_shape(name.c_str(), in.source_expressions[i], layout.point_count);
-      Face aligned(2, layout.point_count);
-      Similarity<Scalar, 2> head;
-      const Status st = source.align(in.source_expressions[i], aligned, head);
-      if (st != Status::ok)
-        detail::raise_invalid_argument(name + ": cannot be aligned (" + to_string(st) + ")", st);
-      labels.push_back(in.expression_labels[i]);
-      source_known.push_back(aligned);
-    }
+    for (const std::string& label : in.expression_labels) labels.push_back(label);
     sketch_canonical.resize(2, in.sketch_points.cols());
     if (in.sketch_points.cols() > 0) {
       check_shape("sketch points", in.sketch_points);
@@ -208,22 +201,6 @@ struct TransferContext {
       target_neutral(1, lower) = mid;
       target_closed_pairs.push_back({upper, lower, crossing});
     }
-  }
-
-  /// Per frame: whether `head` (SourceAlignment::align's head motion, canonical) stays within
-  /// settings.head_motion: its scale, and how far it moves the point between the neutral's outer
-  /// eye corners, in eye distances. Never allocates, never throws.
-  bool head_motion_plausible(const Similarity<Scalar, 2>& head) const noexcept {
-    const HeadMotionBounds& b = settings.head_motion;
-    const double scale = static_cast<double>(head.scale());
-    if (!(scale >= b.min_scale && scale <= b.max_scale)) return false;
-    const Face& neutral = source.neutral_canonical();
-    const Eigen::Matrix<Scalar, 2, 1> right = neutral.col(layout.eye_corners[0]);
-    const Eigen::Matrix<Scalar, 2, 1> left = neutral.col(layout.eye_corners[1]);
-    const Eigen::Matrix<Scalar, 2, 1> centre = (right + left) / Scalar(2);
-    const Eigen::Matrix<Scalar, 2, 1> moved = head.scale() * (head.rotation() * centre) + head.translation();
-    const double shift = static_cast<double>((moved - centre).norm() / (left - right).norm());
-    return shift <= b.max_shift;  // false for NaN too
   }
 
   /// Curve samples of a face: `curve_samples` per arc, then both end points of every curve.
@@ -266,9 +243,7 @@ struct TransferContext {
   }
 
   TransferSettings settings;
-  const ExampleDatabase<Scalar>* database;
   Layout layout;
-  SourceAlignment<Scalar> source;
   Similarity<Scalar, 2> target_canonical;       ///< target pixels -> canonical
   Face target_neutral;                          ///< canonical (crossed closing pairs closed)
   /// A closing pair of the layout that crossed in the target's neutral face (the upper point
@@ -279,19 +254,16 @@ struct TransferContext {
   };
   std::vector<ClosedPair> target_closed_pairs;
   std::vector<std::string> labels;              ///< "neutral", then the known expressions
-  /// canonical, head motion removed; [0] the neutral as prepared (HierarchicalTransfer::
-  /// recalibrate does not change it: only StructureLevel reads it, and it cannot recalibrate)
-  std::vector<Face> source_known;
   Curves curves;
   typename Curves::Parameters sample_t;
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_canonical;  ///< stroke points, canonical
 
  private:
-  static const ExampleDatabase<Scalar>* checked_database(const ExampleDatabase<Scalar>* db) {
+  static const ExampleDatabase<Scalar>& checked_database(const ExampleDatabase<Scalar>* db) {
     if (!db || db->size() == 0)
       detail::raise_invalid_argument("database: expected example pairs, got none",
                                      Status::degenerate_input);
-    return db;
+    return *db;
   }
   static void check_head_motion_bounds(const HeadMotionBounds& b) {
     const auto bad = [](const char* name, const char* expected, double got) {
