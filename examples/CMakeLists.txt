@@ -6,6 +6,7 @@ function(netsketch_example name)
 endfunction()
 
 netsketch_example(denoise_expression)
+netsketch_example(draw_from_buffers)
 
 if(NETSKETCH_BUILD_TESTS)
   # Examples run as tests, on the real data. NET must beat the noisy input it was given at the
@@ -14,4 +15,10 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:denoise_expression>
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/denoise_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_denoise.cmake)
+  # The engine's buffers equal the transfer's own output on every frame (the example exits 1
+  # otherwise), and the frames drawn from them alone were written.
+  add_test(NAME example_draw_from_buffers
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:draw_from_buffers>
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/draw_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_draw.cmake)
 endif()

@@ -99,6 +99,33 @@ TEST_CASE("no_malloc: two live performers on one rig, stepped in turn") {
   CHECK(&first.transfer().rig() == &second.transfer().rig());
 }
 
+TEST_CASE("no_malloc: Performer::step into an engine's own float buffers (TransferOutputView)") {
+  using namespace netsketch;
+  using Transfer = HierarchicalTransfer<DisplacementLevel<double>, ComponentRefinementLevel<Offset<double>>,
+                                        RenderLevel<double>>;
+  TransferSettings settings;
+  settings.select_component_parameters = false;
+  const auto in = netsketch_test::pipeline_inputs<double>();
+  Transfer::Performer performer(std::make_shared<const Transfer::Rig>(in, settings), in.source_neutral);
+  const Eigen::Index m = in.sketch_points.cols();
+  // The tracker's buffer in the transfer's scalar; the engine's output buffers in float.
+  std::vector<double> tracker(136);
+  std::vector<float> landmarks(136), strokes(2 * static_cast<std::size_t>(m));
+  auto view = view_output(landmarks.data(), 68, strokes.data(), m);
+  int failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    for (Eigen::Index f = 0; f < netsketch_test::pexels().size(); f += 41) {
+      map_interleaved(tracker.data(), 68) = netsketch_test::pexels().shape(f);
+      failures += performer.step(map_interleaved(tracker.data(), 68), view) != Status::ok;
+    }
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+}
+
 TEST_CASE("no_malloc: LiveTransfer::step, lost and recalibrate: smoothing, a lost face eased, its return") {
   using namespace netsketch;
   LiveTransfer<HierarchicalTransfer<DisplacementLevel<double>, ComponentRefinementLevel<Offset<double>>,

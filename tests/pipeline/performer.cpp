@@ -12,6 +12,7 @@
 
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -186,4 +187,37 @@ TEST_CASE("HierarchicalTransfer::prepare: when it throws, the transfer is as it 
   REQUIRE(transfer.step(frame, b) == netsketch::Status::ok);
   CHECK((a.landmarks - b.landmarks).cwiseAbs().maxCoeff() < 1e-9);
   CHECK((a.sketch_points - b.sketch_points).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("Performer::step into a TransferOutputView: the caller's buffers get the output, cast to their type") {
+  const netsketch::TransferInputs<double> in = netsketch_test::pipeline_inputs();
+  RigFollow transfer;
+  transfer.prepare(in, rig_settings());
+  RigFollow::Performer into_double(transfer.shared_rig(), in.source_neutral),
+      into_float(transfer.shared_rig(), in.source_neutral);
+  const Eigen::Index n = 68, m = in.sketch_points.cols();
+  std::vector<double> landmarks(2 * n), strokes(2 * m);
+  std::vector<float> landmarks_f(2 * n), strokes_f(2 * m);
+  auto view = netsketch::view_output(landmarks.data(), n, strokes.data(), m);
+  auto view_f = netsketch::view_output(landmarks_f.data(), n, strokes_f.data(), m);
+  auto expected = transfer.make_output();
+  const auto& track = netsketch_test::pexels();
+  int differing = 0;
+  for (Eigen::Index f = 0; f < track.size(); f += 23) {
+    REQUIRE(transfer.step(track.shape(f), expected) == netsketch::Status::ok);
+    REQUIRE(into_double.step(track.shape(f), view) == netsketch::Status::ok);
+    REQUIRE(into_float.step(track.shape(f), view_f) == netsketch::Status::ok);
+    differing += view.landmarks != expected.landmarks || view.sketch_points != expected.sketch_points;
+    differing += view_f.landmarks != expected.landmarks.cast<float>() ||
+                 view_f.sketch_points != expected.sketch_points.cast<float>();
+  }
+  CHECK(differing == 0);
+  // The buffers keep the last good frame: a lost face, or a view of the wrong size.
+  const std::vector<double> kept = strokes;
+  Face lost = track.shape(5);
+  lost(0, 3) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(into_double.step(lost, view) == netsketch::Status::non_finite_input);
+  auto short_view = netsketch::view_output(landmarks.data(), n, strokes.data(), m - 1);
+  CHECK(into_double.step(track.shape(5), short_view) == netsketch::Status::size_mismatch);
+  CHECK(strokes == kept);
 }

@@ -76,6 +76,29 @@ TEST_CASE_TEMPLATE("pipeline/sketch: point_count and stroke_points concatenate i
   CHECK(netsketch::validate_sketch(s) == Status::ok);
 }
 
+TEST_CASE_TEMPLATE("pipeline/sketch: stroke_ranges cover stroke_points in order, with each stroke's drawing", T,
+                   float, double) {
+  const Sketch<T> s = small_sketch<T>();
+  const std::vector<netsketch::StrokeRange> ranges = s.stroke_ranges();
+  const Eigen::Matrix<T, 2, Eigen::Dynamic> all = s.stroke_points();
+  REQUIRE(ranges.size() == s.strokes.size());
+  Eigen::Index next = 0;
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    CAPTURE(i);
+    const netsketch::StrokeRange& r = ranges[i];
+    CHECK(r.first == next);  // contiguous, in stroke order
+    CHECK(r.count == s.strokes[i].points.cols());
+    CHECK(all.middleCols(r.first, r.count) == s.strokes[i].points);
+    CHECK(r.kind == s.strokes[i].kind);
+    CHECK(r.closed == s.strokes[i].closed);
+    CHECK(r.width == s.strokes[i].width);
+    CHECK(r.layer == s.strokes[i].layer);
+    next += r.count;
+  }
+  CHECK(next == s.point_count());  // the whole buffer, nothing more
+  CHECK(Sketch<T>{}.stroke_ranges().empty());
+}
+
 TEST_CASE_TEMPLATE("pipeline/sketch: assign_points puts the points back and keeps the rest", T,
                    float, double) {
   Sketch<T> s = small_sketch<T>();

@@ -78,11 +78,10 @@ class HierarchicalTransfer {
     return performer_ ? performer_->make_output() : TransferOutput<Scalar>{};
   }
 
-  /// Per frame: Performer::step, or not_initialized before prepare(). Never allocates, never
-  /// throws.
-  template <typename DF>
-  [[nodiscard]] Status step(const Eigen::MatrixBase<DF>& frame_pixels,
-                            TransferOutput<Scalar>& out) noexcept {
+  /// Per frame: Performer::step (into a TransferOutput or a TransferOutputView), or
+  /// not_initialized before prepare(). Never allocates, never throws.
+  template <typename DF, typename Output>
+  [[nodiscard]] Status step(const Eigen::MatrixBase<DF>& frame_pixels, Output& out) noexcept {
     if (!performer_) return Status::not_initialized;
     return performer_->step(frame_pixels, out);
   }

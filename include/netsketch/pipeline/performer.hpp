@@ -15,6 +15,7 @@
 
 #include <memory>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -29,6 +30,28 @@ struct TransferOutput {
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch_points;  ///< warped stroke points (level 3)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights;        ///< StructureLevel: b over the known expressions (else empty)
 };
+
+/// A TransferOutput in the caller's memory, of the caller's scalar type: an engine's vertex
+/// buffers, interleaved x, y (column-major 2 x n, what a Map of `float xy[2 n]` is). Performer::
+/// step writes straight into it; view_output() makes one.
+template <typename T>
+struct TransferOutputView {
+  Eigen::Map<Eigen::Matrix<T, 2, Eigen::Dynamic>> landmarks;
+  Eigen::Map<Eigen::Matrix<T, 2, Eigen::Dynamic>> sketch_points;
+  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> weights;
+};
+
+/// A view of the caller's buffers: `landmarks_xy` holds 2 x `landmarks` values, `sketch_xy`
+/// 2 x `sketch_points` (level 3's stroke points; 0 without it), `weights` `weight_count`
+/// (StructureLevel's b; 0 otherwise). The buffers must outlive the view. Never allocates.
+template <typename T>
+TransferOutputView<T> view_output(T* landmarks_xy, Eigen::Index landmarks, T* sketch_xy,
+                                  Eigen::Index sketch_points, T* weights = nullptr,
+                                  Eigen::Index weight_count = 0) noexcept {
+  return {Eigen::Map<Eigen::Matrix<T, 2, Eigen::Dynamic>>(landmarks_xy, 2, landmarks),
+          Eigen::Map<Eigen::Matrix<T, 2, Eigen::Dynamic>>(sketch_xy, 2, sketch_points),
+          Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>>(weights, weight_count)};
+}
 
 /// A performer calibrated on a rig: their rest pose and known-expression frames
 /// (SourceCalibration), each level's State (the QPs a frame warm-starts, the splines it fits,
@@ -66,12 +89,14 @@ class Performer {
   }
 
   /// Per frame: the performer's landmarks (2 x n pixels; any Eigen expression, e.g. a Map of an
-  /// interleaved float buffer) to the animated target. Returns size_mismatch (input or output
-  /// sizes), non_finite_input, implausible_head_motion (with reapply_head_motion, a head motion
-  /// beyond TransferSettings::head_motion), or a level's status; `out` is unchanged unless ok.
+  /// interleaved float buffer) to the animated target, into `out`: a TransferOutput
+  /// (make_output()) or a TransferOutputView of the caller's buffers, of any scalar type (the
+  /// result is cast on the way in). Returns size_mismatch (input or output sizes),
+  /// non_finite_input, implausible_head_motion (with reapply_head_motion, a head motion beyond
+  /// TransferSettings::head_motion), or a level's status; `out` is unchanged unless ok.
   /// Never allocates, never throws.
-  template <typename DF>
-  [[nodiscard]] Status step(const Eigen::MatrixBase<DF>& frame_pixels, TransferOutput<Scalar>& out) noexcept {
+  template <typename DF, typename Output>
+  [[nodiscard]] Status step(const Eigen::MatrixBase<DF>& frame_pixels, Output& out) noexcept {
     const TransferContext<Scalar>& ctx = rig_->context();
     if (out.landmarks.cols() != landmarks_.cols() || out.landmarks.rows() != 2 ||
         out.sketch_points.cols() != sketch_.cols() || out.weights.size() != frame_.weights.size())
@@ -93,9 +118,10 @@ class Performer {
       s = back.apply(frame_.sketch, sketch_);
       if (s != Status::ok) return s;
     }
-    out.landmarks = landmarks_;
-    out.sketch_points = sketch_;
-    out.weights = frame_.weights;
+    using Out = typename std::decay_t<decltype(out.landmarks)>::Scalar;
+    out.landmarks = landmarks_.template cast<Out>();
+    out.sketch_points = sketch_.template cast<Out>();
+    out.weights = frame_.weights.template cast<Out>();
     return Status::ok;
   }
 

@@ -42,6 +42,18 @@ struct Stroke {
   std::string name;  ///< the element id, "line 12" of a template...: for messages
 };
 
+/// One stroke's place in the point buffer of Sketch::stroke_points() (and so of level 3's
+/// TransferOutput::sketch_points, which keeps its order), with what a renderer needs to draw it
+/// from that buffer alone: points [first, first + count) are the stroke's, read as `kind`.
+struct StrokeRange {
+  Eigen::Index first = 0;  ///< the stroke's first point: a column of the buffer
+  Eigen::Index count = 0;  ///< its number of points
+  StrokeKind kind = StrokeKind::polyline;
+  bool closed = false;     ///< a segment from the last point back to the first
+  double width = 1.0;      ///< in the sketch's units
+  int layer = 0;           ///< drawing order: lower first; equal layers in the ranges' order
+};
+
 /// A line sketch with its neutral feature points: what level 3 deforms.
 template <typename Scalar = double>
 struct Sketch {
@@ -71,6 +83,21 @@ struct Sketch {
       at += s.points.cols();
     }
     return all;
+  }
+
+  /// The strokes as ranges over stroke_points(), in stroke order: contiguous, covering the
+  /// buffer exactly. A renderer draws a frame from one interleaved point buffer (the transfer's
+  /// output, written where it wants it: Performer::step with a TransferOutputView) and these.
+  /// Offline: allocates the result.
+  std::vector<StrokeRange> stroke_ranges() const {
+    std::vector<StrokeRange> ranges;
+    ranges.reserve(strokes.size());
+    Eigen::Index at = 0;
+    for (const auto& s : strokes) {
+      ranges.push_back({at, s.points.cols(), s.kind, s.closed, s.width, s.layer});
+      at += s.points.cols();
+    }
+    return ranges;
   }
 
   /// Per frame: copies `points` (2 x point_count(), e.g. the warped stroke_points()) back into
