@@ -44,9 +44,12 @@
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
+#include <netsketch/pipeline/performer.hpp>
 #include <netsketch/pipeline/render_level.hpp>
 #include <netsketch/pipeline/rest_pose.hpp>
 #include <netsketch/pipeline/sketch.hpp>
 #include <netsketch/pipeline/source_alignment.hpp>
+#include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/structure_level.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
+#include <netsketch/pipeline/transfer_rig.hpp>

@@ -27,8 +27,8 @@ class DisplacementLevel {
  public:
   using Scalar = Scalar_;
   static constexpr int level = 1;
-  /// Reads the source's neutral every frame (and prepare() derives nothing from it), so
-  /// HierarchicalTransfer::recalibrate can replace it live.
+  /// Reads the source's neutral every frame (and make_state derives nothing from it), so
+  /// Performer::recalibrate can replace it live.
   static constexpr bool recalibrates_live = true;
 
   /// A performer's part: nothing (the calibration's neutral is all it reads).

@@ -286,8 +286,8 @@ struct TransferContext {
   }
 };
 
-/// One frame's working state, passed through the levels in order. Sized by prepare(); the levels
-/// write into it and never resize it.
+/// One frame's working state, passed through the levels in order. Sized when a performer is
+/// created (each level's make_state); the levels write into it and never resize it.
 template <typename Scalar>
 struct TransferFrame {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
