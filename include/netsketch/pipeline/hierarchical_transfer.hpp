@@ -95,13 +95,17 @@ class HierarchicalTransfer {
   }
 
   bool prepared() const noexcept { return performer_.has_value(); }
-  /// After prepare() only (as everything below).
+  /// After prepare() only (as everything below but frame()).
   const TransferContext<Scalar>& context() const { return performer_->rig().context(); }
   const Rig& rig() const { return performer_->rig(); }
   const std::shared_ptr<const Rig>& shared_rig() const { return performer_->shared_rig(); }
   const Performer& performer() const { return *performer_; }
   const SourceCalibration<Scalar>& calibration() const { return performer_->calibration(); }
-  const TransferFrame<Scalar>& frame() const { return performer_->frame(); }
+  /// The last frame's working state (empty before prepare()).
+  const TransferFrame<Scalar>& frame() const noexcept {
+    static const TransferFrame<Scalar> none{};
+    return performer_ ? performer_->frame() : none;
+  }
   template <std::size_t I>
   const auto& level() const { return performer_->rig().template level<I>(); }
 

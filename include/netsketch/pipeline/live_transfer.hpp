@@ -166,7 +166,9 @@ class LiveTransfer {
                                        Status::invalid_parameter);
       for (int p : c->points) filter.set(p, region.second);
     }
-    // The target's neutral as the transfer uses it (a crossed closing pair closed), in pixels.
+    // The target's neutral as the transfer uses it (a crossed closing pair closed), in pixels;
+    // the sketch's points from the rig's canonical ones (the input's to rounding: a rig keeps
+    // no pixels of its own).
     Output neutral = transfer.make_output();
     const TransferContext<Scalar>& ctx = transfer.context();
     const Similarity<Scalar, 2> to_pixels = ctx.target_canonical.inverse();
@@ -175,15 +177,19 @@ class LiveTransfer {
     neutral.weights.setZero();
     if (neutral.weights.size() > 0) neutral.weights(0) = Scalar(1);  // StructureLevel: "neutral"
 
-    const Eigen::Index points = layout.point_count;
+    // Every copy that allocates is made before anything is replaced; the moves below do not
+    // throw.
+    LiveSettings settings = live;
+    Shape<Scalar, Eigen::Dynamic, 2> smoothed = Shape<Scalar, Eigen::Dynamic, 2>::Zero(2, layout.point_count);
+    Output raw = neutral, held = neutral, shown = neutral;
     transfer_ = std::move(transfer);
-    live_ = live;
+    live_ = std::move(settings);
     filter_ = std::move(filter);
-    smoothed_.setZero(2, points);
-    raw_ = neutral;
-    held_ = neutral;
-    neutral_ = neutral;
-    shown_ = neutral;
+    smoothed_ = std::move(smoothed);
+    raw_ = std::move(raw);
+    held_ = std::move(held);
+    shown_ = std::move(shown);
+    neutral_ = std::move(neutral);
     state_ = State::lost;     // nothing tracked yet: the neutral face is shown ...
     lost_since_ = -INFINITY;  // ... as if lost long ago
     last_time_ = -INFINITY;   // a prepared-again transfer starts a new clock
