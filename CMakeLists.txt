@@ -58,6 +58,10 @@ option(NETSKETCH_BUILD_EXAMPLES "Build the examples and command-line tools" ${NE
 # Install rules (headers, the CMake package) only for the top-level project: an engine that
 # add_subdirectory()s netsketch installs its own program, not our headers.
 option(NETSKETCH_INSTALL "Generate netsketch's install rules" ${NETSKETCH_TOP_LEVEL})
+# The C interface's libraries (src/): a compile of their own, so only for the top-level project
+# unless asked for.
+option(NETSKETCH_BUILD_C_API "Build the C interface libraries netsketch_c and netsketch_c_shared"
+       ${NETSKETCH_TOP_LEVEL})
 option(NETSKETCH_PRECOMPILED_HEADERS "Precompile Eigen and doctest for the test executables" ON)
 # Test files that instantiate the same templates compile together (tests/CMakeLists.txt): about a
 # quarter less compile time in a full build; OFF rebuilds only the edited test file.
@@ -139,6 +143,9 @@ if(NETSKETCH_INSTALL)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
 endif()
 
+if(NETSKETCH_BUILD_C_API)
+  add_subdirectory(src)
+endif()
 if(NETSKETCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -155,4 +162,7 @@ if(NETSKETCH_BUILD_BENCH)
 endif()
 if(NETSKETCH_BUILD_TESTS AND NOT NETSKETCH_TEST_SUITE_ONLY)
   add_subdirectory(tests/engine_builds)
+  if(NETSKETCH_BUILD_C_API)
+    add_subdirectory(tests/c_api)
+  endif()
 endif()

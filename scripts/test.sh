@@ -55,7 +55,8 @@ configure_tree() {
              -DCMAKE_CXX_FLAGS="$sanitizers" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers"
              -DNETSKETCH_BUILD_BENCH=OFF)
       if [ "$kind" = suite-sanitized ]; then
-        args+=(-DNETSKETCH_TEST_SUITE=ON -DNETSKETCH_TEST_SUITE_ONLY=ON -DNETSKETCH_BUILD_EXAMPLES=OFF)
+        args+=(-DNETSKETCH_TEST_SUITE=ON -DNETSKETCH_TEST_SUITE_ONLY=ON -DNETSKETCH_BUILD_EXAMPLES=OFF
+               -DNETSKETCH_BUILD_C_API=OFF)
       fi
       # A build directory keeps the compiler it was made with.
       if [ ! -f "$build/CMakeCache.txt" ]; then

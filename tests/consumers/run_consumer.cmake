@@ -28,7 +28,7 @@ if(MODE STREQUAL "find_package")
     set(eigen_hint -DEigen3_DIR=${EIGEN3_DIR})
   endif()
   run(out ${CMAKE_COMMAND} -S ${NETSKETCH_SOURCE_DIR} -B ${WORK_DIR}/netsketch ${eigen_hint}
-      -DCMAKE_CXX_COMPILER=${CXX} -DNETSKETCH_BUILD_EXAMPLES=OFF
+      -DCMAKE_CXX_COMPILER=${CXX} -DNETSKETCH_BUILD_EXAMPLES=OFF -DNETSKETCH_BUILD_C_API=OFF
       -DCMAKE_DISABLE_FIND_PACKAGE_doctest=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
   foreach(skipped "doctest not found: the tests are not built"
                   "Google Benchmark not found: the benchmarks are not built")

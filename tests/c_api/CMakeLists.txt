@@ -1,0 +1,34 @@
+# The C interface (include/netsketch.h, src/) as its users meet it:
+#   c_api_program  a plain C99 program on the static library: errors, sizes, strokes, the rest
+#                  pose, a whole track, NaN frames, NULLs (c_program.c says what it checks)
+#   c_api_ctypes   Python's ctypes on the shared library: every frame of a track equal to
+#                  netsketch-animate's landmarks.csv for the same inputs, to float rounding
+enable_language(C)
+add_executable(netsketch_c_program c_program.c counting_malloc.c)
+target_link_libraries(netsketch_c_program PRIVATE netsketch::c)
+set_target_properties(netsketch_c_program PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(netsketch_c_program PRIVATE -Wall -Wextra -Wpedantic
+                                                     $<$<BOOL:${NETSKETCH_WERROR}>:-Werror>)
+  target_link_libraries(netsketch_c_program PRIVATE m)
+endif()
+# A tree built under a sanitizer (scripts/test.sh --sanitize-all): its runtime owns malloc, so the
+# C program does not count allocations there (and says so); the no-malloc test covers them.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "-fsanitize")
+  set_source_files_properties(counting_malloc.c PROPERTIES COMPILE_DEFINITIONS NETSKETCH_TEST_SANITIZED=1)
+endif()
+add_test(NAME c_api_program
+  COMMAND netsketch_c_program ${NETSKETCH_DATA_DIR} ${NETSKETCH_DATA_DIR}/tracks/pyfeat_man.lm68.txt)
+
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(STATUS "netsketch: python3 not found: the c_api_ctypes test is left out (Debian: python3, "
+                 "or scripts/install-deps.sh)")
+elseif(NOT TARGET netsketch-animate)
+  message(STATUS "netsketch: the c_api_ctypes test needs netsketch-animate (NETSKETCH_BUILD_EXAMPLES)")
+else()
+  add_test(NAME c_api_ctypes
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ctypes_check.py
+            --library $<TARGET_FILE:netsketch_c_shared> --animate $<TARGET_FILE:netsketch-animate>
+            --data ${NETSKETCH_DATA_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/ctypes_out)
+endif()

@@ -1,0 +1,264 @@
+/* A plain C99 program on the C interface, as an engine plugin uses it: a rig from the shipped
+ * data, a performer on a shipped track, every frame stepped into the program's own float buffers.
+ * Checks what the interface promises (include/netsketch.h) and exits 1 naming the first broken
+ * promise:
+ *   - the version, and the status names;
+ *   - a missing file is an io_error whose message names it; bad arguments are refused, named;
+ *   - the buffers' sizes, and the stroke ranges tiling the sketch's points;
+ *   - the performer's rest pose animates to the target's neutral;
+ *   - every frame steps, finite; the animated mouth opens where the performer's does;
+ *   - a NaN frame is refused and the last output held; sizes, NULLs and time are checked;
+ *   - no per-frame call allocates (malloc counted: counting_malloc.c);
+ *   - a second performer on the same rig after the first rig handle is released.
+ *
+ *   c_program DATA_DIR TRACK_FILE */
+#include <netsketch.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LANDMARKS 68
+#define MAX_FRAMES 2000
+
+static int failures = 0;
+extern size_t netsketch_test_allocations; /* counting_malloc.c */
+extern const int netsketch_test_counting;
+
+static void check(int ok, const char* what) {
+  if (!ok) {
+    fprintf(stderr, "c_program: FAILED: %s\n", what);
+    ++failures;
+  }
+}
+
+/* The track: "frame x0 y0 ... x67 y67" per line (docs/data.md). Returns the frame count. */
+static long read_track(const char* path, float* frames) {
+  FILE* f = fopen(path, "r");
+  if (!f) {
+    fprintf(stderr, "c_program: %s: cannot open\n", path);
+    exit(2);
+  }
+  char line[8192];
+  long count = 0;
+  while (fgets(line, sizeof line, f) && count < MAX_FRAMES) {
+    char* p = line;
+    strtol(p, &p, 10); /* the frame number */
+    for (int i = 0; i < 2 * LANDMARKS; ++i) {
+      char* end = p;
+      frames[count * 2 * LANDMARKS + i] = (float)strtod(p, &end);
+      if (end == p) {
+        fprintf(stderr, "c_program: %s:%ld: expected 136 coordinates\n", path, count + 1);
+        exit(2);
+      }
+      p = end;
+    }
+    ++count;
+  }
+  fclose(f);
+  return count;
+}
+
+/* The mouth opening: the inner lips' gap (points 62 and 66) over the eye corners' distance (36,
+ * 45), so it does not depend on the face's size in the image. */
+static double mouth_opening(const float* xy) {
+  const double gap = hypot(xy[2 * 66] - xy[2 * 62], xy[2 * 66 + 1] - xy[2 * 62 + 1]);
+  const double eyes = hypot(xy[2 * 45] - xy[2 * 36], xy[2 * 45 + 1] - xy[2 * 36 + 1]);
+  return gap / eyes;
+}
+
+static double correlation(const double* a, const double* b, long n) {
+  double ma = 0, mb = 0, sab = 0, saa = 0, sbb = 0;
+  for (long i = 0; i < n; ++i) ma += a[i], mb += b[i];
+  ma /= (double)n, mb /= (double)n;
+  for (long i = 0; i < n; ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return sab / sqrt(saa * sbb);
+}
+
+static float largest_difference(const float* a, const float* b, size_t n) {
+  float d = 0;
+  for (size_t i = 0; i < n; ++i) d = fmaxf(d, fabsf(a[i] - b[i]));
+  return d;
+}
+
+static int all_finite(const float* a, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (!isfinite(a[i])) return 0;
+  return 1;
+}
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    fprintf(stderr, "usage: c_program DATA_DIR TRACK_FILE\n");
+    return 2;
+  }
+  const char* data = argv[1];
+  static float frames[MAX_FRAMES * 2 * LANDMARKS];
+  const long frame_count = read_track(argv[2], frames);
+  /* Printed now: stdout's buffer is allocated at its first use, never inside a counted stretch. */
+  printf("c_program: %s: %ld frames\n", argv[2], frame_count);
+  char message[512], london[1024], ict[1024], sketch[1024], pts[1024], missing[1024];
+  snprintf(london, sizeof london, "%s/london", data);
+  snprintf(ict, sizeof ict, "%s/ict/ict_lm68.txt,identities=40,seed=1", data);
+  snprintf(sketch, sizeof sketch, "%s/london/sketch/001.tem", data);
+  snprintf(pts, sizeof pts, "%s/london/neutral/001.pts", data);
+  snprintf(missing, sizeof missing, "%s/london/sketch/no_such_sketch.tem", data);
+  const char* database[] = {london, ict};
+
+  check(netsketch_c_api_version() == NETSKETCH_C_API_VERSION, "the library's interface version is this header's");
+  check(strlen(netsketch_version()) > 0, "a version string");
+  check(strcmp(netsketch_status_string(NETSKETCH_SIZE_MISMATCH), "size_mismatch") == 0, "status names");
+  check(strcmp(netsketch_status_string(NETSKETCH_IO_ERROR), "io_error") == 0, "set-up status names");
+  check(strcmp(netsketch_status_string(-5), "unknown") == 0, "an unknown status is named so");
+
+  /* Errors: named, nothing built. */
+  netsketch_rig_sources sources = netsketch_rig_sources_default();
+  sources.database = database;
+  sources.database_count = 2;
+  sources.sketch = missing;
+  sources.landmarks = pts;
+  sources.k = 10;  /* fixed K and lambda: the rig builds in a second (0, 0: cross-validated) */
+  sources.lambda = 0.1;
+  netsketch_rig* rig = (netsketch_rig*)&sources; /* must be reset to NULL on error */
+  netsketch_status s = netsketch_rig_build(&sources, &rig, message, sizeof message);
+  check(s == NETSKETCH_IO_ERROR && rig == NULL, "a missing sketch file is an io_error, no rig");
+  check(strstr(message, "no_such_sketch.tem") != NULL, "the message names the missing file");
+  sources.sketch = sketch;
+  sources.k = 10, sources.lambda = 0;
+  s = netsketch_rig_build(&sources, &rig, message, sizeof message);
+  check(s == NETSKETCH_INVALID_ARGUMENT && strstr(message, "lambda") != NULL, "k without lambda is refused, named");
+  check(netsketch_rig_build(NULL, &rig, message, sizeof message) == NETSKETCH_INVALID_ARGUMENT, "NULL sources refused");
+
+  sources.lambda = 0.1;
+  s = netsketch_rig_build(&sources, &rig, message, sizeof message);
+  if (s != NETSKETCH_OK) {
+    fprintf(stderr, "c_program: netsketch_rig_build: %s: %s\n", netsketch_status_string(s), message);
+    return 1;
+  }
+
+  /* Sizes and strokes. */
+  const size_t n = netsketch_rig_landmark_count(rig), m = netsketch_rig_sketch_point_count(rig);
+  check(n == LANDMARKS && m > 0, "68 landmarks and some sketch points");
+  const size_t strokes = netsketch_rig_stroke_count(rig);
+  netsketch_stroke_range* ranges = malloc(strokes * sizeof *ranges);
+  check(netsketch_rig_stroke_ranges(rig, ranges, strokes) == strokes && strokes > 0, "the stroke ranges");
+  long next = 0;
+  for (size_t i = 0; i < strokes; ++i) {
+    check(ranges[i].first == next && ranges[i].count > 0 && ranges[i].width > 0, "strokes follow each other");
+    next = ranges[i].first + ranges[i].count;
+  }
+  check(next == (long)m, "the strokes cover every sketch point");
+
+  float* neutral_landmarks = malloc(2 * n * sizeof(float));
+  float* neutral_sketch = malloc(2 * m * sizeof(float));
+  float* landmarks = malloc(2 * n * sizeof(float));
+  float* points = malloc(2 * m * sizeof(float));
+  float* held = malloc(2 * m * sizeof(float));
+  check(netsketch_rig_neutral(rig, neutral_landmarks, n, neutral_sketch, m) == NETSKETCH_OK, "the rig's neutral");
+  check(netsketch_rig_neutral(rig, neutral_landmarks, n - 1, NULL, 0) == NETSKETCH_SIZE_MISMATCH, "neutral: sizes checked");
+
+  /* At rest: the performer's own rest pose animates to the target's neutral. */
+  netsketch_performer_settings plain = netsketch_performer_settings_default();
+  plain.smoothing = 0;
+  netsketch_performer* performer = NULL;
+  s = netsketch_performer_create(rig, frames, n - 1, &plain, &performer, message, sizeof message);
+  check(s == NETSKETCH_INVALID_ARGUMENT && performer == NULL && strstr(message, "landmarks") != NULL,
+        "a neutral of 67 points is refused, named");
+  s = netsketch_performer_create(rig, frames, n, &plain, &performer, message, sizeof message);
+  if (s != NETSKETCH_OK) {
+    fprintf(stderr, "c_program: netsketch_performer_create: %s: %s\n", netsketch_status_string(s), message);
+    return 1;
+  }
+  s = netsketch_performer_step(performer, frames, n, 0.0, landmarks, n, points, m);
+  check(s == NETSKETCH_OK, "the rest frame steps");
+  /* To rounding: the neutral goes through the canonical frame and back (a pixel is 1; 1e-3 is
+     far below anything drawn, and far above float rounding at these coordinates). */
+  check(largest_difference(landmarks, neutral_landmarks, 2 * n) < 1e-3f, "the rest pose gives the target's neutral landmarks");
+  check(largest_difference(points, neutral_sketch, 2 * m) < 1e-3f, "the rest pose gives the target's neutral sketch");
+  netsketch_performer_release(performer);
+
+  /* The performance, smoothed (the default settings); the first rig handle released first: the
+     performer keeps the rig. */
+  performer = NULL;
+  s = netsketch_performer_create(rig, frames, n, NULL, &performer, message, sizeof message);
+  check(s == NETSKETCH_OK, "a smoothed performer");
+  netsketch_rig_release(rig);
+  rig = NULL;
+  double* source_mouth = malloc((size_t)frame_count * sizeof(double));
+  double* target_mouth = malloc((size_t)frame_count * sizeof(double));
+  long stepped = 0;
+  const size_t allocations_before = netsketch_test_allocations;
+  for (long f = 0; f < frame_count; ++f) {
+    const float* frame = frames + f * 2 * LANDMARKS;
+    s = netsketch_performer_step(performer, frame, n, (double)(f + 1) / 25.0, landmarks, n, points, m);
+    if (s != NETSKETCH_OK) continue;
+    if (!all_finite(landmarks, 2 * n) || !all_finite(points, 2 * m)) {
+      check(0, "finite outputs");
+      break;
+    }
+    source_mouth[stepped] = mouth_opening(frame);
+    target_mouth[stepped] = mouth_opening(landmarks);
+    ++stepped;
+  }
+  const size_t track_allocations = netsketch_test_allocations - allocations_before;
+  check(stepped == frame_count, "every frame of the track steps");
+  const double r = correlation(source_mouth, target_mouth, stepped);
+  printf("c_program: %ld of %ld frames stepped; mouth opening correlation %.3f\n", stepped, frame_count, r);
+  /* The following transfer reaches 0.9 and more on the shipped tracks (docs/results.md);
+     0.5 fails any output that does not move with the performer (a neutral held, noise). */
+  check(r > 0.5, "the animated mouth opens where the performer's does");
+
+  /* A NaN frame: refused, the last output held. */
+  memcpy(held, points, 2 * m * sizeof(float));
+  float nan_frame[2 * LANDMARKS];
+  memcpy(nan_frame, frames, sizeof nan_frame);
+  nan_frame[10] = NAN;
+  double t = (double)(frame_count + 1) / 25.0;
+  s = netsketch_performer_step(performer, nan_frame, n, t, landmarks, n, points, m);
+  check(s == NETSKETCH_NON_FINITE_INPUT, "a NaN frame is refused");
+  check(largest_difference(points, held, 2 * m) == 0.0f, "... and the last output held");
+  s = netsketch_performer_lost(performer, t + 0.04, landmarks, n, points, m);
+  check(s == NETSKETCH_OK && largest_difference(points, held, 2 * m) == 0.0f, "a lost face is held at first");
+
+  /* Sizes, NULLs, time. */
+  check(netsketch_performer_step(performer, frames, n - 1, t + 1, landmarks, n, points, m) == NETSKETCH_SIZE_MISMATCH,
+        "a frame of 67 points");
+  check(netsketch_performer_step(performer, frames, n, t + 1, landmarks, n, points, m - 1) == NETSKETCH_SIZE_MISMATCH,
+        "a sketch buffer too short");
+  check(netsketch_performer_step(performer, frames, n, t + 1, NULL, n, points, m) == NETSKETCH_SIZE_MISMATCH,
+        "a NULL output");
+  check(netsketch_performer_step(NULL, frames, n, t + 1, landmarks, n, points, m) == NETSKETCH_NOT_INITIALIZED,
+        "a NULL performer");
+  check(netsketch_performer_step(performer, frames, n, 0.5, landmarks, n, points, m) == NETSKETCH_INVALID_PARAMETER,
+        "time must advance");
+  check(netsketch_performer_recalibrate(performer, frames + 2 * LANDMARKS, n) == NETSKETCH_OK, "live recalibration");
+  check(netsketch_performer_recalibrate(performer, nan_frame, n) == NETSKETCH_NON_FINITE_INPUT,
+        "a NaN rest pose is refused");
+  const size_t other_allocations = netsketch_test_allocations - allocations_before - track_allocations;
+  if (netsketch_test_counting) {
+    printf("c_program: allocations: %zu over the track's steps, %zu over the other per-frame calls\n",
+           track_allocations, other_allocations);
+    check(track_allocations == 0 && other_allocations == 0, "the per-frame calls allocate nothing");
+  } else {
+    printf("c_program: allocations not counted (not glibc, or under a sanitizer)\n");
+  }
+  check(netsketch_rig_landmark_count(NULL) == 0 && netsketch_rig_stroke_ranges(NULL, ranges, strokes) == 0,
+        "NULL rigs have no sizes");
+  netsketch_performer_release(performer);
+  netsketch_performer_release(NULL);
+  netsketch_rig_release(NULL);
+
+  free(ranges), free(neutral_landmarks), free(neutral_sketch), free(landmarks), free(points), free(held);
+  free(source_mouth), free(target_mouth);
+  if (failures > 0) {
+    fprintf(stderr, "c_program: %d checks failed\n", failures);
+    return 1;
+  }
+  printf("c_program: all checks passed\n");
+  return 0;
+}
