@@ -26,6 +26,14 @@ netsketch_benchmark(models)
 
 # The whole per-frame step of the hierarchy (HierarchicalTransfer::step), per level set.
 netsketch_benchmark(frame)
+# ... and through the C interface (BM_CApiStep), against the same call in C++. The shared library:
+# its symbols but the C functions are local, so its instantiations never merge with this file's.
+if(TARGET netsketch_c_shared)
+  target_link_libraries(frame PRIVATE netsketch::c_shared)
+  target_compile_definitions(frame PRIVATE NETSKETCH_BENCH_HAVE_C_API=1)
+else()
+  target_compile_definitions(frame PRIVATE NETSKETCH_BENCH_HAVE_C_API=0)
+endif()
 
 # Deformation policies (TPS, RBF, parabola curves): one executable from bench/deformation*.cpp.
 file(GLOB NETSKETCH_DEFORMATION_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deformation*.cpp)

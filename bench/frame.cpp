@@ -1,11 +1,11 @@
-// The whole per-frame step of the hierarchy, per level set: HierarchicalTransfer::step on the
+// The whole per-frame step of the hierarchy, per level set (and through the C interface): HierarchicalTransfer::step on the
 // real Pexels performance (all 472 frames, cycled) with a real London sketch (face 001, 189
 // stroke points), the London smiles plus 40 ICT identities x 6 expressions as the database
 // (head motion removed), the neutral and known-expression frames chosen automatically as
 // netsketch-animate does. Level 2 uses Offset F_i with K = 10 nearest per expression label.
 #include <benchmark/benchmark.h>
 
-#include <netsketch/io/example_pairs.hpp>
+#include <netsketch/io/example_database_sources.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/tem.hpp>
 #include <netsketch/io/track.hpp>
@@ -15,25 +15,36 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "real_problems.hpp"
+
+#if NETSKETCH_BENCH_HAVE_C_API
+#include <netsketch.h>
+
+#include <netsketch/io/sketch_io.hpp>
+#endif
 
 namespace {
 
 namespace fs = std::filesystem;
 
+// netsketch-animate's default database: the London pairs and 40 ICT identities.
+std::vector<std::string> database_sources() {
+  const fs::path dir = netsketch_bench::data_dir();
+  return {(dir / "london").string(), (dir / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
+}
+
 template <typename S>
 struct Data {
   using Face = netsketch::Shape<S, Eigen::Dynamic, 2>;
-  netsketch::ExampleDatabase<S> db{netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points};
+  netsketch::ExampleDatabase<S> db = netsketch::read_example_database<S>(database_sources());
   std::vector<Face> frames;
   netsketch::TransferInputs<S> inputs;
 
   Data() {
     const fs::path dir = netsketch_bench::data_dir();
-    for (const std::string& spec : {(dir / "london").string(), (dir / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"})
-      for (const auto& p : netsketch::read_database_source<S>(spec)) db.add(p.identity, p.label, p.neutral, p.expression);
     const auto track = netsketch::read_track(dir / "tracks/pexels_woman.lm68.txt");
     for (Eigen::Index f = 0; f < track.size(); ++f) frames.push_back(track.shape(f).template cast<S>());
     inputs.database = &db;
@@ -146,6 +157,89 @@ void BM_CreatePerformer(benchmark::State& state) {
   }
 }
 
+#if NETSKETCH_BENCH_HAVE_C_API
+// The C interface's step (include/netsketch.h, through the shared library) against the same
+// call in C++: both a LiveTransfer over the following transfer in double, on one rig's inputs
+// (the database above, sketch 001's strokes as read_sketch_tem gives them, K = 10, lambda =
+// 0.1), the Pexels frames from the same neutral. The C call adds the float buffers' casts.
+struct CApiInputs {
+  std::vector<std::string> database = database_sources();
+  fs::path sketch, landmarks;
+  CApiInputs() {
+    const fs::path dir = netsketch_bench::data_dir();
+    sketch = dir / "london/sketch/001.tem";
+    landmarks = dir / "london/neutral/001.pts";
+  }
+};
+
+void BM_CApiStep(benchmark::State& state) {
+  const Data<double>& data = Data<double>::get();
+  const CApiInputs in;
+  std::vector<const char*> database;
+  for (const std::string& s : in.database) database.push_back(s.c_str());
+  const std::string sketch = in.sketch.string(), landmarks = in.landmarks.string();
+  netsketch_rig_sources sources = netsketch_rig_sources_default();
+  sources.database = database.data();
+  sources.database_count = database.size();
+  sources.sketch = sketch.c_str();
+  sources.landmarks = landmarks.c_str();
+  sources.k = 10;
+  sources.lambda = 0.1;
+  char message[512];
+  netsketch_rig* rig = nullptr;
+  netsketch_performer* performer = nullptr;
+  if (netsketch_rig_build(&sources, &rig, message, sizeof message) != NETSKETCH_OK) {
+    state.SkipWithError(message);
+    return;
+  }
+  const Eigen::Matrix2Xf neutral = data.inputs.source_neutral.cast<float>();
+  if (netsketch_performer_create(rig, neutral.data(), 68, nullptr, &performer, message, sizeof message) != NETSKETCH_OK) {
+    state.SkipWithError(message);
+    netsketch_rig_release(rig);
+    return;
+  }
+  std::vector<Eigen::Matrix2Xf> frames;
+  for (const auto& f : data.frames) frames.push_back(f.cast<float>());
+  const std::size_t m = netsketch_rig_sketch_point_count(rig);
+  std::vector<float> out_landmarks(2 * 68), out_sketch(2 * m);
+  std::size_t f = 0;
+  double time = 0;
+  for (auto _ : state) {
+    const netsketch_status s = netsketch_performer_step(performer, frames[f].data(), 68, time += 0.04,
+                                                        out_landmarks.data(), 68, out_sketch.data(), m);
+    if (s != NETSKETCH_OK) {
+      state.SkipWithError(netsketch_status_string(s));
+      break;
+    }
+    benchmark::DoNotOptimize(out_sketch.data());
+    benchmark::ClobberMemory();
+    f = (f + 1) % frames.size();
+  }
+  state.counters["stroke_points"] = double(m);
+  netsketch_performer_release(performer);
+  netsketch_rig_release(rig);
+}
+
+template <typename Transfer>
+void BM_CApiTwinLiveStep(benchmark::State& state) {
+  const Data<double>& data = Data<double>::get();
+  const CApiInputs in;
+  const netsketch::ExampleDatabase<double> db = netsketch::read_example_database<double>(in.database);
+  const netsketch::Sketch<double> sketch = netsketch::read_sketch_tem<double>(in.sketch, in.landmarks);
+  netsketch::RigInputs<double> rig_inputs;
+  rig_inputs.database = &db;
+  rig_inputs.target_neutral = sketch.landmarks;
+  rig_inputs.sketch_points = sketch.stroke_points();
+  const auto rig = std::make_shared<const typename Transfer::Rig>(rig_inputs, bench_settings());
+  netsketch::LiveTransfer<Transfer> live;
+  live.prepare(rig, data.inputs.source_neutral);
+  auto out = live.make_output();
+  double time = 0;
+  time_steps(state, data, out, [&](const auto& frame, auto& o) { return live.step(frame, time += 0.04, o); });
+  state.counters["stroke_points"] = double(sketch.point_count());
+}
+#endif
+
 template <typename S>
 using L1 = netsketch::StructureLevel<S>;
 template <typename S>
@@ -165,6 +259,10 @@ BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L3<double>>)->Unit(
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_LiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+#if NETSKETCH_BENCH_HAVE_C_API
+BENCHMARK_TEMPLATE(BM_CApiTwinLiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CApiStep)->Unit(benchmark::kMicrosecond);
+#endif
 BENCHMARK_TEMPLATE(BM_Recalibrate, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_CreatePerformer, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);

@@ -15,7 +15,7 @@
 #include "options.hpp"
 
 #include <netsketch/deformation/offset.hpp>
-#include <netsketch/io/example_pairs.hpp>
+#include <netsketch/io/example_database_sources.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
@@ -96,10 +96,9 @@ int main(int argc, char** argv) try {
   opt.finish();
 
   // Offline, in a tool or at load time: the database, the sketch, the rig, the performers.
-  netsketch::ExampleDatabase<float> db(netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points);
   // netsketch-animate's default database: the London pairs and 40 ICT identities.
-  for (const std::string& spec : {(data / "london").string(), (data / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"})
-    for (const auto& p : netsketch::read_database_source<float>(spec)) db.add(p.identity, p.label, p.neutral, p.expression);
+  const netsketch::ExampleDatabase<float> db = netsketch::read_example_database<float>(
+      {(data / "london").string(), (data / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"});
   const auto sketch = netsketch::read_sketch_tem<float>(data / "london/sketch" / (sketch_id + ".tem"),
                                                         data / "london/neutral" / (sketch_id + ".pts"));
   const auto track = netsketch::read_track(data / "tracks" / (track_name + ".lm68.txt"));

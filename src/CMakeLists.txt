@@ -37,8 +37,21 @@ foreach(kind STATIC SHARED)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
 endforeach()
+# A C program links the static library with the C compiler's driver, which does not add the C++
+# runtime the library's objects need (__gxx_personality_v0, operator new): name it for them. A
+# C++ program links it anyway; the names repeat harmlessly.
+set(netsketch_cxx_runtime "")
+foreach(lib ${CMAKE_CXX_IMPLICIT_LINK_LIBRARIES})
+  if(lib MATCHES "^(stdc\\+\\+|c\\+\\+|c\\+\\+abi|m)$")
+    list(APPEND netsketch_cxx_runtime ${lib})
+  endif()
+endforeach()
+target_link_libraries(netsketch_c INTERFACE ${netsketch_cxx_runtime})
+# netsketch::c and netsketch::c_shared, in this tree and installed alike.
 add_library(netsketch::c ALIAS netsketch_c)
 add_library(netsketch::c_shared ALIAS netsketch_c_shared)
+set_target_properties(netsketch_c PROPERTIES EXPORT_NAME c)
+set_target_properties(netsketch_c_shared PROPERTIES EXPORT_NAME c_shared)
 target_compile_definitions(netsketch_c_shared INTERFACE NETSKETCH_C_SHARED)
 if(NOT WIN32)
   # libnetsketch_c.so beside libnetsketch_c.a (on Windows the import library would clash).

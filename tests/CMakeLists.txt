@@ -64,6 +64,12 @@ endif()
 foreach(t ${netsketch_test_targets})
   target_compile_options(${t} PRIVATE -UNDEBUG $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O2>)
 endforeach()
+# The no-allocation cases at -O1: what allocates does not depend on the optimisation level (a
+# higher one may only elide a new/delete pair, never add one), so -O1 checks at least what -O2
+# would, for about a quarter less compile time on the suite's largest optimised unit (docs/ci.md).
+if(TARGET netsketch_no_malloc)
+  target_compile_options(netsketch_no_malloc PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O1>)
+endif()
 
 # Precompiled headers: Eigen and doctest are parsed once per target, not once per file (about 3.5 s
 # of each file's compile). The no-malloc files must see the guard before Eigen, so its header
@@ -115,13 +121,14 @@ if(NETSKETCH_UNITY_TESTS)
     set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   endfunction()
   # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET, the
-  # QP and the readers, "geometry" the shape models, splines, curves and alignment.
+  # QP and the readers, "geometry" the shape models, splines, curves (with the smallest policies)
+  # and alignment.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp)
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
-  netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
+  netsketch_unity_group(deformation_parabola geometry deformation/parabola.cpp
                         deformation/parabola_offset.cpp deformation/offset.cpp
                         deformation/concepts.cpp)
   netsketch_unity_group(model_net solvers model/net.cpp model/parameter_selection.cpp
@@ -132,7 +139,7 @@ if(NETSKETCH_UNITY_TESTS)
                         pipeline/live_transfer.cpp pipeline/performer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp tools/frame_choice.cpp tools/animate_measures.cpp)
-  netsketch_unity_group(io solvers io/csv.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp
+  netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp io/ict.cpp io/pts.cpp
                         io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp
                         io/utf8.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and

@@ -32,3 +32,11 @@ else()
             --library $<TARGET_FILE:netsketch_c_shared> --animate $<TARGET_FILE:netsketch-animate>
             --data ${NETSKETCH_DATA_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/ctypes_out)
 endif()
+
+# The installed C package from a C-only project (tests/consumers/run_consumer.cmake, c_package).
+add_test(NAME consumer_c_package
+  COMMAND ${CMAKE_COMMAND} -DMODE=c_package -DNETSKETCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DNETSKETCH_BINARY_DIR=${PROJECT_BINARY_DIR} -DDATA_DIR=${NETSKETCH_DATA_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_c_package
+          -P ${PROJECT_SOURCE_DIR}/tests/consumers/run_consumer.cmake)
+set_tests_properties(consumer_c_package PROPERTIES LABELS packaging)

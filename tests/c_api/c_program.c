@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define LANDMARKS 68
 #define MAX_FRAMES 2000
@@ -193,6 +194,7 @@ int main(int argc, char** argv) {
   double* target_mouth = malloc((size_t)frame_count * sizeof(double));
   long stepped = 0;
   const size_t allocations_before = netsketch_test_allocations;
+  const clock_t started = clock();
   for (long f = 0; f < frame_count; ++f) {
     const float* frame = frames + f * 2 * LANDMARKS;
     s = netsketch_performer_step(performer, frame, n, (double)(f + 1) / 25.0, landmarks, n, points, m);
@@ -205,10 +207,14 @@ int main(int argc, char** argv) {
     target_mouth[stepped] = mouth_opening(landmarks);
     ++stepped;
   }
+  const double seconds = (double)(clock() - started) / CLOCKS_PER_SEC;
   const size_t track_allocations = netsketch_test_allocations - allocations_before;
   check(stepped == frame_count, "every frame of the track steps");
   const double r = correlation(source_mouth, target_mouth, stepped);
-  printf("c_program: %ld of %ld frames stepped; mouth opening correlation %.3f\n", stepped, frame_count, r);
+  /* Reported, not checked (timing belongs to the benchmarks): what a step costs in this build,
+     e.g. a Debug program linking the optimised library (docs/benchmarks.md). */
+  printf("c_program: %ld of %ld frames stepped, %.1f us of CPU per step; mouth opening correlation %.3f\n",
+         stepped, frame_count, 1e6 * seconds / (double)frame_count, r);
   /* The following transfer reaches 0.9 and more on the shipped tracks (docs/results.md);
      0.5 fails any output that does not move with the performer (a neutral held, noise). */
   check(r > 0.5, "the animated mouth opens where the performer's does");

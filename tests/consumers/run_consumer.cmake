@@ -6,6 +6,9 @@
 #   with add_subdirectory(); netsketch must not look for Eigen, must give its include directory
 #   as a system one (-isystem: the consumer's warnings are for its own code) and must not install
 #   its headers with the consumer.
+# MODE=c_package: this build tree (NETSKETCH_BINARY_DIR, its C interface libraries built)
+#   installed to a scratch prefix, then a C-only project with find_package(netsketch_c) builds
+#   tests/c_api/c_program.c on the static and on the shared library and runs both on DATA_DIR.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
@@ -20,6 +23,16 @@ endfunction()
 
 set(consumer_src ${NETSKETCH_SOURCE_DIR}/tests/consumers/${MODE})
 set(prefix ${WORK_DIR}/prefix)
+if(MODE STREQUAL "c_package")
+  run(out ${CMAKE_COMMAND} --install ${NETSKETCH_BINARY_DIR} --prefix ${prefix})
+  run(out ${CMAKE_COMMAND} -S ${consumer_src} -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${prefix})
+  run(out ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+  foreach(kind static shared)
+    run(out ${WORK_DIR}/build/consumer_${kind} ${DATA_DIR} ${DATA_DIR}/tracks/pyfeat_man.lm68.txt)
+    message("consumer_${kind}: ${out}")
+  endforeach()
+  return()
+endif()
 if(MODE STREQUAL "find_package")
   # The Eigen this tree found (Eigen3_DIR), so a machine with Eigen outside the default paths
   # does not fail here for the wrong reason.

@@ -5,7 +5,7 @@
 
 #include "test_data.hpp"
 
-#include <netsketch/io/example_pairs.hpp>
+#include <netsketch/io/example_database_sources.hpp>
 #include <netsketch/io/tem.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/model/example_database.hpp>
@@ -16,15 +16,8 @@ namespace netsketch_test {
 
 template <typename Scalar = double>
 const netsketch::ExampleDatabase<Scalar>& pipeline_database() {
-  static const netsketch::ExampleDatabase<Scalar> db = [] {
-    netsketch::ExampleDatabase<Scalar> out(netsketch::ibug68(), {},
-                                           netsketch::ExpressionAlignment::stable_points);
-    for (const std::string& spec :
-         {require_data("london").string(), require_data("ict/ict_lm68.txt").string() + ",identities=20,seed=3"})
-      for (const auto& p : netsketch::read_database_source<Scalar>(spec))
-        out.add(p.identity, p.label, p.neutral, p.expression);
-    return out;
-  }();
+  static const netsketch::ExampleDatabase<Scalar> db = netsketch::read_example_database<Scalar>(
+      {require_data("london").string(), require_data("ict/ict_lm68.txt").string() + ",identities=20,seed=3"});
   return db;
 }
 
