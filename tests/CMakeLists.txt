@@ -121,14 +121,13 @@ if(NETSKETCH_UNITY_TESTS)
     set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   endfunction()
   # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET, the
-  # QP and the readers, "geometry" the shape models, splines, curves (with the smallest policies)
-  # and alignment.
+  # QP and the readers, "geometry" the shape models, splines, curves and alignment.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp)
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
-  netsketch_unity_group(deformation_parabola geometry deformation/parabola.cpp
+  netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
                         deformation/parabola_offset.cpp deformation/offset.cpp
                         deformation/concepts.cpp)
   netsketch_unity_group(model_net solvers model/net.cpp model/parameter_selection.cpp
