@@ -1,0 +1,190 @@
+/// @file
+/// OpenSeeFace's UDP packets, the tracker VTube Studio and VSeeFace read: each datagram decoded
+/// byte for byte, and its 68 points mapped onto iBUG 68 (docs/data.md, "OpenSeeFace").
+///
+/// The layout is facetracker.py's (github.com/emilianavt/OpenSeeFace, the loop that fills
+/// `packet`), read back as its own Unity reader (Unity/OpenSee.cs) reads it. Per face, every
+/// value little-endian, no padding:
+///
+///   f64 time, i32 id, f32 width, f32 height, f32 right eye open, f32 left eye open,
+///   u8 success, f32 PnP fit error, f32 quaternion[4], f32 euler[3], f32 translation[3],
+///   f32 confidence[68], 68 x (f32, f32) points, 70 x (f32, f32, f32) 3D points,
+///   f32 features[14]                                    = 1785 bytes (1729 without the features,
+///                                                         as older trackers send)
+///
+/// and as many faces as the tracker sees, back to back, in one datagram. A point is written as
+/// "y, x" of the tracker's own (row, column) convention, so the pair is the image's horizontal
+/// coordinate first: (x, y) in pixels, as everywhere else here. The 68 points are OpenSeeFace's
+/// 66-point face (iBUG 68 without the inner mouth corners 60 and 64) and then the right and left
+/// pupils.
+///
+/// Decoding never allocates and never throws (a live receiver calls it per datagram).
+#pragma once
+
+#include <netsketch/config.hpp>
+#include <netsketch/core/finite.hpp>
+#include <netsketch/status.hpp>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+
+/// One face of an OpenSeeFace datagram, as sent.
+struct OpenSeeFaceFace {
+  static constexpr int point_count = 68;     ///< the 66-point face, then the right and left pupils
+  static constexpr int point_3d_count = 70;  ///< the 68, then the right and left eyeball centres
+  static constexpr int feature_count = 14;   ///< eye_l, eye_r, eyebrow_steepness_l, ... mouth_wide
+
+  double time = 0;      ///< the tracker's clock, seconds
+  std::int32_t id = 0;  ///< the face's id (stable while it is tracked)
+  float width = 0, height = 0;  ///< the camera image, pixels
+  float right_eye_open = 0, left_eye_open = 0;  ///< 0 (closed) to 1
+  bool success = false;  ///< false: the tracker lost the face this frame (its points are stale)
+  float fit_error = 0;   ///< the 3D fit's (PnP) error
+  std::array<float, 4> quaternion{};
+  std::array<float, 3> euler{}, translation{};
+  std::array<float, point_count> confidence{};
+  /// Image pixels, interleaved x (column), y (row), in OpenSeeFace's point order.
+  std::array<float, 2 * point_count> points{};
+  std::array<float, 3 * point_3d_count> points_3d{};  ///< as sent (x, -y, -z)
+  std::array<float, feature_count> features{};
+  bool has_features = false;  ///< false for a 1729-byte face (an older tracker)
+};
+
+/// The size of one face in a datagram: with the features, and without (older trackers).
+inline constexpr std::size_t openseeface_face_bytes = 1785;
+inline constexpr std::size_t openseeface_face_bytes_without_features = 1729;
+
+/// What decode_openseeface found in a datagram.
+struct OpenSeeFaceDatagram {
+  Status status = Status::ok;  ///< size_mismatch: not a whole number of faces of either size
+  std::size_t faces = 0;       ///< the faces in the datagram
+  std::size_t decoded = 0;     ///< the faces written: min(faces, capacity)
+  std::size_t face_bytes = 0;  ///< 1785 or 1729
+};
+
+namespace detail {
+
+inline std::uint32_t read_le32(const unsigned char* p) noexcept {
+  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+}
+inline float read_le_float(const unsigned char*& p) noexcept {
+  const std::uint32_t bits = read_le32(p);
+  float v;
+  std::memcpy(&v, &bits, sizeof v);
+  p += 4;
+  return v;
+}
+inline double read_le_double(const unsigned char*& p) noexcept {
+  const std::uint64_t bits = std::uint64_t(read_le32(p)) | std::uint64_t(read_le32(p + 4)) << 32;
+  double v;
+  std::memcpy(&v, &bits, sizeof v);
+  p += 8;
+  return v;
+}
+template <std::size_t N>
+void read_le_floats(const unsigned char*& p, std::array<float, N>& out) noexcept {
+  for (float& v : out) v = read_le_float(p);
+}
+
+}  // namespace detail
+
+/// Decodes one datagram (`size` bytes) into `faces` (room for `capacity`). The face size is the
+/// one that divides the datagram (1785 and 1729 have no common multiple below 440895 bytes, far
+/// over a UDP datagram's 65507). Returns size_mismatch, with nothing written, for an empty
+/// datagram or one of neither size. Values are taken as sent (a NaN stays a NaN: the mapping
+/// onto iBUG 68 refuses it). Never allocates, never throws.
+inline OpenSeeFaceDatagram decode_openseeface(const unsigned char* data, std::size_t size,
+                                              OpenSeeFaceFace* faces, std::size_t capacity) noexcept {
+  OpenSeeFaceDatagram d;
+  if (size > 0 && size % openseeface_face_bytes == 0) d.face_bytes = openseeface_face_bytes;
+  else if (size > 0 && size % openseeface_face_bytes_without_features == 0)
+    d.face_bytes = openseeface_face_bytes_without_features;
+  else {
+    d.status = Status::size_mismatch;
+    return d;
+  }
+  d.faces = size / d.face_bytes;
+  d.decoded = faces == nullptr ? 0 : (d.faces < capacity ? d.faces : capacity);
+  for (std::size_t i = 0; i < d.decoded; ++i) {
+    const unsigned char* p = data + i * d.face_bytes;
+    OpenSeeFaceFace& f = faces[i];
+    f.time = detail::read_le_double(p);
+    f.id = static_cast<std::int32_t>(detail::read_le32(p));
+    p += 4;
+    f.width = detail::read_le_float(p);
+    f.height = detail::read_le_float(p);
+    f.right_eye_open = detail::read_le_float(p);
+    f.left_eye_open = detail::read_le_float(p);
+    f.success = *p++ != 0;
+    f.fit_error = detail::read_le_float(p);
+    detail::read_le_floats(p, f.quaternion);
+    detail::read_le_floats(p, f.euler);
+    detail::read_le_floats(p, f.translation);
+    detail::read_le_floats(p, f.confidence);
+    detail::read_le_floats(p, f.points);
+    detail::read_le_floats(p, f.points_3d);
+    f.has_features = d.face_bytes == openseeface_face_bytes;
+    if (f.has_features) detail::read_le_floats(p, f.features);
+    else f.features.fill(0);
+  }
+  return d;
+}
+
+/// OpenSeeFace's 66-point face onto iBUG 68: point i of iBUG 68 is OpenSeeFace's
+/// `openseeface_ibug68_source[i]`, or, for the inner mouth corners 60 and 64 that OpenSeeFace
+/// does not track (-1), estimated from the outer corner and the inner lips' middle points
+/// (openseeface_inner_corner_estimates). The pupils (OpenSeeFace's 66 and 67) have no iBUG 68
+/// point and are left out.
+inline constexpr std::array<int, 68> openseeface_ibug68_source = [] {
+  std::array<int, 68> s{};
+  for (int i = 0; i < 68; ++i) s[std::size_t(i)] = i < 60 ? i : i < 64 ? i - 1 : i - 2;
+  s[60] = -1;
+  s[64] = -1;
+  return s;
+}();
+
+/// An inner mouth corner (iBUG 68 index) estimated as `corner + share * (mid(a, b) - corner)`:
+/// the outer corner moved towards the middle of the two inner-lip points beside it. The share is
+/// fitted on 708 dlib faces (the shipped tracks and the London photos; docs/data.md).
+struct InnerCornerEstimate {
+  int point, corner, a, b;
+  float share;
+};
+inline constexpr std::array<InnerCornerEstimate, 2> openseeface_inner_corner_estimates{
+    {{60, 48, 61, 67, 0.2f}, {64, 54, 63, 65, 0.2f}}};
+
+/// The face's landmarks in iBUG 68 order, pixels (2 x 68, any writable Eigen expression, e.g.
+/// map_interleaved over a float buffer). Returns non_finite_input (a NaN or an infinity among
+/// the points used) with `out` untouched; a face the tracker lost (`success` false) is for the
+/// caller to treat as lost (LiveTransfer::lost), as its points are stale. Never allocates, never
+/// throws.
+template <typename Derived>
+Status openseeface_to_ibug68(const OpenSeeFaceFace& face, const Eigen::MatrixBase<Derived>& out_) noexcept {
+  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
+  if (out.rows() != 2 || out.cols() != 68) return Status::size_mismatch;
+  for (int i = 0; i < 2 * 66; ++i)
+    if (!netsketch::is_finite(face.points[std::size_t(i)])) return Status::non_finite_input;
+  using T = typename Derived::Scalar;
+  for (int i = 0; i < 68; ++i) {
+    const int s = openseeface_ibug68_source[std::size_t(i)];
+    if (s < 0) continue;
+    out(0, i) = T(face.points[std::size_t(2 * s)]);
+    out(1, i) = T(face.points[std::size_t(2 * s + 1)]);
+  }
+  for (const InnerCornerEstimate& e : openseeface_inner_corner_estimates)
+    for (int r = 0; r < 2; ++r) {
+      const T mid = out(r, e.a) / T(2) + out(r, e.b) / T(2);  // no overflow near the largest float
+      out(r, e.point) = out(r, e.corner) + T(e.share) * (mid - out(r, e.corner));
+    }
+  return Status::ok;
+}
+
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch
