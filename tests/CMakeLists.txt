@@ -139,7 +139,7 @@ if(NETSKETCH_UNITY_TESTS)
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp tools/frame_choice.cpp tools/animate_measures.cpp)
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp io/ict.cpp
-                        io/openseeface.cpp io/pts.cpp
+                        io/openseeface.cpp io/osc.cpp io/pts.cpp
                         io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp
                         io/utf8.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
