@@ -137,7 +137,8 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(pipeline solvers pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/live_transfer.cpp pipeline/performer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
-                        pipeline/sketch.cpp tools/frame_choice.cpp tools/animate_measures.cpp)
+                        pipeline/sketch.cpp pipeline/face_parameters.cpp tools/frame_choice.cpp
+                        tools/animate_measures.cpp)
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp io/ict.cpp
                         io/openseeface.cpp io/osc.cpp io/pts.cpp
                         io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp
