@@ -57,8 +57,10 @@ typedef enum netsketch_status {
   NETSKETCH_INVALID_PARAMETER = 8,     /* a setting outside its domain; a time not advancing */
   NETSKETCH_OVERFLOW = 9,
   NETSKETCH_IMPLAUSIBLE_HEAD_MOTION = 10,
-  NETSKETCH_INVALID_ARGUMENT = 100,    /* set-up: a bad argument or input file (see the message) */
-  NETSKETCH_IO_ERROR = 101,            /* set-up: a file that cannot be opened, read or parsed */
+  NETSKETCH_INVALID_ARGUMENT = 100,    /* set-up: a bad argument, or a --database source that does
+                                          not exist or holds no pair (see the message) */
+  NETSKETCH_IO_ERROR = 101,            /* set-up: a sketch or landmarks file, or a file of a
+                                          database source, that cannot be opened, read or parsed */
   NETSKETCH_OUT_OF_MEMORY = 102,
   NETSKETCH_INTERNAL_ERROR = 103       /* a bug: please report the message */
 } netsketch_status;
@@ -75,8 +77,8 @@ typedef struct netsketch_rig_sources {
   size_t database_count;
   const char* sketch;     /* the target's sketch: a .tem (London) or an .svg */
   const char* landmarks;  /* the sketch's neutral feature points: a .pts of 68 points */
-  /* Level 2's neighbours K and lambda; 0 for both: chosen per component by cross-validation
-   * (netsketch-animate's default, seconds more). */
+  /* Level 2's neighbours K (> 0) and lambda (>= 0), netsketch-animate's --k and --lambda; k 0
+   * (and lambda 0): both chosen per component by cross-validation (its default, seconds more). */
   int k;
   double lambda;
 } netsketch_rig_sources;
@@ -140,7 +142,8 @@ NETSKETCH_C_EXPORT void netsketch_performer_release(netsketch_performer* perform
 /* Per frame, at `time` seconds (increasing): the performer's landmarks to the animated target.
  * The outputs are written on every status but not_initialized, size_mismatch and
  * invalid_parameter: on a lost or refused frame (non-finite, implausible), the last good output
- * held, then eased to the neutral, as netsketch_performer_lost does. */
+ * held, then eased to the neutral, as netsketch_performer_lost does. A NULL input or landmark
+ * output, or a NULL sketch output with a sketch point count above 0, is size_mismatch. */
 NETSKETCH_C_EXPORT netsketch_status netsketch_performer_step(
     netsketch_performer* performer, const float* landmarks_xy, size_t landmarks, double time,
     float* out_landmarks_xy, size_t out_landmarks, float* out_sketch_xy, size_t out_sketch_points);

@@ -16,7 +16,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # (or untyped) build, exceptions on under an engine's -fno-exceptions.
   get_property(netsketch_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
   if(netsketch_multi_config)
-    target_compile_options(netsketch_c_objects PRIVATE $<$<CONFIG:Debug>:-O2 -DNDEBUG>)
+    target_compile_options(netsketch_c_objects PRIVATE "$<$<CONFIG:Debug>:-O2;-DNDEBUG>")
   elseif(NOT CMAKE_BUILD_TYPE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
     target_compile_options(netsketch_c_objects PRIVATE -O2 -DNDEBUG)
   endif()

@@ -157,13 +157,18 @@ netsketch_rig_sources netsketch_rig_sources_default(void) {
 }
 
 netsketch_performer_settings netsketch_performer_settings_default(void) {
-  const netsketch::LiveSettings live;
-  netsketch_performer_settings s;
-  s.smoothing = live.smoothing;
-  s.hold_seconds = live.hold_seconds;
-  s.ease_seconds = live.ease_seconds;
-  s.resume_seconds = live.resume_seconds;
-  return s;
+  // LiveSettings' defaults, read once (its per-region list allocates: never again, never thrown).
+  static const netsketch_performer_settings defaults = []() noexcept {
+    netsketch_performer_settings s{1, 0.25, 0.5, 0.2};
+    try {
+      const netsketch::LiveSettings live;
+      s = {live.smoothing ? 1 : 0, live.hold_seconds, live.ease_seconds, live.resume_seconds};
+    } catch (...) {
+      // Out of memory at the first call: the values above are LiveSettings' defaults too.
+    }
+    return s;
+  }();
+  return defaults;
 }
 
 netsketch_status netsketch_rig_build(const netsketch_rig_sources* sources, netsketch_rig** rig,
@@ -177,9 +182,12 @@ netsketch_status netsketch_rig_build(const netsketch_rig_sources* sources, netsk
       invalid("netsketch_rig_build: sources: expected a sketch and its landmarks file, got NULL");
     if (sources->database_count > 0 && sources->database == nullptr)
       invalid("netsketch_rig_build: sources.database: NULL with a database_count of " + to_string(sources->database_count));
-    if (sources->k < 0 || (sources->k == 0) != (sources->lambda == 0))
-      invalid("netsketch_rig_build: sources: expected k > 0 and lambda > 0 given together, or both 0 "
-              "(cross-validated), got k " + to_string(sources->k) + " and lambda " + to_string(sources->lambda));
+    if (sources->k < 0 || !(sources->lambda >= 0) || (sources->k == 0 && sources->lambda != 0)) {
+      char numbers[96];
+      std::snprintf(numbers, sizeof numbers, "got k %d and lambda %g", sources->k, sources->lambda);
+      invalid(std::string("netsketch_rig_build: sources: expected k > 0 with lambda >= 0, or k 0 and lambda 0 "
+                          "(both cross-validated), ") + numbers);
+    }
     std::vector<std::string> specs;
     for (std::size_t i = 0; i < sources->database_count; ++i) {
       if (sources->database[i] == nullptr) invalid("netsketch_rig_build: sources.database[" + to_string(i) + "]: NULL");

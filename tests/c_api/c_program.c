@@ -130,9 +130,13 @@ int main(int argc, char** argv) {
   check(s == NETSKETCH_IO_ERROR && rig == NULL, "a missing sketch file is an io_error, no rig");
   check(strstr(message, "no_such_sketch.tem") != NULL, "the message names the missing file");
   sources.sketch = sketch;
-  sources.k = 10, sources.lambda = 0;
+  sources.k = 0, sources.lambda = 0.1;
   s = netsketch_rig_build(&sources, &rig, message, sizeof message);
-  check(s == NETSKETCH_INVALID_ARGUMENT && strstr(message, "lambda") != NULL, "k without lambda is refused, named");
+  check(s == NETSKETCH_INVALID_ARGUMENT && strstr(message, "lambda 0.1") != NULL, "lambda without k is refused, named");
+  sources.k = -3;
+  s = netsketch_rig_build(&sources, &rig, message, sizeof message);
+  check(s == NETSKETCH_INVALID_ARGUMENT && strstr(message, "k -3") != NULL, "a negative k is refused, named");
+  sources.k = 10;
   check(netsketch_rig_build(NULL, &rig, message, sizeof message) == NETSKETCH_INVALID_ARGUMENT, "NULL sources refused");
 
   sources.lambda = 0.1;
@@ -186,8 +190,11 @@ int main(int argc, char** argv) {
   /* The performance, smoothed (the default settings); the first rig handle released first: the
      performer keeps the rig. */
   performer = NULL;
+  const size_t before_create = netsketch_test_allocations;
   s = netsketch_performer_create(rig, frames, n, NULL, &performer, message, sizeof message);
   check(s == NETSKETCH_OK, "a smoothed performer");
+  /* The counting's positive control: creating a performer allocates (copies of the rig's parts). */
+  check(!netsketch_test_counting || netsketch_test_allocations > before_create, "malloc is counted");
   netsketch_rig_release(rig);
   rig = NULL;
   double* source_mouth = malloc((size_t)frame_count * sizeof(double));
@@ -219,19 +226,28 @@ int main(int argc, char** argv) {
      0.5 fails any output that does not move with the performer (a neutral held, noise). */
   check(r > 0.5, "the animated mouth opens where the performer's does");
 
-  /* A NaN frame: refused, the last output held. */
+  /* A NaN frame: refused, the last output held (written again: the buffers are poisoned first). */
   memcpy(held, points, 2 * m * sizeof(float));
   float nan_frame[2 * LANDMARKS];
   memcpy(nan_frame, frames, sizeof nan_frame);
   nan_frame[10] = NAN;
   double t = (double)(frame_count + 1) / 25.0;
+  for (size_t i = 0; i < 2 * m; ++i) points[i] = NAN;
   s = netsketch_performer_step(performer, nan_frame, n, t, landmarks, n, points, m);
   check(s == NETSKETCH_NON_FINITE_INPUT, "a NaN frame is refused");
-  check(largest_difference(points, held, 2 * m) == 0.0f, "... and the last output held");
+  check(largest_difference(points, held, 2 * m) == 0.0f, "... and the last output written again, held");
+  for (size_t i = 0; i < 2 * m; ++i) points[i] = NAN;
   s = netsketch_performer_lost(performer, t + 0.04, landmarks, n, points, m);
   check(s == NETSKETCH_OK && largest_difference(points, held, 2 * m) == 0.0f, "a lost face is held at first");
+  /* After the hold (0.25 s) and the ease (0.5 s): the target's neutral. */
+  s = netsketch_performer_lost(performer, t + 1.0, landmarks, n, points, m);
+  check(s == NETSKETCH_OK && largest_difference(points, neutral_sketch, 2 * m) < 1e-3f &&
+            largest_difference(landmarks, neutral_landmarks, 2 * n) < 1e-3f,
+        "a face lost for a second has eased to the neutral");
+  check(largest_difference(held, neutral_sketch, 2 * m) > 1.0f, "(the held frame was not the neutral)");
 
   /* Sizes, NULLs, time. */
+  t += 1.0;
   check(netsketch_performer_step(performer, frames, n - 1, t + 1, landmarks, n, points, m) == NETSKETCH_SIZE_MISMATCH,
         "a frame of 67 points");
   check(netsketch_performer_step(performer, frames, n, t + 1, landmarks, n, points, m - 1) == NETSKETCH_SIZE_MISMATCH,

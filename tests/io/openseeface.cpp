@@ -58,6 +58,21 @@ void add_face(Datagram& d, float seed, const std::vector<float>& points, bool fe
     for (int i = 0; i < 14; ++i) d.f32(float(i) / 14 + seed);
 }
 
+// Where OpenSeeFace sends iBUG 68 point i (not 60 or 64), from its own numbering, not from the
+// library's table: tracker.py's FeatureExtractor takes the mouth corners as 58 and 62
+// (mouth_wide = |p58 - p62|) and the inner lips as 59-61 and 63-65 (mouth_open), and its mean
+// face face_3d lists the upper outer lip 48-52 (from the right corner's side to the left's) and
+// the lower outer lip 53-57 (from the left corner's side back), as iBUG 49-53 and 55-59 run.
+int osf_index_of(int ibug) {
+  if (ibug < 48) return ibug;
+  if (ibug == 48) return 58;
+  if (ibug <= 53) return 48 + (ibug - 49);
+  if (ibug == 54) return 62;
+  if (ibug <= 59) return 53 + (ibug - 55);
+  if (ibug <= 63) return 59 + (ibug - 61);
+  return 63 + (ibug - 65);
+}
+
 std::vector<float> numbered_points(float seed) {
   std::vector<float> p;
   for (int i = 0; i < 68; ++i) p.push_back(1000 + float(i) + seed), p.push_back(2000 + float(i) + seed);
@@ -169,11 +184,11 @@ TEST_CASE("openseeface: onto iBUG 68, the inner mouth corners estimated; a NaN r
   REQUIRE(netsketch::decode_openseeface(d.bytes.data(), d.bytes.size(), &f, 1).status == netsketch::Status::ok);
   Eigen::Matrix2Xd ibug(2, 68);
   REQUIRE(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::ok);
-  // OpenSeeFace point j sits at (1000 + j, 2000 + j): iBUG 0-59 are its 0-59, iBUG 61-63 its
-  // 60-62, iBUG 65-67 its 63-65; its 66 and 67 (the pupils) are left out.
+  // OpenSeeFace point j sits at (1000 + j, 2000 + j); each iBUG point must come from the
+  // OpenSeeFace point of the same place (osf_index_of, from OpenSeeFace's own numbering).
   for (int i = 0; i < 68; ++i) {
     if (i == 60 || i == 64) continue;
-    const int j = i < 60 ? i : i < 64 ? i - 1 : i - 2;
+    const int j = osf_index_of(i);
     CAPTURE(i);
     CHECK(ibug(0, i) == 1000 + j);
     CHECK(ibug(1, i) == 2000 + j);
@@ -193,8 +208,35 @@ TEST_CASE("openseeface: onto iBUG 68, the inner mouth corners estimated; a NaN r
   CHECK(ibug == kept);
 }
 
+TEST_CASE("openseeface: the numbering's own invariants, on a face laid out in its order") {
+  // Independently of the table: in OpenSeeFace's order 58 and 62 are the mouth's extremes and
+  // 48-52 lie above 53-57; mapped, iBUG's 48 and 54 must be the extremes and 49-53 above 55-59.
+  const netsketch::Track<double> track =
+      netsketch::read_track(netsketch_test::require_data("tracks/pyfeat_man.lm68.txt"));
+  const Eigen::Matrix2Xd face = track.shape(0);
+  std::vector<float> points(2 * 68);
+  for (int i = 0; i < 68; ++i)
+    if (i != 60 && i != 64)
+      for (int r = 0; r < 2; ++r) points[std::size_t(2 * osf_index_of(i) + r)] = float(face(r, i));
+  const auto x = [&](int j) { return points[std::size_t(2 * j)]; };
+  const auto y = [&](int j) { return points[std::size_t(2 * j + 1)]; };
+  for (int j = 48; j <= 57; ++j) CHECK((x(58) < x(j) && x(j) < x(62)));  // corners 58 (image left), 62
+  for (int j = 48; j <= 52; ++j) CHECK(y(j) < y(53 + (52 - j)));        // upper over lower outer lip
+  Datagram d;
+  add_face(d, 0, points);
+  netsketch::OpenSeeFaceFace f;
+  REQUIRE(netsketch::decode_openseeface(d.bytes.data(), d.bytes.size(), &f, 1).status == netsketch::Status::ok);
+  Eigen::Matrix2Xd ibug(2, 68);
+  REQUIRE(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::ok);
+  for (int i = 49; i <= 59; ++i)
+    if (i != 54) CHECK((ibug(0, 48) < ibug(0, i) && ibug(0, i) < ibug(0, 54)));
+  for (int i = 49; i <= 53; ++i) CHECK(ibug(1, i) < ibug(1, 108 - i));  // 49 over 59, ..., 53 over 55
+  CHECK(ibug(1, 62) < ibug(1, 66));
+}
+
 TEST_CASE("openseeface: the inner mouth corner estimate on the shipped dlib tracks") {
-  // Each dlib frame sent as OpenSeeFace would send it (no 60 and 64; two pupils), mapped back:
+  // Each dlib frame sent as OpenSeeFace would send it (its order, no 60 and 64; two pupils),
+  // mapped back:
   // every tracked point exact; the two estimated corners near dlib's own, much nearer than the
   // outer corner they start from.
   double estimate_error = 0, corner_error = 0;
@@ -203,10 +245,15 @@ TEST_CASE("openseeface: the inner mouth corner estimate on the shipped dlib trac
     const netsketch::Track<double> track = netsketch::read_track(netsketch_test::require_data(name));
     for (Eigen::Index t = 0; t < track.size(); ++t) {
       const Eigen::Matrix2Xd face = track.shape(t);
-      std::vector<float> points;
-      for (int i = 0; i < 68; ++i)
-        if (i != 60 && i != 64) points.push_back(float(face(0, i))), points.push_back(float(face(1, i)));
-      for (int pupil : {38, 43}) points.push_back(float(face(0, pupil))), points.push_back(float(face(1, pupil)));
+      std::vector<float> points(2 * 68);
+      for (int i = 0; i < 68; ++i) {
+        if (i == 60 || i == 64) continue;
+        points[std::size_t(2 * osf_index_of(i))] = float(face(0, i));
+        points[std::size_t(2 * osf_index_of(i) + 1)] = float(face(1, i));
+      }
+      for (int k = 0; k < 2; ++k)  // the pupils, OpenSeeFace's 66 (right) and 67 (left)
+        for (int r = 0; r < 2; ++r)
+          points[std::size_t(2 * (66 + k) + r)] = float((face(r, k ? 43 : 37) + face(r, k ? 46 : 40)) / 2);
       Datagram d;
       add_face(d, 0, points);
       netsketch::OpenSeeFaceFace f;

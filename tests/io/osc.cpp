@@ -114,8 +114,16 @@ TEST_CASE("vmc: one bundle of Blend/Val per shape, then Blend/Apply") {
   w.clear();
   CHECK(netsketch::write_vmc_blendshapes(w, two, nan, 2) == netsketch::Status::invalid_parameter);
   CHECK(w.size() == 0);
-  unsigned char small[60];
-  netsketch::OscWriter full(small, sizeof small);
+  // The size it takes, exactly: a buffer of that size holds it, one byte less refuses it whole.
+  CHECK(netsketch::vmc_blendshapes_size(names, 1) == expected.size());
   const float fine[] = {0.5f, 0.25f};
+  const std::size_t need = netsketch::vmc_blendshapes_size(two, 2);
+  std::vector<unsigned char> exact(need);
+  netsketch::OscWriter fits(exact.data(), exact.size());
+  CHECK(netsketch::write_vmc_blendshapes(fits, two, fine, 2) == netsketch::Status::ok);
+  CHECK(fits.size() == need);
+  netsketch::OscWriter full(exact.data(), need - 1);
   CHECK(netsketch::write_vmc_blendshapes(full, two, fine, 2) == netsketch::Status::overflow);
+  CHECK(full.size() == 0);
+  CHECK(full.status() == netsketch::Status::ok);  // nothing was tried: the writer is still usable
 }

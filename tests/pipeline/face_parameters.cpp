@@ -75,10 +75,8 @@ TEST_CASE("face_parameters: each motion moves its own parameters") {
     CHECK(grown == doctest::Approx(0.1).epsilon(1e-3));
     CHECK(p.mouth_open_y == doctest::Approx(grown / 0.2).epsilon(1e-6));
     CHECK(p.jaw_open == p.mouth_open_y);
-    check_others_at_rest(p, {&P::mouth_open_y, &P::jaw_open, &P::mouth_form, &P::mouth_smile_left,
-                             &P::mouth_smile_right});
-    // The inner lips' middle moved down by half as much: the corners are a little higher over it.
-    CHECK(p.mouth_form == doctest::Approx(0.05 / 0.08).epsilon(1e-6));
+    // An open jaw is not a smile: the corners are measured from the nose's base, not the lips.
+    check_others_at_rest(p, {&P::mouth_open_y, &P::jaw_open});
   }
   {  // The right eye's upper lid down onto the lower one: closed.
     Eigen::Matrix2Xd f = neutral;
@@ -86,7 +84,8 @@ TEST_CASE("face_parameters: each motion moves its own parameters") {
     REQUIRE(params.measure(f, p) == netsketch::Status::ok);
     CHECK(p.eye_r_open == 0);
     CHECK(p.eye_blink_right == 1);
-    check_others_at_rest(p, {&P::eye_r_open, &P::eye_blink_right, &P::brow_r_y, &P::brow_down_right});
+    // A blink is not a raised brow: the brows are measured from the eye corners, not the lids.
+    check_others_at_rest(p, {&P::eye_r_open, &P::eye_blink_right});
   }
   {  // The left brow up by 0.04 IOD: half raised; lowered as much: half down.
     Eigen::Matrix2Xd f = neutral;

@@ -15,8 +15,12 @@
 /// and as many faces as the tracker sees, back to back, in one datagram. A point is written as
 /// "y, x" of the tracker's own (row, column) convention, so the pair is the image's horizontal
 /// coordinate first: (x, y) in pixels, as everywhere else here. The 68 points are OpenSeeFace's
-/// 66-point face (iBUG 68 without the inner mouth corners 60 and 64) and then the right and left
-/// pupils.
+/// 66-point face, then the right and left pupils. The 66 are iBUG 68 without the inner mouth
+/// corners 60 and 64, but the mouth in its own order (tracker.py's mean face `face_3d` and its
+/// features: 58 and 62 are the mouth corners, `mouth_wide` = |p58 - p62|; `mouth_open` compares
+/// 59-61 with 63-65): 0-47 as iBUG, then the upper outer lip 48-52 (iBUG 49-53), the lower
+/// outer lip 53-57 (iBUG 55-59), the right corner 58 (iBUG 48), the upper inner lip 59-61
+/// (iBUG 61-63), the left corner 62 (iBUG 54) and the lower inner lip 63-65 (iBUG 65-67).
 ///
 /// Decoding never allocates and never throws (a live receiver calls it per datagram).
 #pragma once
@@ -144,9 +148,15 @@ inline OpenSeeFaceDatagram decode_openseeface(const unsigned char* data, std::si
 /// point and are left out.
 inline constexpr std::array<int, 68> openseeface_ibug68_source = [] {
   std::array<int, 68> s{};
-  for (int i = 0; i < 68; ++i) s[std::size_t(i)] = i < 60 ? i : i < 64 ? i - 1 : i - 2;
-  s[60] = -1;
-  s[64] = -1;
+  for (int i = 0; i < 48; ++i) s[std::size_t(i)] = i;
+  s[48] = 58;                                               // the right mouth corner
+  for (int i = 49; i <= 53; ++i) s[std::size_t(i)] = i - 1;  // the upper outer lip: 48-52
+  s[54] = 62;                                               // the left mouth corner
+  for (int i = 55; i <= 59; ++i) s[std::size_t(i)] = i - 2;  // the lower outer lip: 53-57
+  s[60] = -1;                                               // estimated
+  for (int i = 61; i <= 63; ++i) s[std::size_t(i)] = i - 2;  // the upper inner lip: 59-61
+  s[64] = -1;                                               // estimated
+  for (int i = 65; i <= 67; ++i) s[std::size_t(i)] = i - 2;  // the lower inner lip: 63-65
   return s;
 }();
 

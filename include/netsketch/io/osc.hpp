@@ -71,6 +71,9 @@ class OscWriter {
   /// a NUL, end_bundle() without begin_bundle(), nesting beyond 8).
   Status status() const noexcept { return status_; }
   bool complete() const noexcept { return status_ == Status::ok && depth_ == 0; }
+  /// The bytes left in the buffer, and the bundles open (an element in one takes 4 more bytes).
+  std::size_t remaining() const noexcept { return capacity_ - size_; }
+  std::size_t open_bundles() const noexcept { return depth_; }
   /// Empties the buffer for the next datagram.
   void clear() noexcept { size_ = 0, depth_ = 0, status_ = Status::ok; }
 

@@ -51,6 +51,10 @@ inline constexpr std::array<std::string_view, 17> face_parameter_names{
     "mouthSmileRight", "browInnerUp", "browDownLeft", "browDownRight", "eyeBlinkLeft",
     "eyeBlinkRight"};
 
+/// Where the ARKit names start in face_parameter_names (the Live2D ones come first; their angles
+/// are degrees, the rest 0..1 or -1..1).
+inline constexpr std::size_t first_arkit_parameter = 9;
+
 /// The parameters as values, in face_parameter_names' order.
 inline std::array<float, 17> to_values(const FaceParameters& p) noexcept {
   return {p.angle_x, p.angle_y, p.angle_z, p.eye_l_open, p.eye_r_open, p.brow_l_y, p.brow_r_y,
@@ -63,8 +67,8 @@ inline std::array<float, 17> to_values(const FaceParameters& p) noexcept {
 /// "Parameters out", has the figures).
 struct FaceParameterScales {
   double mouth_open = 0.2;   ///< inner lips' gap |p62 - p66| grown by this: MouthOpenY, jawOpen 1
-  double corner_lift = 0.08; ///< a mouth corner risen by this over the inner lips' middle: a smile of 1
-  double brow_raise = 0.08;  ///< a brow's middle (19, 24) risen over its upper lid (37, 44): BrowY 1
+  double corner_lift = 0.08; ///< a mouth corner risen by this towards the nose's base (33): a smile of 1
+  double brow_raise = 0.08;  ///< a brow's middle (19, 24) risen over its eye's corners: BrowY 1
   double nose_depth = 0.4;   ///< the nose tip's depth in front of the eye corners (for the angles)
 };
 
@@ -133,10 +137,10 @@ class FaceParameterizer {
     double roll = 0;                 // the eye line's angle, degrees (image y down: clockwise +)
     double nose_x = 0, nose_y = 0;   // the nose tip (30) from the eye corners' midpoint
     double eye_l = 0, eye_r = 0;     // each eye's lid gap
-    double brow_l = 0, brow_r = 0;   // each brow's middle over its upper lid, + up
+    double brow_l = 0, brow_r = 0;   // each brow's middle over its eye corners, + up
     double inner_brows = 0;          // the inner brow ends (21, 22) over the inner eye corners, + up
     double mouth_open = 0;           // |p62 - p66|
-    double lift_l = 0, lift_r = 0;   // each mouth corner over the inner lips' middle, + up
+    double lift_l = 0, lift_r = 0;   // each mouth corner over the nose's base, + up
   };
 
   template <typename D>
@@ -158,13 +162,15 @@ class FaceParameterizer {
     m.nose_y = (p(30) - eyes).dot(down) / iod;
     m.eye_r = ((p(37) - p(41)).norm() + (p(38) - p(40)).norm()) / 2 / iod;
     m.eye_l = ((p(43) - p(47)).norm() + (p(44) - p(46)).norm()) / 2 / iod;
-    m.brow_r = height(19) - height(37);
-    m.brow_l = height(24) - height(44);
+    // Over the eye corners, which neither a blink nor a squint moves (the lids would).
+    m.brow_r = height(19) - (height(36) + height(39)) / 2;
+    m.brow_l = height(24) - (height(42) + height(45)) / 2;
     m.inner_brows = (height(21) + height(22)) / 2 - (height(39) + height(42)) / 2;
     m.mouth_open = (p(62) - p(66)).norm() / iod;
-    const double lips = (height(62) + height(66)) / 2;
-    m.lift_r = height(48) - lips;
-    m.lift_l = height(54) - lips;
+    // Over the nose's base (33), which the jaw does not move (the lower lip would: an open
+    // mouth is not a smile).
+    m.lift_r = height(48) - height(33);
+    m.lift_l = height(54) - height(33);
     return Status::ok;
   }
 
