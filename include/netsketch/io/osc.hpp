@@ -107,7 +107,7 @@ class OscWriter {
     }
     const std::size_t padded = (s.size() / 4 + 1) * 4;  // at least one NUL
     if (!room_(padded)) return false;
-    std::memcpy(data_ + size_, s.data(), s.size());
+    if (!s.empty()) std::memcpy(data_ + size_, s.data(), s.size());  // an empty view's data() may be null
     std::memset(data_ + size_ + s.size(), 0, padded - s.size());
     size_ += padded;
     return true;
