@@ -79,6 +79,30 @@ std::vector<float> numbered_points(float seed) {
   return p;
 }
 
+// A dlib (iBUG 68) face as OpenSeeFace sends it: its order, no 60 and 64, the pupils (its 66,
+// right, and 67, left) at the middles of the lids.
+std::vector<float> as_openseeface(const Eigen::Matrix2Xd& face) {
+  std::vector<float> points(2 * 68);
+  for (int i = 0; i < 68; ++i)
+    if (i != 60 && i != 64)
+      for (int r = 0; r < 2; ++r) points[std::size_t(2 * osf_index_of(i) + r)] = float(face(r, i));
+  for (int k = 0; k < 2; ++k)
+    for (int r = 0; r < 2; ++r)
+      points[std::size_t(2 * (66 + k) + r)] = float((face(r, k ? 43 : 37) + face(r, k ? 46 : 40)) / 2);
+  return points;
+}
+
+// Those points through a datagram, decoded and mapped onto iBUG 68.
+Eigen::Matrix2Xd through_datagram(const std::vector<float>& points) {
+  Datagram d;
+  add_face(d, 0, points);
+  netsketch::OpenSeeFaceFace f;
+  REQUIRE(netsketch::decode_openseeface(d.bytes.data(), d.bytes.size(), &f, 1).status == netsketch::Status::ok);
+  Eigen::Matrix2Xd ibug(2, 68);
+  REQUIRE(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::ok);
+  return ibug;
+}
+
 }  // namespace
 
 TEST_CASE("openseeface: two faces of a datagram decode field by field") {
@@ -213,21 +237,12 @@ TEST_CASE("openseeface: the numbering's own invariants, on a face laid out in it
   // 48-52 lie above 53-57; mapped, iBUG's 48 and 54 must be the extremes and 49-53 above 55-59.
   const netsketch::Track<double> track =
       netsketch::read_track(netsketch_test::require_data("tracks/pyfeat_man.lm68.txt"));
-  const Eigen::Matrix2Xd face = track.shape(0);
-  std::vector<float> points(2 * 68);
-  for (int i = 0; i < 68; ++i)
-    if (i != 60 && i != 64)
-      for (int r = 0; r < 2; ++r) points[std::size_t(2 * osf_index_of(i) + r)] = float(face(r, i));
+  const std::vector<float> points = as_openseeface(track.shape(0));
   const auto x = [&](int j) { return points[std::size_t(2 * j)]; };
   const auto y = [&](int j) { return points[std::size_t(2 * j + 1)]; };
   for (int j = 48; j <= 57; ++j) CHECK((x(58) < x(j) && x(j) < x(62)));  // corners 58 (image left), 62
   for (int j = 48; j <= 52; ++j) CHECK(y(j) < y(53 + (52 - j)));        // upper over lower outer lip
-  Datagram d;
-  add_face(d, 0, points);
-  netsketch::OpenSeeFaceFace f;
-  REQUIRE(netsketch::decode_openseeface(d.bytes.data(), d.bytes.size(), &f, 1).status == netsketch::Status::ok);
-  Eigen::Matrix2Xd ibug(2, 68);
-  REQUIRE(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::ok);
+  const Eigen::Matrix2Xd ibug = through_datagram(points);
   for (int i = 49; i <= 59; ++i)
     if (i != 54) CHECK((ibug(0, 48) < ibug(0, i) && ibug(0, i) < ibug(0, 54)));
   for (int i = 49; i <= 53; ++i) CHECK(ibug(1, i) < ibug(1, 108 - i));  // 49 over 59, ..., 53 over 55
@@ -235,9 +250,7 @@ TEST_CASE("openseeface: the numbering's own invariants, on a face laid out in it
 }
 
 TEST_CASE("openseeface: the inner mouth corner estimate on the shipped dlib tracks") {
-  // Each dlib frame sent as OpenSeeFace would send it (its order, no 60 and 64; two pupils),
-  // mapped back:
-  // every tracked point exact; the two estimated corners near dlib's own, much nearer than the
+  // Each dlib frame sent as OpenSeeFace would send it, mapped back: every tracked point exact; the two estimated corners near dlib's own, much nearer than the
   // outer corner they start from.
   double estimate_error = 0, corner_error = 0;
   long frames = 0;
@@ -245,21 +258,7 @@ TEST_CASE("openseeface: the inner mouth corner estimate on the shipped dlib trac
     const netsketch::Track<double> track = netsketch::read_track(netsketch_test::require_data(name));
     for (Eigen::Index t = 0; t < track.size(); ++t) {
       const Eigen::Matrix2Xd face = track.shape(t);
-      std::vector<float> points(2 * 68);
-      for (int i = 0; i < 68; ++i) {
-        if (i == 60 || i == 64) continue;
-        points[std::size_t(2 * osf_index_of(i))] = float(face(0, i));
-        points[std::size_t(2 * osf_index_of(i) + 1)] = float(face(1, i));
-      }
-      for (int k = 0; k < 2; ++k)  // the pupils, OpenSeeFace's 66 (right) and 67 (left)
-        for (int r = 0; r < 2; ++r)
-          points[std::size_t(2 * (66 + k) + r)] = float((face(r, k ? 43 : 37) + face(r, k ? 46 : 40)) / 2);
-      Datagram d;
-      add_face(d, 0, points);
-      netsketch::OpenSeeFaceFace f;
-      REQUIRE(netsketch::decode_openseeface(d.bytes.data(), d.bytes.size(), &f, 1).status == netsketch::Status::ok);
-      Eigen::Matrix2Xd back(2, 68);
-      REQUIRE(netsketch::openseeface_to_ibug68(f, back) == netsketch::Status::ok);
+      const Eigen::Matrix2Xd back = through_datagram(as_openseeface(face));
       const double iod = (face.col(45) - face.col(36)).norm();
       for (int i = 0; i < 68; ++i)
         if (i != 60 && i != 64) REQUIRE((back.col(i) - face.col(i)).norm() < 1e-3);  // float rounding
