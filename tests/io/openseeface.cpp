@@ -8,6 +8,7 @@
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -191,7 +192,7 @@ TEST_CASE("openseeface: an older tracker's 1729-byte faces; wrong sizes refused,
                            std::size_t(1785 + 1729), std::size_t(1728)}) {
     CAPTURE(size);
     std::vector<unsigned char> bytes(size, 0);
-    std::memcpy(bytes.data(), d.bytes.data(), std::min(size, d.bytes.size()));
+    if (size > 0) std::memcpy(bytes.data(), d.bytes.data(), std::min(size, d.bytes.size()));  // data() of an empty vector may be null
     netsketch::OpenSeeFaceFace f;
     f.id = -99;
     const auto bad = netsketch::decode_openseeface(bytes.data(), bytes.size(), &f, 1);
