@@ -68,7 +68,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // needed, and rounding is monotonic.
   settings.identity_scale = 0.0;
   if (!settings.recipes.empty()) {
-    const auto generic = netsketch::generate_ict_pairs(model, 1, size, settings);
+    // The generic face is not one of the random identities above: it may be the one that
+    // projects beyond the pixel limit (netsketch::max_coordinate), a refusal like any other.
+    std::vector<netsketch::ExamplePair<>> generic;
+    try {
+      generic = netsketch::generate_ict_pairs(model, 1, size, settings);
+    } catch (const netsketch::invalid_argument&) {
+      return 0;
+    }
     NETSKETCH_FUZZ_CHECK(generic.front().neutral(0, 36) <= generic.front().neutral(0, 45));
   }
   return 0;
