@@ -121,7 +121,8 @@ if(NETSKETCH_UNITY_TESTS)
     set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   endfunction()
   # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET, the
-  # QP and the readers, "geometry" the shape models, splines, curves and alignment.
+  # QP, the curves and the data readers, "geometry" the shape models, splines, alignment and the
+  # sketch, SVG and track readers.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp)
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
@@ -139,10 +140,11 @@ if(NETSKETCH_UNITY_TESTS)
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp pipeline/face_parameters.cpp tools/frame_choice.cpp
                         tools/animate_measures.cpp)
-  netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp io/ict.cpp
-                        io/openseeface.cpp io/osc.cpp io/pts.cpp
-                        io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp io/track.cpp
-                        io/utf8.cpp)
+  # The readers in two groups, one per half: all in one half made it the longer by 150 s.
+  netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp
+                        io/ict.cpp io/openseeface.cpp io/osc.cpp io/pts.cpp)
+  netsketch_unity_group(io_sketch geometry io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp
+                        io/track.cpp io/utf8.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
   # without the precompiled header, stays apart).
   netsketch_unity_group(no_malloc_cases no_malloc_cases no_malloc/core.cpp no_malloc/net.cpp
