@@ -42,7 +42,7 @@ extern "C" {
 
 /* The interface's version: a program built against one version refuses a library of another
  * (compare netsketch_c_api_version() with NETSKETCH_C_API_VERSION at start-up). */
-#define NETSKETCH_C_API_VERSION 1
+#define NETSKETCH_C_API_VERSION 2  /* 2: netsketch_rig_load */
 
 /* The values 0-10 are netsketch::Status's (status.hpp); the set-up calls add 100-103. */
 typedef enum netsketch_status {
@@ -114,6 +114,14 @@ NETSKETCH_C_EXPORT netsketch_performer_settings netsketch_performer_settings_def
 NETSKETCH_C_EXPORT netsketch_status netsketch_rig_build(const netsketch_rig_sources* sources,
                                                         netsketch_rig** rig, char* message,
                                                         size_t message_size);
+/* Loads a rig file netsketch-bake wrote (--method follow --levels 1,2,3 --deformation offset,
+ * the composition this interface runs): no database files, no cross-validation, a few
+ * milliseconds. A file that is not a rig, truncated, damaged, of another byte order or format
+ * version, or baked for another composition is refused with NETSKETCH_INVALID_ARGUMENT (or
+ * NETSKETCH_IO_ERROR when it cannot be read) and a message naming the byte and what was
+ * expected; *rig stays NULL then. */
+NETSKETCH_C_EXPORT netsketch_status netsketch_rig_load(const char* path, netsketch_rig** rig,
+                                                       char* message, size_t message_size);
 /* Releases the caller's reference; performers keep theirs. NULL is accepted. */
 NETSKETCH_C_EXPORT void netsketch_rig_release(netsketch_rig* rig);
 

@@ -10,6 +10,7 @@
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/example_database_sources.hpp>
+#include <netsketch/io/rig_file.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
@@ -19,6 +20,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <new>
 #include <string>
@@ -82,11 +84,6 @@ netsketch_status guarded(char* message, std::size_t size, F&& call) noexcept {
 
 [[noreturn]] void invalid(const std::string& what) { throw std::invalid_argument(what); }
 
-netsketch::Sketch<double> read_sketch(const std::filesystem::path& sketch, const std::filesystem::path& landmarks) {
-  return sketch.extension() == ".tem" ? netsketch::read_sketch_tem<double>(sketch, landmarks)
-                                      : netsketch::read_sketch_svg<double>(sketch, landmarks);
-}
-
 netsketch_stroke_range to_c(const netsketch::StrokeRange& r) noexcept {
   netsketch_stroke_range c;
   c.first = long(r.first);
@@ -112,6 +109,17 @@ struct netsketch_performer {
 };
 
 namespace {
+
+// The rig built from its inputs, with what the C interface hands out about it. Throws.
+std::unique_ptr<netsketch_rig> make_rig(const netsketch::RigInputs<double>& in, const netsketch::TransferSettings& settings,
+                                        const netsketch::Sketch<double>& sketch) {
+  auto built = std::make_unique<netsketch_rig>();
+  built->rig = std::make_shared<const Rig>(in, settings);
+  for (const netsketch::StrokeRange& r : sketch.stroke_ranges()) built->ranges.push_back(to_c(r));
+  built->neutral_landmarks = sketch.landmarks;
+  built->neutral_sketch = in.sketch_points;
+  return built;
+}
 
 // Every output a call writes, sized against the rig's; NULL with a size of 0 is "none".
 bool outputs_fit(const netsketch_performer& p, const float* landmarks, std::size_t landmark_count,
@@ -194,7 +202,7 @@ netsketch_status netsketch_rig_build(const netsketch_rig_sources* sources, netsk
       specs.emplace_back(sources->database[i]);
     }
     const netsketch::ExampleDatabase<double> db = netsketch::read_example_database<double>(specs);
-    const netsketch::Sketch<double> sketch = read_sketch(sources->sketch, sources->landmarks);
+    const netsketch::Sketch<double> sketch = netsketch::read_sketch<double>(sources->sketch, sources->landmarks);
     netsketch::RigInputs<double> in;
     in.database = &db;
     in.target_neutral = sketch.landmarks;
@@ -205,12 +213,31 @@ netsketch_status netsketch_rig_build(const netsketch_rig_sources* sources, netsk
       settings.component.k = sources->k;
       settings.component.lambda = sources->lambda;
     }
-    auto built = std::make_unique<netsketch_rig>();
-    built->rig = std::make_shared<const Rig>(in, settings);
-    for (const netsketch::StrokeRange& r : sketch.stroke_ranges()) built->ranges.push_back(to_c(r));
-    built->neutral_landmarks = sketch.landmarks;
-    built->neutral_sketch = in.sketch_points;
-    *rig = built.release();
+    *rig = make_rig(in, settings, sketch).release();
+    return NETSKETCH_OK;
+  });
+}
+
+netsketch_status netsketch_rig_load(const char* path, netsketch_rig** rig, char* message, size_t message_size) {
+  return guarded(message, message_size, [&] {
+    if (rig == nullptr) invalid("netsketch_rig_load: rig: expected a place for the rig, got NULL");
+    *rig = nullptr;
+    if (path == nullptr) invalid("netsketch_rig_load: path: expected a rig file, got NULL");
+    if (!std::ifstream(path, std::ios::binary)) {
+      write_message(message, message_size, (std::string("rig file ") + path + ": cannot open for reading").c_str());
+      return NETSKETCH_IO_ERROR;
+    }
+    netsketch::BakedRig baked;
+    std::string why;
+    if (netsketch::read_rig_file(path, baked, why) != netsketch::Status::ok) {
+      write_message(message, message_size, why.c_str());
+      return NETSKETCH_INVALID_ARGUMENT;
+    }
+    if (baked.method != "follow" || baked.levels != "1,2,3" || baked.deformation != "offset")
+      invalid(std::string("netsketch_rig_load: ") + path + ": baked with --method " + baked.method + " --levels " +
+              baked.levels + " --deformation " + baked.deformation +
+              "; this interface runs --method follow --levels 1,2,3 --deformation offset (bake it so)");
+    *rig = make_rig(netsketch::rig_inputs(baked), baked.settings, baked.sketch).release();
     return NETSKETCH_OK;
   });
 }

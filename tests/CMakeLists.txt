@@ -139,7 +139,7 @@ if(NETSKETCH_UNITY_TESTS)
                         pipeline/live_transfer.cpp pipeline/performer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
                         pipeline/sketch.cpp pipeline/face_parameters.cpp tools/frame_choice.cpp
-                        tools/animate_measures.cpp)
+                        tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp
                         io/ict.cpp io/openseeface.cpp io/osc.cpp io/pts.cpp)

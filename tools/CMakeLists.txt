@@ -6,6 +6,12 @@ target_link_libraries(netsketch-animate PRIVATE netsketch::netsketch Threads::Th
 target_compile_definitions(netsketch-animate PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
 netsketch_warnings(netsketch-animate)
 
+# netsketch-bake: a rig prepared offline into one file (netsketch-animate --rig, netsketch_rig_load).
+add_executable(netsketch-bake bake/main.cpp)
+target_link_libraries(netsketch-bake PRIVATE netsketch::netsketch Threads::Threads)
+target_compile_definitions(netsketch-bake PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
+netsketch_warnings(netsketch-bake)
+
 # netsketch-eval (the paper's model experiments).
 add_executable(netsketch-eval eval/main.cpp)
 target_link_libraries(netsketch-eval PRIVATE netsketch::netsketch Threads::Threads)

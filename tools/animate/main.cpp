@@ -8,10 +8,12 @@
 #include "frame_choice.hpp"
 #include "measures.hpp"
 #include "outputs.hpp"
+#include "rig_options.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/example_pairs.hpp>
 #include <netsketch/io/pts.hpp>
+#include <netsketch/io/rig_file.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
@@ -30,6 +32,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <new>
 #include <mutex>
 #include <optional>
@@ -60,6 +63,11 @@ const char* usage =
     "    [--k auto|N] [--lambda auto|L] [--unexplained-motion U,NAME=U,...] [--gain NAME=G,...]\n"
     "    [--reapply-head-motion 0|1] [--sketch-smoothing ETA] [--smoothing 0|1] [--fps F]\n"
     "    [--max-frames N] [--data DIR]\n"
+    "netsketch-animate --track FILE --rig RIG --out DIR [the performer's options above]\n"
+    "  --rig RIG: a rig netsketch-bake wrote (the sketch, the database and every option that\n"
+    "  makes the rig: --database, --data, --method, --levels, --deformation, --k, --lambda,\n"
+    "  --unexplained-motion, --gain, --reapply-head-motion, --sketch-smoothing, which are then\n"
+    "  refused); it animates as the options it was baked with do, with no database files.\n"
     "  SRC: a pair directory or an ICT model file with options (see netsketch-eval; identities 1\n"
     "  to 100000); default the London pairs plus 40 ICT identities x the six basic expressions.\n"
     "  --method: follow (the default: level 1 carries the performer's displacement from the\n"
@@ -179,16 +187,14 @@ struct Request {
   std::vector<fs::path> tracks;
   std::vector<std::pair<fs::path, fs::path>> sketches;  // a sketch and its landmarks
   fs::path out;
-  std::vector<std::string> sources;  // --database
+  animate::RigOptions rig;  // the database, --method, --levels, their settings (or the rig file's)
+  fs::path rig_file;         // --rig; empty: the rig is prepared from the options
+  std::shared_ptr<const netsketch::BakedRig> baked;  // --rig's contents
   std::optional<FrameIndex> neutral;  // --neutral-frame N; none: chosen
   bool database_neutral = false;      // --neutral-frame database (else auto: the rest pose)
-  std::string method;                 // --method follow|paper
   std::vector<std::pair<std::string, FrameIndex>> known;  // --expression-frames LABEL=N
-  std::string levels, deformation;
-  netsketch::TransferSettings settings;
   netsketch::LiveSettings live;  // --smoothing; a lost face is held, then eased to the neutral
   double fps = 25;               // --fps: a frame's time is its number / fps
-  bool fixed_k = false;  // --k N --lambda L (else level 2 selects them)
   long max_frames = 0;   // 0: every track line
   std::string frame_svgs;
   long frame_step = 1;
@@ -337,7 +343,7 @@ netsketch::SvgDocument measures_plot(const animate::Timeline& timeline, const Jo
   }
   const std::string every = timeline.stride() > 1 ? formatted(", every %ld frames", timeline.stride()) : "";
   return tools::stacked_plot(
-      job.performance->path.filename().string() + " -> " + job.sketch_path.filename().string() + " (--method " + r.method +
+      job.performance->path.filename().string() + " -> " + job.sketch_path.filename().string() + " (--method " + r.rig.method +
           "): change from each face's neutral" + every,
       "track frame",
       {{"mouth opening (eye distances)", {source_open, target_open}},
@@ -375,11 +381,11 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   const auto start = Clock::now();
   netsketch::LiveTransfer<Transfer> transfer;
   try {
-    transfer.prepare(job.inputs, r.settings, r.live);
+    transfer.prepare(job.inputs, r.rig.settings, r.live);
   } catch (const netsketch::invalid_argument& e) {
     // The target's landmarks are the user's file: name it.
     if (std::string(e.what()).rfind("target neutral:", 0) == 0)
-      throw std::invalid_argument("--landmarks " + job.landmarks_path.string() + ": " + e.what());
+      throw std::invalid_argument((r.baked ? "--rig " : "--landmarks ") + job.landmarks_path.string() + ": " + e.what());
     throw;
   }
   // The same transfer unsmoothed, for the smoothing's measures (not timed).
@@ -391,9 +397,9 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
   report.out(formatted("prepared in %.2f s", outcome.prepare_s));
   // What prepare() changed in the user's landmarks, said rather than done silently.
   for (const auto& pair : transfer.transfer().context().target_closed_pairs)
-    report.out(formatted("--landmarks %s: points %d and %d crossed by %.4f eye distances (the upper below "
+    report.out(formatted("%s %s: points %d and %d crossed by %.4f eye distances (the upper below "
                          "the lower): taken as closed, at their mean height",
-                         job.landmarks_path.string().c_str(), pair.upper, pair.lower, pair.crossing));
+                         r.baked ? "--rig" : "--landmarks", job.landmarks_path.string().c_str(), pair.upper, pair.lower, pair.crossing));
   std::vector<std::pair<std::string, long>> known;
   for (const SourceFrame& k : p.known) known.emplace_back(k.label, k.line);
   const auto animated = [&](long line) {
@@ -470,9 +476,9 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
 template <typename L1, typename L2>
 Outcome animate_levels(const Job& job, const Request& r, Report& report) {
   using L3 = RenderLevel<double>;
-  if (r.levels == "1") return animate_all<HierarchicalTransfer<L1>>(job, r, report);
-  if (r.levels == "1,2") return animate_all<HierarchicalTransfer<L1, L2>>(job, r, report);
-  if (r.levels == "1,3") return animate_all<HierarchicalTransfer<L1, L3>>(job, r, report);
+  if (r.rig.levels == "1") return animate_all<HierarchicalTransfer<L1>>(job, r, report);
+  if (r.rig.levels == "1,2") return animate_all<HierarchicalTransfer<L1, L2>>(job, r, report);
+  if (r.rig.levels == "1,3") return animate_all<HierarchicalTransfer<L1, L3>>(job, r, report);
   return animate_all<HierarchicalTransfer<L1, L2, L3>>(job, r, report);
 }
 
@@ -482,11 +488,11 @@ Outcome animate_method(const Job& job, const Request& r, Report& report) {
   using netsketch::ThinPlateSpline;
   using Follow = DisplacementLevel<double>;
   using Paper = StructureLevel<double>;
-  if (r.method == "follow")
-    return r.deformation == "tps"
+  if (r.rig.method == "follow")
+    return r.rig.deformation == "tps"
                ? animate_levels<Follow, ComponentRefinementLevel<ThinPlateSpline<double>>>(job, r, report)
                : animate_levels<Follow, ComponentRefinementLevel<Offset<double>>>(job, r, report);
-  return r.deformation == "tps"
+  return r.rig.deformation == "tps"
              ? animate_levels<Paper, ComponentLevel<ThinPlateSpline<double>>>(job, r, report)
              : animate_levels<Paper, ComponentLevel<Offset<double>>>(job, r, report);
 }
@@ -533,7 +539,7 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
                formatted(" of the unsmoothed output's; the mouth opening lags by %ld frames", o.smoothing_lag));
   if (o.folded_frames >= 0)
     report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
-                         "lag by at most %.4f eye distances", r.settings.sketch_regularization,
+                         "lag by at most %.4f eye distances", r.rig.settings.sketch_regularization,
                          o.folded_frames, o.largest_lag));
   animate::write_file(job.out / animate::done_marker,
                       formatted("netsketch-animate: complete: %ld frames, %ld failed steps\n",
@@ -569,150 +575,73 @@ std::vector<std::pair<std::string, FrameIndex>> parse_known(const std::string& t
   return known;
 }
 
-/// --unexplained-motion U,NAME=V,... and --gain NAME=G,...: merged into the settings'
-/// component_motion by component name (the defaults keep their other field); a bare U is the
-/// default share. Names are iBUG 68's components.
-void parse_component_motion(netsketch::TransferSettings& settings, examples::Options& options) {
-  const auto component = [](const std::string& option, const std::string& name) {
-    std::string known;
-    for (const netsketch::Component& c : netsketch::ibug68().components) {
-      if (c.name == name) return;
-      known += (known.empty() ? "" : ", ") + c.name;
-    }
-    throw std::invalid_argument(option + ": no component '" + name + "' (expected one of " + known + ")");
-  };
-  const auto entry = [&](const std::string& name) -> netsketch::ComponentMotion& {
-    for (netsketch::ComponentMotion& m : settings.component_motion)
-      if (m.component == name) return m;
-    return settings.component_motion.emplace_back(netsketch::ComponentMotion{name, std::nullopt, 1});
-  };
-  for (const std::string option : {"--unexplained-motion", "--gain"}) {
-    if (!options.has(option)) continue;
-    std::set<std::string> seen;
-    bool default_given = false;
-    for (const std::string& item : examples::split_items(option, options.get(option, ""))) {
-      const auto eq = item.find('=');
-      if (eq == std::string::npos && option == "--unexplained-motion") {
-        if (default_given) throw std::invalid_argument(option + ": the default share is given twice");
-        default_given = true;
-        settings.unexplained_motion = examples::parse_value<double>(option, item, 0, 1);
-        continue;
-      }
-      if (eq == std::string::npos || eq == 0)
-        throw std::invalid_argument(option + ": expected " +
-                                    (option == "--gain" ? "NAME=G" : "U or NAME=U") + ", got '" + item + "'");
-      const std::string name = item.substr(0, eq);
-      component(option, name);
-      if (!seen.insert(name).second)
-        throw std::invalid_argument(option + ": component '" + name + "' is given twice");
-      const std::string what = option + " (" + name + ")";
-      if (option == "--gain")
-        entry(name).gain = examples::parse_value<double>(what, item.substr(eq + 1), 0, 100);
-      else
-        entry(name).unexplained_motion = examples::parse_value<double>(what, item.substr(eq + 1), 0, 1);
-    }
-  }
-}
-
-/// --levels, --deformation, --k and --lambda, and what a batch refuses.
-void check_request(Request& r, const examples::Options& options, const std::string& k,
-                   const std::string& lambda) {
-  if (r.method == "follow" && !r.known.empty())
+/// What a batch refuses, and --expression-frames with --method follow.
+void check_request(const Request& r) {
+  if (r.rig.method == "follow" && !r.known.empty())
     throw std::invalid_argument("--expression-frames: level 1's known expressions of --method paper, "
                                 "but --method is follow (it needs none)");
-  for (const char* option : {"--unexplained-motion", "--gain"}) {
-    if (options.has(option) && r.method != "follow")
-      throw std::invalid_argument(std::string(option) + ": level 2 of --method follow, but --method is " +
-                                  r.method);
-    if (options.has(option) && r.levels.find('2') == std::string::npos)
-      throw std::invalid_argument(std::string(option) + ": level 2's, but --levels " + r.levels +
-                                  " has no level 2");
-  }
-  if (options.has("--deformation") && r.levels.find('2') == std::string::npos)
-    throw std::invalid_argument("--deformation: level 2's F_i, but --levels " + r.levels +
-                                " has no level 2");
-  if (options.has("--sketch-smoothing") && r.levels.find('3') == std::string::npos)
-    throw std::invalid_argument("--sketch-smoothing: level 3's warp, but --levels " + r.levels +
-                                " has no level 3");
   if (r.tracks.size() > 1 && (r.neutral || !r.known.empty()))
     throw std::invalid_argument(
         std::string(r.neutral ? "--neutral-frame" : "--expression-frames") +
         ": frame numbers of one track, but " + std::to_string(r.tracks.size()) +
         " --track files are given (each track chooses its own frames)");
-  if (k != "auto" || lambda != "auto") {
-    if (k == "auto" || lambda == "auto")
-      throw std::invalid_argument("--k and --lambda: give both or neither (auto selects both)");
-    if (r.levels.find('2') == std::string::npos)
-      throw std::invalid_argument("--k and --lambda: level 2's NET, but --levels " + r.levels +
-                                  " has no level 2");
-    r.fixed_k = true;
-    r.settings.select_component_parameters = false;
-    r.settings.component.k =
-        examples::parse_value<long>("--k (auto or an integer)", k, 1, eval::ranges::max_k);
-    r.settings.component.lambda = examples::parse_value<double>("--lambda (auto or a number)",
-                                                                lambda, 0, eval::ranges::max_lambda);
-  }
+}
+
+/// --rig: the rig file read, its composition and settings taken; every option it fixes refused.
+void take_rig(Request& r, examples::Options& options) {
+  for (const std::string& name : animate::rig_option_names())
+    if (options.has(name))
+      throw std::invalid_argument(name + ": the rig file (--rig) fixes it; bake another rig "
+                                  "(netsketch-bake) to change it");
+  r.rig_file = options.get("--rig", "");
+  auto baked = std::make_shared<netsketch::BakedRig>();
+  std::string message;
+  if (netsketch::read_rig_file(r.rig_file, *baked, message) != netsketch::Status::ok)
+    throw std::invalid_argument("--rig: " + message);
+  r.rig.method = baked->method, r.rig.levels = baked->levels, r.rig.deformation = baked->deformation;
+  r.rig.settings = baked->settings;
+  r.baked = std::move(baked);
+  r.sketches.emplace_back(r.rig_file, r.rig_file);
 }
 
 Request parse(int argc, char** argv) {
   examples::Options options(argc, argv, usage);
   Request r;
   const std::vector<std::string> tracks = options.get_all("--track");
-  const std::vector<std::string> sketches = options.get_all("--sketch");
-  const std::vector<std::string> landmarks = options.get_all("--landmarks");
-  for (const char* name : {"--track", "--sketch", "--landmarks"})
-    if (!options.has(name)) (void)options.required(name);
-  if (sketches.size() != landmarks.size())
-    throw std::invalid_argument("--sketch and --landmarks pair in order: got " +
-                                std::to_string(sketches.size()) + " --sketch and " +
-                                std::to_string(landmarks.size()) + " --landmarks");
+  if (!options.has("--track")) (void)options.required("--track");
   r.tracks.assign(tracks.begin(), tracks.end());
-  for (std::size_t i = 0; i < sketches.size(); ++i) r.sketches.emplace_back(sketches[i], landmarks[i]);
+  if (options.has("--rig")) {
+    for (const char* name : {"--sketch", "--landmarks"})
+      if (options.has(name))
+        throw std::invalid_argument(std::string(name) + ": the rig file (--rig) holds the sketch; give one or the other");
+    take_rig(r, options);
+  } else {
+    const std::vector<std::string> sketches = options.get_all("--sketch");
+    const std::vector<std::string> landmarks = options.get_all("--landmarks");
+    for (const char* name : {"--sketch", "--landmarks"})
+      if (!options.has(name)) (void)options.required(name);
+    if (sketches.size() != landmarks.size())
+      throw std::invalid_argument("--sketch and --landmarks pair in order: got " +
+                                  std::to_string(sketches.size()) + " --sketch and " +
+                                  std::to_string(landmarks.size()) + " --landmarks");
+    for (std::size_t i = 0; i < sketches.size(); ++i) r.sketches.emplace_back(sketches[i], landmarks[i]);
+    r.rig = animate::parse_rig_options(options);
+  }
   r.out = options.required("--out");
-  r.method = options.get_choice("--method", "follow", {"follow", "paper"});
-  parse_component_motion(r.settings, options);
   const std::string neutral = options.get("--neutral-frame", "auto");
   r.database_neutral = neutral == "database";
   if (neutral != "auto" && neutral != "database")
     r.neutral = frame_number("--neutral-frame (auto, database or a frame number)", neutral);
   if (options.has("--expression-frames"))
     r.known = parse_known(options.get("--expression-frames", ""));
-  r.levels = options.get_choice("--levels", "1,2,3", {"1", "1,2", "1,3", "1,2,3"});
-  r.deformation = options.get_choice("--deformation", "offset", {"offset", "tps"});
-  const std::string k = options.get("--k", "auto"), lambda = options.get("--lambda", "auto");
-  r.settings.reapply_head_motion = options.get_flag("--reapply-head-motion", false);
   r.live.smoothing = options.get_flag("--smoothing", true);
   r.fps = options.get_double("--fps", 25, 1e-3, 1e6);
-  r.settings.sketch_regularization = options.get_double(
-      "--sketch-smoothing", r.settings.sketch_regularization, 0, eval::ranges::max_lambda);
   r.max_frames = options.get_int("--max-frames", 0, 1, max_frames_limit);
   r.frame_svgs = options.get("--frame-svgs", "all");  // checked by frame_svgs()
   r.frame_step = options.get_int("--frame-step", 1, 1, max_frames_limit);
-  (void)options.get("--data", "");  // read by data_dir() below when no --database is given
-  r.sources = options.get_all("--database");
-  if (r.sources.empty()) {
-    const fs::path data = options.data_dir();
-    r.sources = {(data / "london").string(),
-                  (data / "ict/ict_lm68.txt").string() + ",identities=40,seed=1"};
-  }
   options.finish();
-  check_request(r, options, k, lambda);
+  check_request(r);
   return r;
-}
-
-/// The database, aligned like the performance: head motion removed on the stable points.
-Database load_database(const std::vector<std::string>& specs) {
-  Database db(netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points);
-  for (const std::string& spec : specs)
-    examples::while_doing("loading --database '" + spec + "'", [&] {
-      for (const auto& pair : netsketch::read_database_source<double>(spec))
-        db.add(pair.identity, pair.label, pair.neutral, pair.expression);
-    });
-  if (db.size() == 0) throw std::invalid_argument("--database: no example pair in the sources given");
-  std::string labels;
-  for (const auto& l : db.examples().labels()) labels += (labels.empty() ? "" : ", ") + l;
-  std::printf("database: %lld pairs (%s)\n", static_cast<long long>(db.size()), labels.c_str());
-  return db;
 }
 
 /// --frame-svgs: all, none, or every=N (N >= 1).
@@ -768,15 +697,7 @@ void check_against_database(const Request& r, const Database& db) {
     if (std::find(labels.begin(), labels.end(), label) == labels.end())
       throw std::invalid_argument("--expression-frames: '" + label +
                                   "' is not a label of the database (it has: " + listed + ")");
-  if (!r.fixed_k) return;
-  Eigen::Index largest = 0;
-  std::string which;
-  for (const auto& l : labels)
-    if (const Eigen::Index n = db.examples().with_label(l).size(); n > largest) largest = n, which = l;
-  if (r.settings.component.k > largest)
-    throw std::invalid_argument("--k: expected at most " + std::to_string(largest) +
-                                " (the pairs of the database's largest label, '" + which +
-                                "'), got " + std::to_string(r.settings.component.k));
+  animate::check_k_against_database(r.rig, db);
 }
 
 /// Frames of the track that FramePlausibility learns its statistics from: the first ones, up
@@ -931,17 +852,12 @@ Performance read_performance(const fs::path& path, const Request& r,
   Performance p;
   p.path = path;
   scan_track(p, r, examples);
-  if (r.method == "paper" && r.known.empty()) choose_expression_frames(p, examples);
+  if (r.rig.method == "paper" && r.known.empty()) choose_expression_frames(p, examples);
   p.choice.push_back(formatted("neutral frame %ld%s", p.neutral.number, p.neutral_why.c_str()));
   for (const SourceFrame& k : p.known)
     p.choice.push_back(formatted("  %-10s frame %ld%s", k.label.c_str(), k.number,
                                  r.known.empty() ? " (chosen)" : ""));
   return p;
-}
-
-Sketch read_sketch(const fs::path& sketch, const fs::path& landmarks) {
-  return sketch.extension() == ".tem" ? netsketch::read_sketch_tem<double>(sketch, landmarks)
-                                      : netsketch::read_sketch_svg<double>(sketch, landmarks);
 }
 
 Job make_job(const Performance& p, const Sketch& sketch, const Database& db) {
@@ -1010,11 +926,11 @@ void write_batch_csv(const std::vector<Job>& jobs, const std::vector<JobResult>&
   csv.add_comment("netsketch-animate", "one row per job (track x sketch), the measures of its report");
   csv.add_comment("status", "ok, or failed: why (the measures of a failed job are empty)");
   csv.add_comment("mouth_correlation", "empty when undefined: the source's or the target's mouth does not move (so for every correlation and amplitude)");
-  csv.add_comment("method", r.method);
+  csv.add_comment("method", r.rig.method);
   csv.add_comment("smoothing", r.live.smoothing ? "on (jitter_ratio: still stretches' jitter over the unsmoothed output's; smoothing_lag: frames)" : "off");
-  csv.add_comment("levels", r.levels);
-  csv.add_comment("deformation", r.deformation);
-  csv.add_comment("sketch smoothing", examples::short_number(r.settings.sketch_regularization));
+  csv.add_comment("levels", r.rig.levels);
+  csv.add_comment("deformation", r.rig.deformation);
+  csv.add_comment("sketch smoothing", examples::short_number(r.rig.settings.sketch_regularization));
   const auto optional_field = [](const std::optional<double>& v) {
     return v ? netsketch::CsvField(*v) : netsketch::CsvField("");
   };
@@ -1095,6 +1011,15 @@ std::vector<Input<T>> read_inputs(std::size_t count, bool batch, Read read) {
   return inputs;
 }
 
+/// What --rig holds, said before the run.
+void report_rig(const netsketch::BakedRig& rig, const fs::path& file) {
+  std::string sources;
+  for (const std::string& s : rig.sources) sources += (sources.empty() ? "" : ", ") + s;
+  std::printf("rig: %s (baked by %s from %s): --method %s --levels %s --deformation %s, %lld pairs\n",
+              file.string().c_str(), rig.writer.c_str(), sources.c_str(), rig.method.c_str(),
+              rig.levels.c_str(), rig.deformation.c_str(), static_cast<long long>(rig.database.size()));
+}
+
 int run(int argc, char** argv) {
   const Request r = parse(argc, argv);
   (void)frame_svgs(r.frame_svgs);  // checked before the run
@@ -1104,14 +1029,18 @@ int run(int argc, char** argv) {
   fs::create_directories(r.out);
   if (const long removed = animate::remove_previous_outputs(r.out))
     std::printf("removed %ld files an earlier run left in %s\n", removed, r.out.string().c_str());
-  const Database db = load_database(r.sources);
+  std::optional<Database> loaded;
+  if (r.baked) report_rig(*r.baked, r.rig_file);
+  else loaded.emplace(animate::load_database(r.rig.sources));
+  const Database& db = r.baked ? r.baked->database : *loaded;
   check_against_database(r, db);
   stop_if_asked();
   const auto performances = read_inputs<Performance>(r.tracks.size(), batch, [&](std::size_t i) {
     return read_performance(r.tracks[i], r, db.examples());
   });
   const auto sketches = read_inputs<Sketch>(r.sketches.size(), batch, [&](std::size_t i) {
-    return read_sketch(r.sketches[i].first, r.sketches[i].second);
+    if (r.baked) return r.baked->sketch;
+    return netsketch::read_sketch<double>(r.sketches[i].first, r.sketches[i].second);
   });
   const std::vector<Job> jobs = make_jobs(performances, sketches, db, r);
   if (batch) {

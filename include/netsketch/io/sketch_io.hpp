@@ -747,5 +747,13 @@ void write_sketch_svg(const std::filesystem::path& file, const Sketch<Scalar>& s
   if (!out) detail::raise_io_error(file.string() + ": write failed");
 }
 
+/// A sketch by its file's extension: a London template (.tem, read_sketch_tem) or an SVG
+/// (anything else, read_sketch_svg), with its neutral feature points (.pts). Throws like those.
+template <typename Scalar = double>
+Sketch<Scalar> read_sketch(const std::filesystem::path& sketch, const std::filesystem::path& landmarks) {
+  return sketch.extension() == ".tem" ? read_sketch_tem<Scalar>(sketch, landmarks)
+                                      : read_sketch_svg<Scalar>(sketch, landmarks);
+}
+
 }  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -120,6 +120,31 @@ class ExampleDatabase {
     transforms_.push_back(pair.transform);
   }
 
+  /// Appends one pair already in the canonical frame (as examples() and transform() give it
+  /// back, e.g. from a baked rig, io/rig_file.hpp): no alignment is redone, so a database built
+  /// from another's pairs is that database bit for bit. `size_mismatch` unless both faces are
+  /// 2 x the layout's points, `non_finite_input` for a coordinate that is not finite, or the
+  /// transform's own refusal (Similarity::assign); nothing is added then. Never throws
+  /// (std::bad_alloc aside).
+  template <typename DN, typename DE>
+  [[nodiscard]] Status add_normalized(const std::string& identity, const std::string& label,
+                                      const Eigen::MatrixBase<DN>& neutral,
+                                      const Eigen::MatrixBase<DE>& expression,
+                                      const Similarity<Scalar, 2>& transform) {
+    if (neutral.rows() != 2 || expression.rows() != 2) return Status::size_mismatch;
+    for (const Status s : {validate_shape(neutral, layout_.point_count),
+                           validate_shape(expression, layout_.point_count)})
+      if (s != Status::ok) return s;
+    Similarity<Scalar, 2> checked;
+    const Status s = checked.assign(transform.scale(), transform.rotation(), transform.translation());
+    if (s != Status::ok) return s;
+    examples_.add(identity, label, neutral, expression);  // validated above: cannot throw
+    transforms_.push_back(checked);
+    return Status::ok;
+  }
+
+  /// The points the stable_points alignment fits (ExpressionAlignment::stable_points).
+  const std::vector<int>& stable_points() const noexcept { return stable_; }
   const Layout& layout() const noexcept { return layout_; }
   const CanonicalFrame& frame() const noexcept { return frame_; }
   Eigen::Index size() const noexcept { return examples_.size(); }

@@ -1,0 +1,507 @@
+/// @file
+/// Baked rigs: a transfer's rig-side inputs prepared offline (netsketch-bake) and written to one
+/// binary file, which the runtime loads with no database files, no text parsing and no
+/// cross-validation (docs/data.md, "Rig files", has the byte layout).
+///
+/// A rig file holds what TransferRig is built from, with the choices that are expensive to make
+/// already made: the transfer's composition (netsketch-animate's --method, --levels and
+/// --deformation), the example database's pairs in the canonical frame bit for bit, the
+/// TransferSettings with level 2's per-component K and lambda fixed (the cross-validation's
+/// result), and the target's sketch (strokes and neutral feature points). Building the rig from
+/// it is then what prepare() does after that choice (each NET's synthesised examples), so a
+/// loaded rig animates exactly as the one it was baked from (tests/io/rig_file.cpp).
+///
+/// Reading never throws for a bad file: a truncated, damaged, foreign-endian or newer file is
+/// a Status and a message naming the byte and what was expected. What the reader cannot know
+/// (a setting that only prepare() judges, in a file that was not damaged but written by hand)
+/// is left to the rig's own checks, which throw (or, without exceptions, abort) naming it.
+#pragma once
+
+#include <netsketch/config.hpp>
+#include <netsketch/core/layout.hpp>
+#include <netsketch/detail/byte_io.hpp>
+#include <netsketch/model/example_database.hpp>
+#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/pipeline/transfer_context.hpp>
+#include <netsketch/status.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace netsketch {
+inline namespace NETSKETCH_ABI {
+
+/// A rig's inputs as a rig file holds them.
+struct BakedRig {
+  /// The transfer's levels, named as netsketch-animate's options: method follow (level 1 the
+  /// performer's displacement) or paper (structure curves), levels 1 / 1,2 / 1,3 / 1,2,3, and
+  /// level 2's deformation offset or tps.
+  std::string method = "follow", levels = "1,2,3", deformation = "offset";
+  ExampleDatabase<double> database;
+  /// With component_parameters set when level 2 chose them (the bake's cross-validation).
+  TransferSettings settings;
+  Sketch<double> sketch;  ///< the target: strokes, and its neutral feature points (landmarks)
+  /// Where it was baked from (the tool's inputs), for reports; not used to build anything.
+  std::vector<std::string> sources;
+  std::string writer = "netsketch " NETSKETCH_VERSION_STRING;
+};
+
+/// The rig file's format version this library writes and reads.
+inline constexpr std::uint32_t rig_file_version = 1;
+/// The first 8 bytes of every rig file (a non-ASCII byte first, as PNG does, so that no text
+/// file starts so).
+inline constexpr unsigned char rig_file_magic[8] = {0x89, 'N', 'S', 'K', 'R', 'I', 'G', '\n'};
+/// The header: magic, byte-order mark, version, payload size, payload checksum.
+inline constexpr std::size_t rig_file_header_bytes = 32;
+
+namespace detail {
+
+inline constexpr std::uint32_t rig_byte_order_mark = 0x01020304;
+// Bounds on what a file may declare, so that a damaged count is refused before it is allocated.
+inline constexpr std::size_t rig_max_text = 1 << 16;
+inline constexpr std::size_t rig_max_items = std::size_t(1) << 24;
+inline constexpr std::uint64_t rig_max_payload = std::uint64_t(1) << 32;
+
+inline bool one_of(const std::string& s, std::initializer_list<const char*> allowed) {
+  for (const char* a : allowed)
+    if (s == a) return true;
+  return false;
+}
+
+inline void write_points(ByteWriter& w, const Eigen::Matrix2Xd& p) {
+  w.u32(static_cast<std::uint32_t>(p.cols()));
+  for (Eigen::Index j = 0; j < p.cols(); ++j) w.f64(p(0, j)), w.f64(p(1, j));
+}
+
+inline bool read_points(ByteReader& r, Eigen::Matrix2Xd& out, const char* what) {
+  std::size_t n = 0;
+  if (!r.count(n, what, rig_max_items, 16)) return false;
+  out.resize(2, Eigen::Index(n));
+  for (Eigen::Index j = 0; j < out.cols(); ++j)
+    if (!r.f64(out(0, j), what) || !r.f64(out(1, j), what)) return false;
+  return true;
+}
+
+// Reads a count of exactly `expected` points (a face of the layout).
+inline bool read_face(ByteReader& r, Eigen::Matrix2Xd& out, const char* what, Eigen::Index expected) {
+  const std::size_t start = r.offset();
+  if (!read_points(r, out, what)) return false;
+  if (out.cols() != expected)
+    return r.fail_at(start, std::string(what) + ": expected " + std::to_string(expected) +
+                                " points, got " + std::to_string(out.cols()));
+  return true;
+}
+
+inline bool read_index(ByteReader& r, Eigen::Index& out, const char* what, std::int64_t min) {
+  const std::size_t start = r.offset();
+  std::int64_t v = 0;
+  if (!r.i64(v, what)) return false;
+  if (v < min || v > std::int64_t(rig_max_items))
+    return r.fail_at(start, std::string(what) + ": expected an integer in [" + std::to_string(min) + ", " +
+                                std::to_string(rig_max_items) + "], got " + std::to_string(v));
+  out = Eigen::Index(v);
+  return true;
+}
+
+// A number the settings need finite (the rig's own checks judge its range).
+inline bool read_finite(ByteReader& r, double& out, const char* what) {
+  const std::size_t start = r.offset();
+  if (!r.f64(out, what)) return false;
+  if (!netsketch::is_finite(out)) return r.fail_at(start, std::string(what) + ": expected a finite number");
+  return true;
+}
+
+inline void write_settings(ByteWriter& w, const TransferSettings& s) {
+  w.i64(s.synthesis_k);
+  w.i64(s.curve_samples);
+  w.f64(s.curve_regularization);
+  w.i64(s.component.k), w.f64(s.component.lambda);
+  w.u8(s.select_component_parameters);
+  w.u32(static_cast<std::uint32_t>(s.component_parameters.size()));
+  for (const NETParameters& p : s.component_parameters) w.i64(p.k), w.f64(p.lambda);
+  w.u8(s.refine_components);
+  w.f64(s.unexplained_motion);
+  w.u32(static_cast<std::uint32_t>(s.component_motion.size()));
+  for (const ComponentMotion& m : s.component_motion) {
+    w.text(m.component);
+    w.u8(m.unexplained_motion.has_value());
+    w.f64(m.unexplained_motion.value_or(0.0));
+    w.f64(m.gain);
+  }
+  w.u8(s.neighbours_per_label);
+  w.u32(static_cast<std::uint32_t>(s.selection.k.size()));
+  for (Eigen::Index k : s.selection.k) w.i64(k);
+  w.u32(static_cast<std::uint32_t>(s.selection.lambda.size()));
+  for (double l : s.selection.lambda) w.f64(l);
+  w.f64(s.selection.variance);
+  w.i32(s.selection.trials);
+  w.u64(s.selection.seed);
+  w.i64(s.selection.folds);
+  w.u8(s.reapply_head_motion);
+  w.f64(s.head_motion.min_scale), w.f64(s.head_motion.max_scale), w.f64(s.head_motion.max_shift);
+  w.f64(s.sketch_regularization);
+  w.f64(s.max_neutral_crossing);
+  w.u8(s.close_crossed_pairs);
+}
+
+inline bool read_settings(ByteReader& r, TransferSettings& s) {
+  std::size_t n = 0;
+  if (!read_index(r, s.synthesis_k, "settings.synthesis_k", 1) ||
+      !read_index(r, s.curve_samples, "settings.curve_samples", 1) ||
+      !read_finite(r, s.curve_regularization, "settings.curve_regularization") ||
+      !read_index(r, s.component.k, "settings.component.k", 1) ||
+      !read_finite(r, s.component.lambda, "settings.component.lambda") ||
+      !r.flag(s.select_component_parameters, "settings.select_component_parameters") ||
+      !r.count(n, "settings.component_parameters", rig_max_items, 16))
+    return false;
+  s.component_parameters.assign(n, NETParameters{});
+  for (NETParameters& p : s.component_parameters)
+    if (!read_index(r, p.k, "settings.component_parameters k", 1) ||
+        !read_finite(r, p.lambda, "settings.component_parameters lambda"))
+      return false;
+  if (!r.flag(s.refine_components, "settings.refine_components") ||
+      !read_finite(r, s.unexplained_motion, "settings.unexplained_motion") ||
+      !r.count(n, "settings.component_motion", rig_max_items, 22))
+    return false;
+  s.component_motion.assign(n, ComponentMotion{});
+  for (ComponentMotion& m : s.component_motion) {
+    bool has = false;
+    double share = 0;
+    if (!r.text(m.component, "settings.component_motion component", rig_max_text) ||
+        !r.flag(has, "settings.component_motion has unexplained_motion") ||
+        !read_finite(r, share, "settings.component_motion unexplained_motion") ||
+        !read_finite(r, m.gain, "settings.component_motion gain"))
+      return false;
+    m.unexplained_motion = has ? std::optional<double>(share) : std::nullopt;
+  }
+  if (!r.flag(s.neighbours_per_label, "settings.neighbours_per_label") ||
+      !r.count(n, "settings.selection.k", rig_max_items, 8))
+    return false;
+  s.selection.k.assign(n, 0);
+  for (Eigen::Index& k : s.selection.k)
+    if (!read_index(r, k, "settings.selection.k", 1)) return false;
+  if (!r.count(n, "settings.selection.lambda", rig_max_items, 8)) return false;
+  s.selection.lambda.assign(n, 0.0);
+  for (double& l : s.selection.lambda)
+    if (!read_finite(r, l, "settings.selection.lambda")) return false;
+  std::int32_t trials = 0;
+  return read_finite(r, s.selection.variance, "settings.selection.variance") &&
+         r.i32(trials, "settings.selection.trials") && (s.selection.trials = trials, true) &&
+         r.u64(s.selection.seed, "settings.selection.seed") &&
+         read_index(r, s.selection.folds, "settings.selection.folds", 0) &&
+         r.flag(s.reapply_head_motion, "settings.reapply_head_motion") &&
+         read_finite(r, s.head_motion.min_scale, "settings.head_motion.min_scale") &&
+         read_finite(r, s.head_motion.max_scale, "settings.head_motion.max_scale") &&
+         read_finite(r, s.head_motion.max_shift, "settings.head_motion.max_shift") &&
+         read_finite(r, s.sketch_regularization, "settings.sketch_regularization") &&
+         read_finite(r, s.max_neutral_crossing, "settings.max_neutral_crossing") &&
+         r.flag(s.close_crossed_pairs, "settings.close_crossed_pairs");
+}
+
+inline void write_database(ByteWriter& w, const ExampleDatabase<double>& db) {
+  w.text(db.layout().name);
+  w.u32(static_cast<std::uint32_t>(db.layout().point_count));
+  const CanonicalFrame& f = db.frame();
+  for (double v : {f.width, f.height, f.right_eye_target.x(), f.right_eye_target.y(),
+                   f.left_eye_target.x(), f.left_eye_target.y()})
+    w.f64(v);
+  w.u8(db.alignment() == ExpressionAlignment::stable_points ? 1 : 0);
+  w.u32(static_cast<std::uint32_t>(db.stable_points().size()));
+  for (int p : db.stable_points()) w.i32(p);
+  const ExampleSet<double>& pairs = db.examples();
+  w.u32(static_cast<std::uint32_t>(pairs.size()));
+  for (Eigen::Index i = 0; i < pairs.size(); ++i) {
+    w.text(pairs.identity(i));
+    w.text(pairs.label(i));
+    write_points(w, pairs.neutral(i));
+    write_points(w, pairs.expression(i));
+    const Similarity<double, 2>& t = db.transform(i);
+    w.f64(t.scale());
+    for (int k = 0; k < 4; ++k) w.f64(t.rotation()(k % 2, k / 2));
+    w.f64(t.translation().x()), w.f64(t.translation().y());
+  }
+}
+
+inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
+  std::string layout;
+  std::uint32_t points = 0;
+  std::size_t start = r.offset();
+  if (!r.text(layout, "database layout", rig_max_text)) return false;
+  if (layout != ibug68().name)
+    return r.fail_at(start, "database layout: expected '" + ibug68().name + "', got '" + layout + "'");
+  start = r.offset();
+  if (!r.u32(points, "database point count")) return false;
+  if (int(points) != ibug68().point_count)
+    return r.fail_at(start, "database point count: expected " + std::to_string(ibug68().point_count) +
+                                ", got " + std::to_string(points));
+  CanonicalFrame f;
+  double v[6];
+  for (double& x : v)
+    if (!read_finite(r, x, "database canonical frame")) return false;
+  f.width = v[0], f.height = v[1], f.right_eye_target = {v[2], v[3]}, f.left_eye_target = {v[4], v[5]};
+  bool stable = false;
+  std::size_t n = 0;
+  if (!r.flag(stable, "database alignment") || !r.count(n, "database stable points", rig_max_items, 4))
+    return false;
+  std::vector<int> stable_points(n);
+  start = r.offset();
+  for (int& p : stable_points) {
+    std::int32_t q = 0;
+    if (!r.i32(q, "database stable point")) return false;
+    if (q < 0 || q >= int(points))
+      return r.fail_at(r.offset() - 4, "database stable point: expected an index in [0, " +
+                                           std::to_string(points) + "), got " + std::to_string(q));
+    p = q;
+  }
+  if (stable) {  // the database's own check (at least 2 distinct points), which would throw
+    std::vector<int> distinct = stable_points;
+    std::sort(distinct.begin(), distinct.end());
+    if (std::unique(distinct.begin(), distinct.end()) - distinct.begin() < 2)
+      return r.fail_at(start, "database stable points: expected at least 2 distinct points");
+  }
+  out = ExampleDatabase<double>(ibug68(), f,
+                                stable ? ExpressionAlignment::stable_points : ExpressionAlignment::neutral_transform,
+                                stable_points);
+  if (!r.count(n, "database pair count", rig_max_items, 2 * 4 + 2 * (4 + 16 * std::size_t(points)) + 7 * 8))
+    return false;
+  if (n == 0) return r.fail("database pair count: expected at least 1 pair, got 0");
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string identity, label;
+    Eigen::Matrix2Xd neutral, expression;
+    double scale = 0, rotation[4], translation[2];
+    start = r.offset();
+    if (!r.text(identity, "database pair identity", rig_max_text) ||
+        !r.text(label, "database pair label", rig_max_text) ||
+        !read_face(r, neutral, "database pair neutral", points) ||
+        !read_face(r, expression, "database pair expression", points) || !r.f64(scale, "database pair transform"))
+      return false;
+    for (double& x : rotation)
+      if (!r.f64(x, "database pair transform")) return false;
+    for (double& x : translation)
+      if (!r.f64(x, "database pair transform")) return false;
+    Similarity<double, 2> t;
+    Eigen::Matrix2d R;
+    R << rotation[0], rotation[2], rotation[1], rotation[3];
+    Status s = t.assign(scale, R, Eigen::Vector2d(translation[0], translation[1]));
+    if (s == Status::ok) s = out.add_normalized(identity, label, neutral, expression, t);
+    if (s != Status::ok)
+      return r.fail_at(start, "database pair " + std::to_string(i) + " ('" + identity + "', " + label +
+                                  "): " + to_string(s));
+  }
+  return true;
+}
+
+inline void write_sketch(ByteWriter& w, const Sketch<double>& sketch) {
+  w.f64(sketch.width), w.f64(sketch.height);
+  write_points(w, sketch.landmarks);
+  w.u32(static_cast<std::uint32_t>(sketch.strokes.size()));
+  for (const Stroke<double>& s : sketch.strokes) {
+    w.u8(s.kind == StrokeKind::cubic_bezier ? 1 : 0);
+    w.u8(s.closed);
+    w.f64(s.width);
+    w.i32(s.layer);
+    w.text(s.color);
+    w.text(s.name);
+    write_points(w, s.points);
+  }
+}
+
+inline bool read_sketch(ByteReader& r, Sketch<double>& out) {
+  std::size_t n = 0;
+  if (!r.f64(out.width, "sketch width") || !r.f64(out.height, "sketch height") ||
+      !read_face(r, out.landmarks, "sketch landmarks", ibug68().point_count) ||
+      !r.count(n, "sketch stroke count", rig_max_items, 1 + 1 + 8 + 4 + 4 + 4 + 4))
+    return false;
+  out.strokes.assign(n, Stroke<double>{});
+  const std::size_t start = r.offset();
+  for (Stroke<double>& s : out.strokes) {
+    std::uint8_t kind = 0;
+    const std::size_t at = r.offset();
+    if (!r.u8(kind, "sketch stroke kind")) return false;
+    if (kind > 1) return r.fail_at(at, "sketch stroke kind: expected 0 (polyline) or 1 (cubic Bezier), got " + std::to_string(kind));
+    s.kind = kind == 1 ? StrokeKind::cubic_bezier : StrokeKind::polyline;
+    std::int32_t layer = 0;
+    if (!r.flag(s.closed, "sketch stroke closed") || !r.f64(s.width, "sketch stroke width") ||
+        !r.i32(layer, "sketch stroke layer") || !r.text(s.color, "sketch stroke color", rig_max_text) ||
+        !r.text(s.name, "sketch stroke name", rig_max_text) || !read_points(r, s.points, "sketch stroke points"))
+      return false;
+    s.layer = layer;
+  }
+  // The sketch's own check, its message kept rather than thrown.
+  std::string why;
+  const Status s = check_sketch_(out, [&](Status, auto&& make_message) { why = make_message(); });
+  return s == Status::ok || r.fail_at(start, why);
+}
+
+}  // namespace detail
+
+/// The file's bytes: header, then the payload. Allocates.
+inline std::string encode_rig(const BakedRig& rig) {
+  detail::ByteWriter payload;
+  payload.text(rig.writer);
+  payload.u32(static_cast<std::uint32_t>(rig.sources.size()));
+  for (const std::string& s : rig.sources) payload.text(s);
+  payload.text(rig.method), payload.text(rig.levels), payload.text(rig.deformation);
+  detail::write_database(payload, rig.database);
+  detail::write_settings(payload, rig.settings);
+  detail::write_sketch(payload, rig.sketch);
+  detail::ByteWriter file;
+  for (unsigned char c : rig_file_magic) file.u8(c);
+  file.u32(detail::rig_byte_order_mark);
+  file.u32(rig_file_version);
+  file.u64(payload.bytes().size());
+  file.u64(detail::fnv1a64(reinterpret_cast<const unsigned char*>(payload.bytes().data()), payload.bytes().size()));
+  file.bytes() += payload.bytes();
+  return std::move(file.bytes());
+}
+
+/// Reads a rig file's bytes into `out`: `ok`, or `degenerate_input` (not a rig file, a damaged
+/// or truncated one), `invalid_parameter` (another byte order or format version, or a value out
+/// of its range) with `message` saying which byte and what was expected. `out` is only written
+/// when the whole file was read. Never throws (std::bad_alloc aside: a count the file declares is
+/// checked against the bytes left before anything is allocated for it).
+[[nodiscard]] inline Status decode_rig(const unsigned char* data, std::size_t size, BakedRig& out,
+                                       std::string& message) {
+  detail::ByteReader header(data, std::min(size, rig_file_header_bytes));
+  const auto refuse = [&](Status s, std::string why) {
+    message = std::move(why);
+    return s;
+  };
+  for (std::size_t i = 0; i < 8; ++i)
+    if (i >= size || data[i] != rig_file_magic[i])
+      return refuse(Status::degenerate_input,
+                    size < 8 ? "not a rig file: " + std::to_string(size) + " bytes, shorter than the 8-byte signature"
+                             : "not a rig file: the first 8 bytes are not the rig signature \\x89NSKRIG\\n");
+  std::uint8_t skip = 0;
+  for (int i = 0; i < 8; ++i) (void)header.u8(skip, "signature");
+  std::uint32_t order = 0, version = 0;
+  std::uint64_t payload_size = 0, checksum = 0;
+  if (!header.u32(order, "byte-order mark") || !header.u32(version, "format version") ||
+      !header.u64(payload_size, "payload size") || !header.u64(checksum, "payload checksum"))
+    return refuse(Status::degenerate_input, "truncated header: " + header.error());
+  if (order != detail::rig_byte_order_mark)
+    return refuse(Status::invalid_parameter,
+                  order == 0x04030201 ? std::string("at byte 8: written in big-endian byte order; this "
+                                                    "format is little-endian (rebake it with netsketch-bake)")
+                                      : "at byte 8: byte-order mark: expected 04 03 02 01, got another value (a damaged file?)");
+  if (version != rig_file_version)
+    return refuse(Status::invalid_parameter,
+                  "at byte 12: format version " + std::to_string(version) + ", but this netsketch (" +
+                      NETSKETCH_VERSION_STRING + ") reads version " + std::to_string(rig_file_version) +
+                      (version > rig_file_version ? ": a newer netsketch baked it" : "") +
+                      " (rebake it with this netsketch-bake)");
+  const std::size_t body = size - rig_file_header_bytes;
+  if (payload_size != body)
+    return refuse(Status::degenerate_input,
+                  "at byte 16: the header says " + std::to_string(payload_size) + " payload bytes, the file has " +
+                      std::to_string(body) + (payload_size > body ? " (truncated)" : " (bytes appended)"));
+  const unsigned char* payload = data + rig_file_header_bytes;
+  if (detail::fnv1a64(payload, body) != checksum)
+    return refuse(Status::degenerate_input, "at byte 24: the payload's checksum does not match (a damaged file)");
+  detail::ByteReader r(payload, body, rig_file_header_bytes);
+  BakedRig rig;
+  std::size_t n = 0;
+  if (r.text(rig.writer, "writer", detail::rig_max_text) && r.count(n, "source count", detail::rig_max_items, 4)) {
+    rig.sources.assign(n, std::string());
+    for (std::string& s : rig.sources)
+      if (!r.text(s, "source", detail::rig_max_text)) break;
+  }
+  std::size_t at = r.offset();
+  if (r.text(rig.method, "method", detail::rig_max_text) && !detail::one_of(rig.method, {"follow", "paper"}))
+    r.fail_at(at, "method: expected follow or paper, got '" + rig.method + "'");
+  at = r.offset();
+  if (r.text(rig.levels, "levels", detail::rig_max_text) && !detail::one_of(rig.levels, {"1", "1,2", "1,3", "1,2,3"}))
+    r.fail_at(at, "levels: expected 1, 1,2, 1,3 or 1,2,3, got '" + rig.levels + "'");
+  at = r.offset();
+  if (r.text(rig.deformation, "deformation", detail::rig_max_text) && !detail::one_of(rig.deformation, {"offset", "tps"}))
+    r.fail_at(at, "deformation: expected offset or tps, got '" + rig.deformation + "'");
+  if (r.ok()) (void)(detail::read_database(r, rig.database) && detail::read_settings(r, rig.settings) &&
+                     detail::read_sketch(r, rig.sketch));
+  if (r.ok() && r.remaining() != 0) r.fail(std::to_string(r.remaining()) + " bytes after the sketch, the payload's last part");
+  if (!r.ok()) return refuse(Status::degenerate_input, r.error());
+  out = std::move(rig);
+  message.clear();
+  return Status::ok;
+}
+
+/// Reads the rig file at `path` (decode_rig), with the path in the message.
+[[nodiscard]] inline Status read_rig_file(const std::filesystem::path& path, BakedRig& out, std::string& message) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    message = "rig file " + path.string() + ": cannot open for reading";
+    return Status::invalid_parameter;
+  }
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size < 0 || std::uint64_t(size) > detail::rig_max_payload) {
+    message = "rig file " + path.string() + ": cannot tell its size, or larger than 4 GiB";
+    return Status::invalid_parameter;
+  }
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (!in.read(&bytes[0], size)) {
+    message = "rig file " + path.string() + ": read failed";
+    return Status::invalid_parameter;
+  }
+  const Status s = decode_rig(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), out, message);
+  if (s != Status::ok) message = "rig file " + path.string() + ": " + message;
+  return s;
+}
+
+/// Writes `rig` to `path`: to "<path>.partial" first, renamed over `path` only when complete, so
+/// a failed write never leaves a file that looks like a rig. `ok`, or `invalid_parameter` with
+/// the file named in `message`.
+[[nodiscard]] inline Status write_rig_file(const std::filesystem::path& path, const BakedRig& rig,
+                                           std::string& message) {
+  const std::string bytes = encode_rig(rig);
+  const std::filesystem::path partial = path.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      message = partial.string() + ": cannot open for writing";
+      return Status::invalid_parameter;
+    }
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      message = partial.string() + ": write failed (a full disk?)";
+      return Status::invalid_parameter;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) {
+    message = path.string() + ": cannot rename " + partial.string() + " to it: " + ec.message();
+    return Status::invalid_parameter;
+  }
+  message.clear();
+  return Status::ok;
+}
+
+/// What a rig's levels are built from: the baked database, the sketch's neutral feature points
+/// and its stroke points. `rig` must outlive the call that builds the rig from them (the
+/// database is read there, not kept). The expression labels (the paper's level 1) are the
+/// performer's to add.
+inline RigInputs<double> rig_inputs(const BakedRig& rig) {
+  RigInputs<double> in;
+  in.database = &rig.database;
+  in.target_neutral = rig.sketch.landmarks;
+  in.sketch_points = rig.sketch.stroke_points();
+  return in;
+}
+
+}  // namespace NETSKETCH_ABI
+}  // namespace netsketch
