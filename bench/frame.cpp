@@ -7,6 +7,8 @@
 
 #include <netsketch/io/example_database_sources.hpp>
 #include <netsketch/io/pts.hpp>
+#include <netsketch/io/rig_file.hpp>
+#include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/tem.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
@@ -22,8 +24,6 @@
 
 #if NETSKETCH_BENCH_HAVE_C_API
 #include <netsketch.h>
-
-#include <netsketch/io/sketch_io.hpp>
 #endif
 
 namespace {
@@ -157,6 +157,77 @@ void BM_CreatePerformer(benchmark::State& state) {
   }
 }
 
+// A rig from the data files (what an engine pays without a baked rig: reading and aligning the
+// database, reading the sketch, the rig's NETs; fixed K and lambda, so no cross-validation,
+// which netsketch-bake reports) against the same rig loaded from its baked file's bytes
+// (decode_rig, then the NETs from the choice the file holds). The rig's file size is a counter.
+struct BakedInputs {
+  std::vector<std::string> database = database_sources();
+  fs::path sketch = netsketch_bench::data_dir() / "london/sketch/001.tem";
+  fs::path landmarks = netsketch_bench::data_dir() / "london/neutral/001.pts";
+  std::string file;  // the rig baked from these, with cross-validated K and lambda
+  template <typename Transfer>
+  static const BakedInputs& get() {
+    static const BakedInputs in = [] {
+      BakedInputs b;
+      netsketch::BakedRig baked;
+      baked.database = netsketch::read_example_database<double>(b.database);
+      baked.sketch = netsketch::read_sketch<double>(b.sketch, b.landmarks);
+      const typename Transfer::Rig rig(netsketch::rig_inputs(baked));
+      baked.settings.component_parameters.clear();
+      for (const auto& c : rig.template level<1>().components()) baked.settings.component_parameters.push_back(c.parameters);
+      b.file = netsketch::encode_rig(baked);
+      return b;
+    }();
+    return in;
+  }
+};
+
+template <typename Transfer>
+void BM_RigFromFiles(benchmark::State& state) {
+  const BakedInputs& in = BakedInputs::get<Transfer>();
+  for (auto _ : state) {
+    const netsketch::ExampleDatabase<double> db = netsketch::read_example_database<double>(in.database);
+    const netsketch::Sketch<double> sketch = netsketch::read_sketch<double>(in.sketch, in.landmarks);
+    netsketch::RigInputs<double> inputs;
+    inputs.database = &db;
+    inputs.target_neutral = sketch.landmarks;
+    inputs.sketch_points = sketch.stroke_points();
+    const typename Transfer::Rig rig(inputs, bench_settings());
+    benchmark::DoNotOptimize(&rig);
+  }
+}
+
+template <typename Transfer>
+void BM_RigFromBakedFile(benchmark::State& state) {
+  const BakedInputs& in = BakedInputs::get<Transfer>();
+  for (auto _ : state) {
+    netsketch::BakedRig baked;
+    std::string message;
+    if (netsketch::decode_rig(reinterpret_cast<const unsigned char*>(in.file.data()), in.file.size(), baked,
+                              message) != netsketch::Status::ok) {
+      state.SkipWithError(message.c_str());
+      break;
+    }
+    const typename Transfer::Rig rig(netsketch::rig_inputs(baked), baked.settings);
+    benchmark::DoNotOptimize(&rig);
+  }
+  state.counters["file_bytes"] = double(in.file.size());
+}
+
+// decode_rig alone: the file's share of the load.
+template <typename Transfer>
+void BM_RigDecode(benchmark::State& state) {
+  const BakedInputs& in = BakedInputs::get<Transfer>();
+  for (auto _ : state) {
+    netsketch::BakedRig baked;
+    std::string message;
+    const netsketch::Status s =
+        netsketch::decode_rig(reinterpret_cast<const unsigned char*>(in.file.data()), in.file.size(), baked, message);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
 #if NETSKETCH_BENCH_HAVE_C_API
 // The C interface's step (include/netsketch.h, through the shared library) against the same
 // call in C++: both a LiveTransfer over the following transfer in double, on one rig's inputs
@@ -266,6 +337,9 @@ BENCHMARK(BM_CApiStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Recalibrate, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_CreatePerformer, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_RigFromFiles, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_RigFromBakedFile, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_RigDecode, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_CreatePerformer, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<float>>)->Unit(benchmark::kMicrosecond);

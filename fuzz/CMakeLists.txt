@@ -21,7 +21,7 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. netsketch EXCLUDE_FROM_ALL)
 # asserts stay on and count as crashes.
 set(NETSKETCH_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
                          -fno-omit-frame-pointer)
-foreach(target pts track tem ict database_spec sketch_svg)
+foreach(target pts track tem ict database_spec sketch_svg rig_file)
   add_executable(fuzz_${target} ${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE netsketch::netsketch)
   target_compile_options(fuzz_${target} PRIVATE ${NETSKETCH_FUZZ_FLAGS} -g -O1)
@@ -34,3 +34,7 @@ endforeach()
 add_executable(sketch_svg_seed sketch_svg_seed.cpp)
 target_link_libraries(sketch_svg_seed PRIVATE netsketch::netsketch)
 netsketch_warnings(sketch_svg_seed)
+# Likewise the rig file reader's seeds: small real rigs' payloads.
+add_executable(rig_file_seed rig_file_seed.cpp)
+target_link_libraries(rig_file_seed PRIVATE netsketch::netsketch)
+netsketch_warnings(rig_file_seed)

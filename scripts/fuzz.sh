@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes every reader (pts, track, tem, ict, the --database spec, the SVG sketch reader) with
+# Fuzzes every reader (pts, track, tem, ict, the --database spec, the SVG sketch reader, rig files) with
 # libFuzzer under AddressSanitizer + UndefinedBehaviorSanitizer.
 #   scripts/fuzz.sh [SECONDS]     CI: first every input of the kept corpus fuzz/corpus/<target>/
 #                                 once (regression inputs: each must pass), then SECONDS of new
@@ -37,7 +37,7 @@ esac
 data=${NETSKETCH_DATA:-$root/data}
 build=${NETSKETCH_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${NETSKETCH_JOBS:-$(nproc 2>/dev/null || echo 2)}
-all_targets=(pts track tem ict database_spec sketch_svg)
+all_targets=(pts track tem ict database_spec sketch_svg rig_file)
 read -r -a targets <<< "${NETSKETCH_FUZZ_TARGETS:-${all_targets[*]}}"
 for t in "${targets[@]}"; do
   case " ${all_targets[*]} " in
@@ -119,6 +119,9 @@ cat > "$seeds/sketch_svg/small.svg" <<'SVG'
   <rect data-netsketch="overlay" width="100%" height="100%" fill="white"/>
 </svg>
 SVG
+
+# The rig file reader: payloads of small real rigs (the target puts the header on).
+"$build/rig_file_seed" "$data/london/neutral/001.pts" "$data/london/smiling/001.pts" "$seeds/rig_file"
 
 printf '%s' "$data/london" > "$seeds/database_spec/directory.txt"
 printf '%s' "$ict,identities=3,seed=7" > "$seeds/database_spec/ict.txt"

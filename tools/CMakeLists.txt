@@ -60,6 +60,11 @@ if(NETSKETCH_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate>
             -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_svg_out
             -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_svg.cmake)
+  # A baked rig animates byte for byte as the files it was baked from (check_animate_rig.cmake).
+  add_test(NAME tool_animate_rig
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch-animate> -DBAKE=$<TARGET_FILE:netsketch-bake>
+            -DDATA=${NETSKETCH_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/animate_rig_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/animate/check_animate_rig.cmake)
   # Outputs that never look complete when they are not (each script says what it checks): a
   # rerun into a used --out, a write error, SIGINT/SIGTERM, a batch with a failing job, a run
   # whose every step fails, a static track's undefined correlation, and a 10^6-frame track

@@ -2,7 +2,8 @@
 #   c_api_program  a plain C99 program on the static library: errors, sizes, strokes, the rest
 #                  pose, a whole track, NaN frames, NULLs (c_program.c says what it checks)
 #   c_api_ctypes   Python's ctypes on the shared library: every frame of a track equal to
-#                  netsketch-animate's landmarks.csv for the same inputs, to float rounding
+#                  netsketch-animate's landmarks.csv for the same inputs, to float rounding, on
+#                  the rig built from the files and on the one netsketch-bake writes
 enable_language(C)
 add_executable(netsketch_c_program c_program.c counting_malloc.c)
 target_link_libraries(netsketch_c_program PRIVATE netsketch::c)
@@ -17,8 +18,21 @@ endif()
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "-fsanitize")
   set_source_files_properties(counting_malloc.c PROPERTIES COMPILE_DEFINITIONS NETSKETCH_TEST_SANITIZED=1)
 endif()
+# With netsketch-bake built, the program also loads a rig it baked from the same sources.
+if(TARGET netsketch-bake)
+  add_test(NAME c_api_bake
+    COMMAND netsketch-bake --sketch ${NETSKETCH_DATA_DIR}/london/sketch/001.tem
+            --landmarks ${NETSKETCH_DATA_DIR}/london/neutral/001.pts --data ${NETSKETCH_DATA_DIR}
+            --k 10 --lambda 0.1 --out ${CMAKE_CURRENT_BINARY_DIR}/c_api.rig)
+  set_tests_properties(c_api_bake PROPERTIES FIXTURES_SETUP c_api_rig)
+  set(baked_rig ${CMAKE_CURRENT_BINARY_DIR}/c_api.rig)
+  set(bake_argument --bake $<TARGET_FILE:netsketch-bake>)
+endif()
 add_test(NAME c_api_program
-  COMMAND netsketch_c_program ${NETSKETCH_DATA_DIR} ${NETSKETCH_DATA_DIR}/tracks/pyfeat_man.lm68.txt)
+  COMMAND netsketch_c_program ${NETSKETCH_DATA_DIR} ${NETSKETCH_DATA_DIR}/tracks/pyfeat_man.lm68.txt ${baked_rig})
+if(TARGET netsketch-bake)
+  set_tests_properties(c_api_program PROPERTIES FIXTURES_REQUIRED c_api_rig)
+endif()
 
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)
@@ -30,7 +44,8 @@ else()
   add_test(NAME c_api_ctypes
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ctypes_check.py
             --library $<TARGET_FILE:netsketch_c_shared> --animate $<TARGET_FILE:netsketch-animate>
-            --data ${NETSKETCH_DATA_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/ctypes_out)
+            --data ${NETSKETCH_DATA_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/ctypes_out
+            ${bake_argument})
 endif()
 
 # The installed C package from a C-only project (tests/consumers/run_consumer.cmake, c_package).

@@ -93,9 +93,57 @@ static int all_finite(const float* a, size_t n) {
   return 1;
 }
 
+/* A rig file netsketch-bake wrote from the same sources (K 10, lambda 0.1): refusals named,
+   then a performer on the loaded rig steps exactly as one on the rig built from the files. */
+static void check_baked_rig(const char* path, const char* data, const netsketch_rig* built, const float* frames,
+                            long frame_count) {
+  char message[512], pts[1024];
+  snprintf(pts, sizeof pts, "%s/london/neutral/001.pts", data);
+  netsketch_rig* loaded = (netsketch_rig*)&message; /* must be reset to NULL on error */
+  netsketch_status s = netsketch_rig_load("no/such/file.rig", &loaded, message, sizeof message);
+  check(s == NETSKETCH_IO_ERROR && loaded == NULL && strstr(message, "no/such/file.rig") != NULL,
+        "a missing rig file is an io_error, named");
+  s = netsketch_rig_load(pts, &loaded, message, sizeof message);
+  check(s == NETSKETCH_INVALID_ARGUMENT && loaded == NULL && strstr(message, "not a rig file") != NULL,
+        "a .pts file is not a rig file, said so");
+  check(netsketch_rig_load(NULL, &loaded, message, sizeof message) == NETSKETCH_INVALID_ARGUMENT, "a NULL path refused");
+  s = netsketch_rig_load(path, &loaded, message, sizeof message);
+  if (s != NETSKETCH_OK) {
+    fprintf(stderr, "c_program: netsketch_rig_load: %s: %s\n", netsketch_status_string(s), message);
+    exit(1);
+  }
+  const size_t n = netsketch_rig_landmark_count(built), m = netsketch_rig_sketch_point_count(built);
+  check(netsketch_rig_landmark_count(loaded) == n && netsketch_rig_sketch_point_count(loaded) == m &&
+        netsketch_rig_stroke_count(loaded) == netsketch_rig_stroke_count(built), "the loaded rig's sizes are the built one's");
+  netsketch_performer_settings plain = netsketch_performer_settings_default();
+  plain.smoothing = 0;
+  netsketch_performer *a = NULL, *b = NULL;
+  check(netsketch_performer_create(built, frames, n, &plain, &a, message, sizeof message) == NETSKETCH_OK &&
+        netsketch_performer_create(loaded, frames, n, &plain, &b, message, sizeof message) == NETSKETCH_OK,
+        "performers on both rigs");
+  float* la = malloc(2 * n * sizeof(float));
+  float* lb = malloc(2 * n * sizeof(float));
+  float* pa = malloc(2 * m * sizeof(float));
+  float* pb = malloc(2 * m * sizeof(float));
+  long same = 0, stepped = 0;
+  for (long f = 0; f < frame_count; ++f, ++stepped) {
+    const float* frame = frames + f * 2 * LANDMARKS;
+    const double t = (double)(f + 1) / 25.0;
+    const netsketch_status sa = netsketch_performer_step(a, frame, n, t, la, n, pa, m);
+    const netsketch_status sb = netsketch_performer_step(b, frame, n, t, lb, n, pb, m);
+    same += sa == sb && memcmp(la, lb, 2 * n * sizeof(float)) == 0 && memcmp(pa, pb, 2 * m * sizeof(float)) == 0;
+  }
+  check(same == stepped && stepped == frame_count, "every frame steps to the same bits on the loaded and the built rig");
+  printf("c_program: %s loaded: %ld of %ld frames identical to the rig built from the files\n", path, same, stepped);
+  free(la), free(lb), free(pa), free(pb);
+  netsketch_performer_release(a);
+  netsketch_performer_release(b);
+  netsketch_rig_release(loaded);
+}
+
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    fprintf(stderr, "usage: c_program DATA_DIR TRACK_FILE\n");
+  if (argc != 3 && argc != 4) {
+    fprintf(stderr, "usage: c_program DATA_DIR TRACK_FILE [RIG_FILE]\n");
     return 2;
   }
   const char* data = argv[1];
@@ -145,6 +193,8 @@ int main(int argc, char** argv) {
     fprintf(stderr, "c_program: netsketch_rig_build: %s: %s\n", netsketch_status_string(s), message);
     return 1;
   }
+
+  if (argc == 4) check_baked_rig(argv[4 - 1], data, rig, frames, frame_count);
 
   /* Sizes and strokes. */
   const size_t n = netsketch_rig_landmark_count(rig), m = netsketch_rig_sketch_point_count(rig);

@@ -5,10 +5,11 @@ Builds a rig through libnetsketch_c.so, steps a shipped track through a performe
 as netsketch-animate's default, each frame at its number / 25 s) and compares every frame's
 animated feature points with the landmarks.csv netsketch-animate writes for the same track,
 sketch, database, K, lambda and neutral frame. They must agree to float rounding (the library
-computes in double; the C interface hands floats in and out). Exits 1 on any difference,
-naming the frame and the point.
+computes in double; the C interface hands floats in and out). With --bake, the same again on
+the rig netsketch-bake writes from the same inputs, loaded by netsketch_rig_load. Exits 1 on any
+difference, naming the frame and the point.
 
-  ctypes_check.py --library LIB --animate EXE --data DIR --out DIR
+  ctypes_check.py --library LIB --animate EXE --data DIR --out DIR [--bake EXE]
 """
 import argparse
 import ctypes as C
@@ -43,6 +44,7 @@ def load(path):
     lib.netsketch_rig_sources_default.restype = RigSources
     lib.netsketch_performer_settings_default.restype = PerformerSettings
     lib.netsketch_rig_build.argtypes = [C.POINTER(RigSources), C.POINTER(C.c_void_p), C.c_char_p, C.c_size_t]
+    lib.netsketch_rig_load.argtypes = [C.c_char_p, C.POINTER(C.c_void_p), C.c_char_p, C.c_size_t]
     lib.netsketch_rig_release.argtypes = [C.c_void_p]
     for f in ("netsketch_rig_landmark_count", "netsketch_rig_sketch_point_count", "netsketch_rig_stroke_count"):
         getattr(lib, f).argtypes = [C.c_void_p]
@@ -87,6 +89,7 @@ def main():
     p.add_argument("--data", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--track", default="pyfeat_man")
+    p.add_argument("--bake", help="netsketch-bake: also check a rig it writes, loaded by netsketch_rig_load")
     a = p.parse_args()
 
     track = f"{a.data}/tracks/{a.track}.lm68.txt"
@@ -107,8 +110,8 @@ def main():
     expected = read_landmarks_csv(f"{a.out}/landmarks.csv")
 
     lib = load(a.library)
-    if lib.netsketch_c_api_version() != 1:
-        sys.exit(f"ctypes_check: interface version {lib.netsketch_c_api_version()}, this script knows 1")
+    if lib.netsketch_c_api_version() != 2:
+        sys.exit(f"ctypes_check: interface version {lib.netsketch_c_api_version()}, this script knows 2")
     message = C.create_string_buffer(1024)
     spec = lib.netsketch_rig_sources_default()
     database = (C.c_char_p * len(sources))(*[s.encode() for s in sources])
@@ -119,6 +122,27 @@ def main():
     if status != 0:
         sys.exit(f"ctypes_check: netsketch_rig_build: {lib.netsketch_status_string(status).decode()}: "
                  f"{message.value.decode()}")
+    compare(lib, rig, "built from the files", frames, neutral, expected, a.track)
+    lib.netsketch_rig_release(rig)
+    if a.bake:
+        rig_file = f"{a.out}/ctypes.rig"
+        command = [a.bake, "--sketch", sketch, "--landmarks", pts, "--out", rig_file, "--k", "10", "--lambda", "0.1"]
+        for s in sources:
+            command += ["--database", s]
+        run = subprocess.run(command, capture_output=True, text=True)
+        if run.returncode != 0:
+            sys.exit(f"ctypes_check: netsketch-bake failed ({run.returncode}):\n{run.stdout}\n{run.stderr}")
+        status = lib.netsketch_rig_load(rig_file.encode(), C.byref(rig), message, len(message))
+        if status != 0:
+            sys.exit(f"ctypes_check: netsketch_rig_load: {lib.netsketch_status_string(status).decode()}: "
+                     f"{message.value.decode()}")
+        compare(lib, rig, "loaded from " + rig_file, frames, neutral, expected, a.track)
+        lib.netsketch_rig_release(rig)
+
+
+def compare(lib, rig, what, frames, neutral, expected, track):
+    """Steps every frame on a performer of `rig`; exits 1 unless each matches `expected`."""
+    message = C.create_string_buffer(1024)
     n, m = lib.netsketch_rig_landmark_count(rig), lib.netsketch_rig_sketch_point_count(rig)
     Points = C.c_float * (2 * LANDMARKS)
     performer = C.c_void_p()
@@ -142,9 +166,8 @@ def main():
                 worst, where = (math.inf if not math.isfinite(ours) else d), (number, i)
         compared += 1
     lib.netsketch_performer_release(performer)
-    lib.netsketch_rig_release(rig)
-    print(f"ctypes_check: {compared} frames of {a.track}, {n} landmarks and {m} sketch points each; largest "
-          f"difference from netsketch-animate {worst:.2e} px (frame {where[0]}, coordinate {where[1]})")
+    print(f"ctypes_check: the rig {what}: {compared} frames of {track}, {n} landmarks and {m} sketch points "
+          f"each; largest difference from netsketch-animate {worst:.2e} px (frame {where[0]}, coordinate {where[1]})")
     if compared != len(expected) or worst > TOLERANCE:
         sys.exit(f"ctypes_check: FAILED: expected {len(expected)} frames within {TOLERANCE} px")
 
