@@ -4,6 +4,8 @@
 #   abi_mix         one program, a unit without exceptions (linked first) and one with them:
 #                   each keeps its own set-up checks (the ABI namespace, config.hpp)
 #   threads         performers of one rig stepped in parallel under ThreadSanitizer
+#   baked_rig       a baked rig loaded and animated under -fno-exceptions -fno-rtti -ffast-math:
+#                   no allocation per step, a NaN frame refused, netsketch-animate --rig's output
 # The top-level CMakeLists.txt adds this directory after the tools: Ninja starts ready steps in
 # the order they are defined, and these short compiles then fill the end of the build instead of
 # delaying the long ones (docs/ci.md).
@@ -35,6 +37,24 @@ target_compile_options(netsketch_no_exceptions PRIVATE
 add_test(NAME no_exceptions
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_no_exceptions>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/no_exceptions.cmake)
+
+# An engine's runtime on a baked rig, built as the strictest engines build: no exceptions, no
+# RTTI, fast math; malloc counted (tests/c_api/counting_malloc.c), so glibc only.
+if(TARGET netsketch-bake AND TARGET netsketch-animate AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  enable_language(C)
+  engine_build_test(netsketch_baked_rig baked_rig.cpp ${PROJECT_SOURCE_DIR}/tests/c_api/counting_malloc.c)
+  target_compile_options(netsketch_baked_rig PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -ffast-math>)
+  target_link_options(netsketch_baked_rig PRIVATE -ffast-math)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "-fsanitize")
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/c_api/counting_malloc.c
+                                PROPERTIES COMPILE_DEFINITIONS NETSKETCH_TEST_SANITIZED=1)
+  endif()
+  add_test(NAME baked_rig_engine
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:netsketch_baked_rig> -DBAKE=$<TARGET_FILE:netsketch-bake>
+            -DANIMATE=$<TARGET_FILE:netsketch-animate> -DDATA=${NETSKETCH_DATA_DIR}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/baked_rig_out -P ${CMAKE_CURRENT_SOURCE_DIR}/baked_rig.cmake)
+endif()
 
 # Both in one program; the unit without exceptions first on the link line, so that without the
 # ABI namespace the linker would keep its versions.
