@@ -1,5 +1,6 @@
 // Writes fuzz_rig_file's seeds (scripts/fuzz.sh runs it): the payloads (the fuzz target puts
-// the header on) of small real rigs, under libFuzzer's default 4096-byte inputs:
+// the header on) of small real rigs, about 4 KB each (libFuzzer takes the largest seed as its
+// input size bound):
 //   rig_file_seed NEUTRAL.pts SMILING.pts OUT_DIR
 // one London pair as the database, the pair's neutral face as the target with a two-stroke
 // sketch, once with the defaults and once with every optional part used.

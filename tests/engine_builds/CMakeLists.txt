@@ -44,7 +44,7 @@ if(TARGET netsketch-bake AND TARGET netsketch-animate AND CMAKE_CXX_COMPILER_ID 
   enable_language(C)
   engine_build_test(netsketch_baked_rig baked_rig.cpp ${PROJECT_SOURCE_DIR}/tests/c_api/counting_malloc.c)
   target_compile_options(netsketch_baked_rig PRIVATE
-    $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -ffast-math>)
+    $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -ffast-math -O1>)  # -O1: a shorter compile (docs/ci.md)
   target_link_options(netsketch_baked_rig PRIVATE -ffast-math)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "-fsanitize")
     set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/c_api/counting_malloc.c
