@@ -158,8 +158,8 @@ void BM_CreatePerformer(benchmark::State& state) {
 }
 
 // A rig from the data files (what an engine pays without a baked rig: reading and aligning the
-// database, reading the sketch, the rig's NETs; fixed K and lambda, so no cross-validation,
-// which netsketch-bake reports) against the same rig loaded from its baked file's bytes
+// database, reading the sketch, the rig's NETs; with fixed K and lambda, and with them
+// cross-validated as by default) against the rig loaded from its baked file's bytes
 // (decode_rig, then the NETs from the choice the file holds). The rig's file size is a counter.
 struct BakedInputs {
   std::vector<std::string> database = database_sources();
@@ -183,7 +183,9 @@ struct BakedInputs {
   }
 };
 
-template <typename Transfer>
+// `selected`: level 2's K and lambda cross-validated, as netsketch-bake and netsketch-animate
+// do by default (else fixed, bench_settings()).
+template <typename Transfer, bool selected>
 void BM_RigFromFiles(benchmark::State& state) {
   const BakedInputs& in = BakedInputs::get<Transfer>();
   for (auto _ : state) {
@@ -193,7 +195,9 @@ void BM_RigFromFiles(benchmark::State& state) {
     inputs.database = &db;
     inputs.target_neutral = sketch.landmarks;
     inputs.sketch_points = sketch.stroke_points();
-    const typename Transfer::Rig rig(inputs, bench_settings());
+    netsketch::TransferSettings settings = bench_settings();
+    settings.select_component_parameters = selected;
+    const typename Transfer::Rig rig(inputs, settings);
     benchmark::DoNotOptimize(&rig);
   }
 }
@@ -337,7 +341,8 @@ BENCHMARK(BM_CApiStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Recalibrate, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_CreatePerformer, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_RigFromFiles, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_RigFromFiles, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_RigFromFiles, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_RigFromBakedFile, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_RigDecode, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_BuildRig, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMillisecond);

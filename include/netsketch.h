@@ -118,7 +118,7 @@ NETSKETCH_C_EXPORT netsketch_status netsketch_rig_build(const netsketch_rig_sour
  * the composition this interface runs): no database files, no cross-validation, a few
  * milliseconds. A file that is not a rig, truncated, damaged, of another byte order or format
  * version, or baked for another composition is refused with NETSKETCH_INVALID_ARGUMENT (or
- * NETSKETCH_IO_ERROR when it cannot be read) and a message naming the byte and what was
+ * NETSKETCH_IO_ERROR when it cannot be opened) and a message naming the byte and what was
  * expected; *rig stays NULL then. */
 NETSKETCH_C_EXPORT netsketch_status netsketch_rig_load(const char* path, netsketch_rig** rig,
                                                        char* message, size_t message_size);

@@ -9,6 +9,9 @@ netsketch_warnings(netsketch-animate)
 # netsketch-bake: a rig prepared offline into one file (netsketch-animate --rig, netsketch_rig_load).
 add_executable(netsketch-bake bake/main.cpp)
 target_link_libraries(netsketch-bake PRIVATE netsketch::netsketch Threads::Threads)
+# -O1: half the compile of -O3 (69 against 133 s) for a bake of 0.9 s against 0.4 s, run once
+# per target, offline; the rig files are identical (docs/ci.md).
+target_compile_options(netsketch-bake PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O1>)
 target_compile_definitions(netsketch-bake PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
 netsketch_warnings(netsketch-bake)
 

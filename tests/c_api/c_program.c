@@ -131,7 +131,7 @@ static void check_baked_rig(const char* path, const char* data, const netsketch_
     const double t = (double)(f + 1) / 25.0;
     const netsketch_status sa = netsketch_performer_step(a, frame, n, t, la, n, pa, m);
     const netsketch_status sb = netsketch_performer_step(b, frame, n, t, lb, n, pb, m);
-    same += sa == sb && memcmp(la, lb, 2 * n * sizeof(float)) == 0 && memcmp(pa, pb, 2 * m * sizeof(float)) == 0;
+    same += sa == NETSKETCH_OK && sb == NETSKETCH_OK && memcmp(la, lb, 2 * n * sizeof(float)) == 0 && memcmp(pa, pb, 2 * m * sizeof(float)) == 0;
   }
   check(same == stepped && stepped == frame_count, "every frame steps to the same bits on the loaded and the built rig");
   printf("c_program: %s loaded: %ld of %ld frames identical to the rig built from the files\n", path, same, stepped);

@@ -30,7 +30,7 @@ netsketch::TransferSettings baked_unusual_settings() {
   s.curve_regularization = 2e-3;
   s.component = {12, 0.25};
   s.select_component_parameters = false;
-  s.component_parameters = {{3, 0.5}, {4, 0.0}, {5, 1.5}};
+  s.component_parameters = {{3, 0.5}, {4, 0.0}, {5, 1.5}, {6, 0.25}, {7, 2}, {8, 3}, {9, 0.125}};
   s.refine_components = false;
   s.unexplained_motion = 0.5;
   s.component_motion = {{"mouth", std::nullopt, 1.5}, {"nose", 0.25, 0.5}};
@@ -75,6 +75,17 @@ netsketch::BakedRig baked_small_rig() {
 }
 
 const unsigned char* baked_bytes(const std::string& s) { return reinterpret_cast<const unsigned char*>(s.data()); }
+
+// A header made for `payload` (its size and checksum): damage behind a header that matches it.
+std::string baked_with_header(const std::string& payload) {
+  netsketch::detail::ByteWriter w;
+  for (unsigned char c : netsketch::rig_file_magic) w.u8(c);
+  w.u32(0x01020304);
+  w.u32(netsketch::rig_file_version);
+  w.u64(payload.size());
+  w.u64(netsketch::detail::fnv1a64(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
+  return w.bytes() + payload;
+}
 
 // The header's checksum recomputed over the payload: a file damaged where the checksum cannot
 // tell, to reach the checks behind it.
@@ -124,8 +135,8 @@ TEST_CASE("rig file: every field read back bit for bit") {
   CHECK(s.component.k == e.component.k);
   CHECK(s.component.lambda == e.component.lambda);
   CHECK(s.select_component_parameters == e.select_component_parameters);
-  REQUIRE(s.component_parameters.size() == 3);
-  for (std::size_t c = 0; c < 3; ++c) {
+  REQUIRE(s.component_parameters.size() == 7);
+  for (std::size_t c = 0; c < 7; ++c) {
     CHECK(s.component_parameters[c].k == e.component_parameters[c].k);
     CHECK(s.component_parameters[c].lambda == e.component_parameters[c].lambda);
   }
@@ -184,6 +195,48 @@ TEST_CASE("rig file: every truncation and every one-bit flip is refused with a m
     refused += baked_decode(flipped, message) != netsketch::Status::ok && !message.empty();
   }
   CHECK(refused == file.size());
+}
+
+TEST_CASE("rig file: every truncation of the payload behind a header that matches it is refused") {
+  // The header's size and checksum cannot tell these from a good file: only the payload's own
+  // bounded reads can, at every byte.
+  const std::string payload =
+      netsketch::encode_rig(baked_small_rig()).substr(netsketch::rig_file_header_bytes);
+  std::size_t refused = 0, named = 0;
+  for (std::size_t n = 0; n < payload.size(); ++n) {
+    std::string message;
+    refused += baked_decode(baked_with_header(payload.substr(0, n)), message) == netsketch::Status::degenerate_input;
+    named += message.find("at byte ") != std::string::npos;
+  }
+  CHECK(refused == payload.size());
+  CHECK(named == payload.size());
+  std::string message;
+  CHECK(baked_decode(baked_with_header(payload), message) == netsketch::Status::ok);
+}
+
+TEST_CASE("rig file: settings the rig's build would refuse are refused when read, named") {
+  const auto refused_for = [](auto change, const std::string& expected) {
+    netsketch::BakedRig rig = baked_small_rig();
+    change(rig);
+    std::string message;
+    const netsketch::Status s = baked_decode(netsketch::encode_rig(rig), message);
+    CAPTURE(message);
+    CHECK(s == netsketch::Status::degenerate_input);
+    CHECK(message.find(expected) != std::string::npos);
+  };
+  refused_for([](netsketch::BakedRig& r) { r.settings.component_parameters.resize(3); },
+              "settings.component_parameters: expected 0 or 7 (one per component), got 3");
+  refused_for([](netsketch::BakedRig& r) { r.settings.unexplained_motion = 1.5; }, "settings.unexplained_motion");
+  refused_for([](netsketch::BakedRig& r) { r.settings.component_motion.push_back({"ears", 0.5, 1}); },
+              "no component 'ears'");
+  refused_for([](netsketch::BakedRig& r) { r.settings.component_motion.push_back({"mouth", 0.5, 1}); },
+              "'mouth' is given twice");
+  refused_for([](netsketch::BakedRig& r) { r.settings.component_motion[1].gain = -1; }, "gain: expected >= 0");
+  refused_for([](netsketch::BakedRig& r) { r.settings.head_motion.min_scale = 2; }, "settings.head_motion");
+  refused_for([](netsketch::BakedRig& r) { r.settings.selection.trials = 0; }, "settings.selection.trials");
+  refused_for([](netsketch::BakedRig& r) { r.settings.sketch_regularization = -1; }, "sketch_regularization");
+  refused_for([](netsketch::BakedRig& r) { r.sketch.landmarks.col(45) = r.sketch.landmarks.col(36); },
+              "the outer eye corners coincide");
 }
 
 TEST_CASE("rig file: another version, byte order, appended bytes or a foreign file, each named") {

@@ -73,7 +73,7 @@ refused("--rig with --method" "--method: the rig file \\(--rig\\) fixes it"
         ${EXE} ${track} --rig ${OUT}/follow.rig --method paper --out ${OUT}/bad)
 refused("--rig with --sketch" "--sketch: the rig file \\(--rig\\) holds the sketch"
         ${EXE} ${track} --rig ${OUT}/follow.rig ${sketch} --out ${OUT}/bad)
-refused("netsketch-bake without --out" "--out" ${BAKE} ${sketch} --data ${DATA})
+refused("netsketch-bake without --out" "--out: required" ${BAKE} ${sketch} --data ${DATA})
 refused("netsketch-bake into a missing directory" "--out: .*missing/x.rig.partial: cannot open for writing"
         ${BAKE} ${sketch} --data ${DATA} --k 5 --lambda 0.1 --out ${OUT}/missing/x.rig)
 if(EXISTS ${OUT}/missing)

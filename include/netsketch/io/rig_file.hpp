@@ -172,7 +172,7 @@ inline bool read_settings(ByteReader& r, TransferSettings& s) {
       return false;
   if (!r.flag(s.refine_components, "settings.refine_components") ||
       !read_finite(r, s.unexplained_motion, "settings.unexplained_motion") ||
-      !r.count(n, "settings.component_motion", rig_max_items, 22))
+      !r.count(n, "settings.component_motion", rig_max_items, 21))
     return false;
   s.component_motion.assign(n, ComponentMotion{});
   for (ComponentMotion& m : s.component_motion) {
@@ -207,6 +207,47 @@ inline bool read_settings(ByteReader& r, TransferSettings& s) {
          read_finite(r, s.sketch_regularization, "settings.sketch_regularization") &&
          read_finite(r, s.max_neutral_crossing, "settings.max_neutral_crossing") &&
          r.flag(s.close_crossed_pairs, "settings.close_crossed_pairs");
+}
+
+// What the rig's build would refuse in a settings block that reads well: the same rules as the
+// levels' own checks (TransferContext, ComponentNets, ComponentRefinementLevel, RenderLevel,
+// select_parameters), judged here so that a file is refused with a Status instead of reaching a
+// check that throws (or, without exceptions, aborts). Empty when they hold, else why.
+inline std::string settings_problem(const TransferSettings& s) {
+  const Layout layout = ibug68();
+  const auto share = [](double v) { return v >= 0 && v <= 1; };
+  if (!s.component_parameters.empty() && s.component_parameters.size() != layout.components.size())
+    return "settings.component_parameters: expected 0 or " + std::to_string(layout.components.size()) +
+           " (one per component), got " + std::to_string(s.component_parameters.size());
+  if (s.component.lambda < 0) return "settings.component.lambda: expected >= 0";
+  for (const NETParameters& p : s.component_parameters)
+    if (p.lambda < 0) return "settings.component_parameters lambda: expected >= 0";
+  if (s.curve_regularization < 0) return "settings.curve_regularization: expected >= 0";
+  if (!share(s.unexplained_motion)) return "settings.unexplained_motion: expected a value in [0, 1]";
+  std::vector<std::string> named;
+  for (const ComponentMotion& m : s.component_motion) {
+    bool known = false;
+    for (const Component& c : layout.components) known = known || c.name == m.component;
+    if (!known) return "settings.component_motion: no component '" + m.component + "' in " + layout.name;
+    if (std::find(named.begin(), named.end(), m.component) != named.end())
+      return "settings.component_motion: component '" + m.component + "' is given twice";
+    named.push_back(m.component);
+    if (m.unexplained_motion && !share(*m.unexplained_motion))
+      return "settings.component_motion '" + m.component + "': unexplained_motion: expected a value in [0, 1]";
+    if (m.gain < 0) return "settings.component_motion '" + m.component + "': gain: expected >= 0";
+  }
+  if (s.selection.k.empty() || s.selection.lambda.empty())
+    return "settings.selection: expected at least one candidate K and lambda";
+  for (double l : s.selection.lambda)
+    if (l < 0) return "settings.selection.lambda: expected values >= 0";
+  if (s.selection.variance < 0) return "settings.selection.variance: expected >= 0";
+  if (s.selection.trials < 1) return "settings.selection.trials: expected >= 1";
+  const HeadMotionBounds& h = s.head_motion;
+  if (!(h.min_scale > 0 && h.min_scale <= 1 && h.max_scale >= 1 && h.max_shift > 0))
+    return "settings.head_motion: expected min_scale in (0, 1], max_scale >= 1, max_shift > 0";
+  if (s.sketch_regularization < 0) return "settings.sketch_regularization: expected >= 0";
+  if (s.max_neutral_crossing < 0) return "settings.max_neutral_crossing: expected >= 0";
+  return {};
 }
 
 inline void write_database(ByteWriter& w, const ExampleDatabase<double>& db) {
@@ -246,10 +287,14 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
     return r.fail_at(start, "database point count: expected " + std::to_string(ibug68().point_count) +
                                 ", got " + std::to_string(points));
   CanonicalFrame f;
+  const std::size_t frame_at = r.offset();
   double v[6];
   for (double& x : v)
     if (!read_finite(r, x, "database canonical frame")) return false;
   f.width = v[0], f.height = v[1], f.right_eye_target = {v[2], v[3]}, f.left_eye_target = {v[4], v[5]};
+  if (!(f.width > 0 && f.height > 0) || f.right_eye_target == f.left_eye_target)
+    return r.fail_at(frame_at, "database canonical frame: expected a positive size and two "
+                                                     "distinct eye targets");
   bool stable = false;
   std::size_t n = 0;
   if (!r.flag(stable, "database alignment") || !r.count(n, "database stable points", rig_max_items, 4))
@@ -273,9 +318,10 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
   out = ExampleDatabase<double>(ibug68(), f,
                                 stable ? ExpressionAlignment::stable_points : ExpressionAlignment::neutral_transform,
                                 stable_points);
+  start = r.offset();
   if (!r.count(n, "database pair count", rig_max_items, 2 * 4 + 2 * (4 + 16 * std::size_t(points)) + 7 * 8))
     return false;
-  if (n == 0) return r.fail("database pair count: expected at least 1 pair, got 0");
+  if (n == 0) return r.fail_at(start, "database pair count: expected at least 1 pair, got 0");
   for (std::size_t i = 0; i < n; ++i) {
     std::string identity, label;
     Eigen::Matrix2Xd neutral, expression;
@@ -319,13 +365,22 @@ inline void write_sketch(ByteWriter& w, const Sketch<double>& sketch) {
 
 inline bool read_sketch(ByteReader& r, Sketch<double>& out) {
   std::size_t n = 0;
-  if (!r.f64(out.width, "sketch width") || !r.f64(out.height, "sketch height") ||
-      !read_face(r, out.landmarks, "sketch landmarks", ibug68().point_count) ||
-      !r.count(n, "sketch stroke count", rig_max_items, 1 + 1 + 8 + 4 + 4 + 4 + 4))
-    return false;
-  out.strokes.assign(n, Stroke<double>{});
+  const std::size_t canvas = r.offset();
+  if (!r.f64(out.width, "sketch width") || !r.f64(out.height, "sketch height")) return false;
+  if (!(netsketch::is_finite(out.width) && netsketch::is_finite(out.height) && out.width >= 0 && out.height >= 0))
+    return r.fail_at(canvas, "sketch canvas: expected a finite width and height >= 0 (0: unknown)");
+  const std::size_t landmarks = r.offset();
+  if (!read_face(r, out.landmarks, "sketch landmarks", ibug68().point_count)) return false;
+  if (!all_finite(out.landmarks)) return r.fail_at(landmarks, "sketch landmarks: a coordinate is not finite");
+  const std::array<int, 2> eyes = ibug68().eye_corners;
+  if (out.landmarks.col(eyes[0]) == out.landmarks.col(eyes[1]))
+    return r.fail_at(landmarks, "sketch landmarks: the outer eye corners coincide (no face can be aligned on them)");
+  if (!r.count(n, "sketch stroke count", rig_max_items, 1 + 1 + 8 + 4 + 4 + 4 + 4)) return false;
   const std::size_t start = r.offset();
-  for (Stroke<double>& s : out.strokes) {
+  // Pushed as read, not assigned up front: a damaged count then costs no more memory than the
+  // bytes that are really there.
+  for (std::size_t i = 0; i < n; ++i) {
+    Stroke<double>& s = out.strokes.emplace_back();
     std::uint8_t kind = 0;
     const std::size_t at = r.offset();
     if (!r.u8(kind, "sketch stroke kind")) return false;
@@ -338,7 +393,8 @@ inline bool read_sketch(ByteReader& r, Sketch<double>& out) {
       return false;
     s.layer = layer;
   }
-  // The sketch's own check, its message kept rather than thrown.
+  // The sketch's own check (the strokes: the canvas and landmarks passed above), its message
+  // kept rather than thrown.
   std::string why;
   const Status s = check_sketch_(out, [&](Status, auto&& make_message) { why = make_message(); });
   return s == Status::ok || r.fail_at(start, why);
@@ -366,31 +422,31 @@ inline std::string encode_rig(const BakedRig& rig) {
   return std::move(file.bytes());
 }
 
-/// Reads a rig file's bytes into `out`: `ok`, or `degenerate_input` (not a rig file, a damaged
-/// or truncated one), `invalid_parameter` (another byte order or format version, or a value out
-/// of its range) with `message` saying which byte and what was expected. `out` is only written
-/// when the whole file was read. Never throws (std::bad_alloc aside: a count the file declares is
-/// checked against the bytes left before anything is allocated for it).
-[[nodiscard]] inline Status decode_rig(const unsigned char* data, std::size_t size, BakedRig& out,
-                                       std::string& message) {
-  detail::ByteReader header(data, std::min(size, rig_file_header_bytes));
+namespace detail {
+
+// The header's checks, on its first `available` bytes (all 32 when the file has them) of a file
+// of `file_size` bytes: the signature, the byte order, the version and the payload's size, so a
+// file can be judged before its payload is read (read_rig_file). Writes the payload checksum.
+inline Status check_rig_header(const unsigned char* data, std::size_t available, std::uint64_t file_size,
+                               std::uint64_t& checksum, std::string& message) {
   const auto refuse = [&](Status s, std::string why) {
     message = std::move(why);
     return s;
   };
   for (std::size_t i = 0; i < 8; ++i)
-    if (i >= size || data[i] != rig_file_magic[i])
+    if (i >= available || data[i] != rig_file_magic[i])
       return refuse(Status::degenerate_input,
-                    size < 8 ? "not a rig file: " + std::to_string(size) + " bytes, shorter than the 8-byte signature"
-                             : "not a rig file: the first 8 bytes are not the rig signature \\x89NSKRIG\\n");
+                    file_size < 8 ? "not a rig file: " + std::to_string(file_size) + " bytes, shorter than the 8-byte signature"
+                                  : "not a rig file: the first 8 bytes are not the rig signature \\x89NSKRIG\\n");
+  ByteReader header(data, std::min(available, rig_file_header_bytes));
   std::uint8_t skip = 0;
   for (int i = 0; i < 8; ++i) (void)header.u8(skip, "signature");
   std::uint32_t order = 0, version = 0;
-  std::uint64_t payload_size = 0, checksum = 0;
+  std::uint64_t payload_size = 0;
   if (!header.u32(order, "byte-order mark") || !header.u32(version, "format version") ||
       !header.u64(payload_size, "payload size") || !header.u64(checksum, "payload checksum"))
     return refuse(Status::degenerate_input, "truncated header: " + header.error());
-  if (order != detail::rig_byte_order_mark)
+  if (order != rig_byte_order_mark)
     return refuse(Status::invalid_parameter,
                   order == 0x04030201 ? std::string("at byte 8: written in big-endian byte order; this "
                                                     "format is little-endian (rebake it with netsketch-bake)")
@@ -401,21 +457,40 @@ inline std::string encode_rig(const BakedRig& rig) {
                       NETSKETCH_VERSION_STRING + ") reads version " + std::to_string(rig_file_version) +
                       (version > rig_file_version ? ": a newer netsketch baked it" : "") +
                       " (rebake it with this netsketch-bake)");
-  const std::size_t body = size - rig_file_header_bytes;
+  const std::uint64_t body = file_size - rig_file_header_bytes;
   if (payload_size != body)
     return refuse(Status::degenerate_input,
                   "at byte 16: the header says " + std::to_string(payload_size) + " payload bytes, the file has " +
                       std::to_string(body) + (payload_size > body ? " (truncated)" : " (bytes appended)"));
+  return Status::ok;
+}
+
+}  // namespace detail
+
+/// Reads a rig file's bytes into `out`: `ok`; `invalid_parameter` for another byte order or
+/// format version; `degenerate_input` for anything else (not a rig file, truncated, damaged, a
+/// value out of its range), with `message` saying which byte and what was expected. `out` is only written
+/// when the whole file was read. Never throws (std::bad_alloc aside: a count the file declares is
+/// checked against the bytes left before anything is allocated for it).
+[[nodiscard]] inline Status decode_rig(const unsigned char* data, std::size_t size, BakedRig& out,
+                                       std::string& message) {
+  const auto refuse = [&](Status s, std::string why) {
+    message = std::move(why);
+    return s;
+  };
+  std::uint64_t checksum = 0;
+  const Status header = detail::check_rig_header(data, size, size, checksum, message);
+  if (header != Status::ok) return header;
+  const std::size_t body = size - rig_file_header_bytes;
   const unsigned char* payload = data + rig_file_header_bytes;
   if (detail::fnv1a64(payload, body) != checksum)
     return refuse(Status::degenerate_input, "at byte 24: the payload's checksum does not match (a damaged file)");
   detail::ByteReader r(payload, body, rig_file_header_bytes);
   BakedRig rig;
   std::size_t n = 0;
-  if (r.text(rig.writer, "writer", detail::rig_max_text) && r.count(n, "source count", detail::rig_max_items, 4)) {
-    rig.sources.assign(n, std::string());
-    for (std::string& s : rig.sources)
-      if (!r.text(s, "source", detail::rig_max_text)) break;
+  if (r.text(rig.writer, "writer", detail::rig_max_text) && r.count(n, "source count", 1024, 4)) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!r.text(rig.sources.emplace_back(), "source", detail::rig_max_text)) break;
   }
   std::size_t at = r.offset();
   if (r.text(rig.method, "method", detail::rig_max_text) && !detail::one_of(rig.method, {"follow", "paper"}))
@@ -426,8 +501,14 @@ inline std::string encode_rig(const BakedRig& rig) {
   at = r.offset();
   if (r.text(rig.deformation, "deformation", detail::rig_max_text) && !detail::one_of(rig.deformation, {"offset", "tps"}))
     r.fail_at(at, "deformation: expected offset or tps, got '" + rig.deformation + "'");
-  if (r.ok()) (void)(detail::read_database(r, rig.database) && detail::read_settings(r, rig.settings) &&
-                     detail::read_sketch(r, rig.sketch));
+  if (r.ok() && detail::read_database(r, rig.database)) {
+    const std::size_t settings_at = r.offset();
+    if (detail::read_settings(r, rig.settings)) {
+      const std::string problem = detail::settings_problem(rig.settings);
+      if (problem.empty()) (void)detail::read_sketch(r, rig.sketch);
+      else r.fail_at(settings_at, problem);
+    }
+  }
   if (r.ok() && r.remaining() != 0) r.fail(std::to_string(r.remaining()) + " bytes after the sketch, the payload's last part");
   if (!r.ok()) return refuse(Status::degenerate_input, r.error());
   out = std::move(rig);
@@ -445,15 +526,25 @@ inline std::string encode_rig(const BakedRig& rig) {
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
-  if (size < 0 || std::uint64_t(size) > detail::rig_max_payload) {
-    message = "rig file " + path.string() + ": cannot tell its size, or larger than 4 GiB";
-    return Status::invalid_parameter;
-  }
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (!in.read(&bytes[0], size)) {
-    message = "rig file " + path.string() + ": read failed";
-    return Status::invalid_parameter;
-  }
+  const auto refuse = [&](Status st, const std::string& why) {
+    message = "rig file " + path.string() + ": " + why;
+    return st;
+  };
+  if (size < 0) return refuse(Status::invalid_parameter, "cannot tell its size (not a regular file?)");
+  // The header first: a file that is not a rig (a video given by mistake) is refused before its
+  // bytes are read into memory.
+  unsigned char head[rig_file_header_bytes] = {};
+  const std::size_t head_bytes = static_cast<std::size_t>(std::min<std::streamoff>(size, std::streamoff(sizeof head)));
+  if (!in.read(reinterpret_cast<char*>(head), std::streamsize(head_bytes))) return refuse(Status::invalid_parameter, "read failed");
+  std::uint64_t checksum = 0;
+  const Status header = detail::check_rig_header(head, head_bytes, std::uint64_t(size), checksum, message);
+  if (header != Status::ok) return refuse(header, message);
+  std::string bytes;
+  if (std::uint64_t(size) > detail::rig_max_payload || std::uint64_t(size) > bytes.max_size())
+    return refuse(Status::degenerate_input, "larger than 4 GiB, which no rig is");
+  bytes.resize(static_cast<std::size_t>(size));
+  in.seekg(0, std::ios::beg);
+  if (!in.read(&bytes[0], size)) return refuse(Status::invalid_parameter, "read failed");
   const Status s = decode_rig(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), out, message);
   if (s != Status::ok) message = "rig file " + path.string() + ": " + message;
   return s;
