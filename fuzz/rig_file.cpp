@@ -17,17 +17,6 @@ netsketch::Status decode(const std::string& file, netsketch::BakedRig& out, std:
   return netsketch::decode_rig(reinterpret_cast<const unsigned char*>(file.data()), file.size(), out, message);
 }
 
-// A header for `payload`: signature, byte-order mark, version, size, checksum.
-std::string with_header(const std::string& payload) {
-  netsketch::detail::ByteWriter w;
-  for (unsigned char c : netsketch::rig_file_magic) w.u8(c);
-  w.u32(0x01020304);
-  w.u32(netsketch::rig_file_version);
-  w.u64(payload.size());
-  w.u64(netsketch::detail::fnv1a64(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
-  return w.bytes() + payload;
-}
-
 void check_one(const std::string& file) {
   netsketch::BakedRig rig;
   std::string message;
@@ -49,6 +38,6 @@ void check_one(const std::string& file) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string input = netsketch_fuzz::text(data, size);
   check_one(input);
-  check_one(with_header(input));
+  check_one(netsketch::detail::with_rig_header(input));
   return 0;
 }

@@ -76,17 +76,6 @@ netsketch::BakedRig baked_small_rig() {
 
 const unsigned char* baked_bytes(const std::string& s) { return reinterpret_cast<const unsigned char*>(s.data()); }
 
-// A header made for `payload` (its size and checksum): damage behind a header that matches it.
-std::string baked_with_header(const std::string& payload) {
-  netsketch::detail::ByteWriter w;
-  for (unsigned char c : netsketch::rig_file_magic) w.u8(c);
-  w.u32(0x01020304);
-  w.u32(netsketch::rig_file_version);
-  w.u64(payload.size());
-  w.u64(netsketch::detail::fnv1a64(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
-  return w.bytes() + payload;
-}
-
 // The header's checksum recomputed over the payload: a file damaged where the checksum cannot
 // tell, to reach the checks behind it.
 void baked_rechecksum(std::string& file) {
@@ -205,13 +194,13 @@ TEST_CASE("rig file: every truncation of the payload behind a header that matche
   std::size_t refused = 0, named = 0;
   for (std::size_t n = 0; n < payload.size(); ++n) {
     std::string message;
-    refused += baked_decode(baked_with_header(payload.substr(0, n)), message) == netsketch::Status::degenerate_input;
+    refused += baked_decode(netsketch::detail::with_rig_header(payload.substr(0, n)), message) == netsketch::Status::degenerate_input;
     named += message.find("at byte ") != std::string::npos;
   }
   CHECK(refused == payload.size());
   CHECK(named == payload.size());
   std::string message;
-  CHECK(baked_decode(baked_with_header(payload), message) == netsketch::Status::ok);
+  CHECK(baked_decode(netsketch::detail::with_rig_header(payload), message) == netsketch::Status::ok);
 }
 
 TEST_CASE("rig file: settings the rig's build would refuse are refused when read, named") {

@@ -402,6 +402,24 @@ inline bool read_sketch(ByteReader& r, Sketch<double>& out) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// A file of `payload`: the header (signature, byte-order mark, version, the payload's size and
+/// checksum), then the payload. (The tests and the fuzz target put a header on payloads of their
+/// own with it.)
+inline std::string with_rig_header(const std::string& payload) {
+  ByteWriter file;
+  for (unsigned char c : rig_file_magic) file.u8(c);
+  file.u32(rig_byte_order_mark);
+  file.u32(rig_file_version);
+  file.u64(payload.size());
+  file.u64(fnv1a64(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
+  file.bytes() += payload;
+  return std::move(file.bytes());
+}
+
+}  // namespace detail
+
 /// The file's bytes: header, then the payload. Allocates.
 inline std::string encode_rig(const BakedRig& rig) {
   detail::ByteWriter payload;
@@ -412,14 +430,7 @@ inline std::string encode_rig(const BakedRig& rig) {
   detail::write_database(payload, rig.database);
   detail::write_settings(payload, rig.settings);
   detail::write_sketch(payload, rig.sketch);
-  detail::ByteWriter file;
-  for (unsigned char c : rig_file_magic) file.u8(c);
-  file.u32(detail::rig_byte_order_mark);
-  file.u32(rig_file_version);
-  file.u64(payload.bytes().size());
-  file.u64(detail::fnv1a64(reinterpret_cast<const unsigned char*>(payload.bytes().data()), payload.bytes().size()));
-  file.bytes() += payload.bytes();
-  return std::move(file.bytes());
+  return detail::with_rig_header(payload.bytes());
 }
 
 namespace detail {
