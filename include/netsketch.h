@@ -42,7 +42,7 @@ extern "C" {
 
 /* The interface's version: a program built against one version refuses a library of another
  * (compare netsketch_c_api_version() with NETSKETCH_C_API_VERSION at start-up). */
-#define NETSKETCH_C_API_VERSION 2  /* 2: netsketch_rig_load */
+#define NETSKETCH_C_API_VERSION 2  /* 2: netsketch_rig_load, netsketch_rig_load_memory */
 
 /* The values 0-10 are netsketch::Status's (status.hpp); the set-up calls add 100-103. */
 typedef enum netsketch_status {
@@ -122,6 +122,10 @@ NETSKETCH_C_EXPORT netsketch_status netsketch_rig_build(const netsketch_rig_sour
  * expected; *rig stays NULL then. */
 NETSKETCH_C_EXPORT netsketch_status netsketch_rig_load(const char* path, netsketch_rig** rig,
                                                        char* message, size_t message_size);
+/* The same from a rig file's bytes in memory (an engine's own asset or pack file); the bytes are
+ * read during the call only. */
+NETSKETCH_C_EXPORT netsketch_status netsketch_rig_load_memory(const void* bytes, size_t size, netsketch_rig** rig,
+                                                              char* message, size_t message_size);
 /* Releases the caller's reference; performers keep theirs. NULL is accepted. */
 NETSKETCH_C_EXPORT void netsketch_rig_release(netsketch_rig* rig);
 

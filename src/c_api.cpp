@@ -23,6 +23,7 @@
 #include <fstream>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,16 @@ std::unique_ptr<netsketch_rig> make_rig(const netsketch::RigInputs<double>& in, 
   built->neutral_landmarks = sketch.landmarks;
   built->neutral_sketch = in.sketch_points;
   return built;
+}
+
+// A baked rig of the composition this interface runs, built; `who` names the call and the file
+// in the refusal of another composition. Throws.
+std::unique_ptr<netsketch_rig> rig_from(const netsketch::BakedRig& baked, const std::string& who) {
+  if (baked.method != "follow" || baked.levels != "1,2,3" || baked.deformation != "offset")
+    throw std::invalid_argument(who + ": baked with --method " + baked.method + " --levels " + baked.levels +
+                                " --deformation " + baked.deformation +
+                                "; this interface runs --method follow --levels 1,2,3 --deformation offset (bake it so)");
+  return make_rig(netsketch::rig_inputs(baked), baked.settings, baked.sketch);
 }
 
 // Every output a call writes, sized against the rig's; NULL with a size of 0 is "none".
@@ -233,11 +244,24 @@ netsketch_status netsketch_rig_load(const char* path, netsketch_rig** rig, char*
       write_message(message, message_size, why.c_str());
       return NETSKETCH_INVALID_ARGUMENT;
     }
-    if (baked.method != "follow" || baked.levels != "1,2,3" || baked.deformation != "offset")
-      invalid(std::string("netsketch_rig_load: ") + path + ": baked with --method " + baked.method + " --levels " +
-              baked.levels + " --deformation " + baked.deformation +
-              "; this interface runs --method follow --levels 1,2,3 --deformation offset (bake it so)");
-    *rig = make_rig(netsketch::rig_inputs(baked), baked.settings, baked.sketch).release();
+    *rig = rig_from(baked, std::string("netsketch_rig_load: ") + path).release();
+    return NETSKETCH_OK;
+  });
+}
+
+netsketch_status netsketch_rig_load_memory(const void* bytes, size_t size, netsketch_rig** rig, char* message,
+                                           size_t message_size) {
+  return guarded(message, message_size, [&] {
+    if (rig == nullptr) invalid("netsketch_rig_load_memory: rig: expected a place for the rig, got NULL");
+    *rig = nullptr;
+    if (bytes == nullptr) invalid("netsketch_rig_load_memory: bytes: expected a rig file's bytes, got NULL");
+    netsketch::BakedRig baked;
+    std::string why;
+    if (netsketch::decode_rig(static_cast<const unsigned char*>(bytes), size, baked, why) != netsketch::Status::ok) {
+      write_message(message, message_size, ("netsketch_rig_load_memory: " + why).c_str());
+      return NETSKETCH_INVALID_ARGUMENT;
+    }
+    *rig = rig_from(baked, "netsketch_rig_load_memory").release();
     return NETSKETCH_OK;
   });
 }

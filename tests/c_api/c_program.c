@@ -112,6 +112,28 @@ static void check_baked_rig(const char* path, const char* data, const netsketch_
     fprintf(stderr, "c_program: netsketch_rig_load: %s: %s\n", netsketch_status_string(s), message);
     exit(1);
   }
+  /* From memory, as an engine's asset system hands the bytes: the same rig; a byte short, refused. */
+  FILE* file = fopen(path, "rb");
+  check(file != NULL, "the rig file opens");
+  fseek(file, 0, SEEK_END);
+  const long bytes = ftell(file);
+  fseek(file, 0, SEEK_SET);
+  unsigned char* rig_bytes = malloc((size_t)bytes);
+  check(fread(rig_bytes, 1, (size_t)bytes, file) == (size_t)bytes, "the rig file is read");
+  fclose(file);
+  netsketch_rig* from_memory = NULL;
+  s = netsketch_rig_load_memory(rig_bytes, (size_t)bytes - 1, &from_memory, message, sizeof message);
+  check(s == NETSKETCH_INVALID_ARGUMENT && from_memory == NULL && strstr(message, "truncated") != NULL,
+        "a rig one byte short in memory is refused, said so");
+  check(netsketch_rig_load_memory(NULL, 10, &from_memory, message, sizeof message) == NETSKETCH_INVALID_ARGUMENT,
+        "NULL bytes refused");
+  s = netsketch_rig_load_memory(rig_bytes, (size_t)bytes, &from_memory, message, sizeof message);
+  free(rig_bytes); /* read during the call only */
+  check(s == NETSKETCH_OK && from_memory != NULL, "the rig loads from memory");
+  check(netsketch_rig_sketch_point_count(from_memory) == netsketch_rig_sketch_point_count(built) &&
+        netsketch_rig_stroke_count(from_memory) == netsketch_rig_stroke_count(built), "... with the built rig's sizes");
+  netsketch_rig_release(from_memory);
+
   const size_t n = netsketch_rig_landmark_count(built), m = netsketch_rig_sketch_point_count(built);
   check(netsketch_rig_landmark_count(loaded) == n && netsketch_rig_sketch_point_count(loaded) == m &&
         netsketch_rig_stroke_count(loaded) == netsketch_rig_stroke_count(built), "the loaded rig's sizes are the built one's");

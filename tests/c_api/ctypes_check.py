@@ -6,7 +6,8 @@ as netsketch-animate's default, each frame at its number / 25 s) and compares ev
 animated feature points with the landmarks.csv netsketch-animate writes for the same track,
 sketch, database, K, lambda and neutral frame. They must agree to float rounding (the library
 computes in double; the C interface hands floats in and out). With --bake, the same again on
-the rig netsketch-bake writes from the same inputs, loaded by netsketch_rig_load. Exits 1 on any
+the rig netsketch-bake writes from the same inputs, loaded by netsketch_rig_load and from its
+bytes by netsketch_rig_load_memory. Exits 1 on any
 difference, naming the frame and the point.
 
   ctypes_check.py --library LIB --animate EXE --data DIR --out DIR [--bake EXE]
@@ -45,6 +46,7 @@ def load(path):
     lib.netsketch_performer_settings_default.restype = PerformerSettings
     lib.netsketch_rig_build.argtypes = [C.POINTER(RigSources), C.POINTER(C.c_void_p), C.c_char_p, C.c_size_t]
     lib.netsketch_rig_load.argtypes = [C.c_char_p, C.POINTER(C.c_void_p), C.c_char_p, C.c_size_t]
+    lib.netsketch_rig_load_memory.argtypes = [C.c_char_p, C.c_size_t, C.POINTER(C.c_void_p), C.c_char_p, C.c_size_t]
     lib.netsketch_rig_release.argtypes = [C.c_void_p]
     for f in ("netsketch_rig_landmark_count", "netsketch_rig_sketch_point_count", "netsketch_rig_stroke_count"):
         getattr(lib, f).argtypes = [C.c_void_p]
@@ -137,6 +139,14 @@ def main():
             sys.exit(f"ctypes_check: netsketch_rig_load: {lib.netsketch_status_string(status).decode()}: "
                      f"{message.value.decode()}")
         compare(lib, rig, "loaded from " + rig_file, frames, neutral, expected, a.track)
+        lib.netsketch_rig_release(rig)
+        with open(rig_file, "rb") as f:
+            data = f.read()
+        status = lib.netsketch_rig_load_memory(data, len(data), C.byref(rig), message, len(message))
+        if status != 0:
+            sys.exit(f"ctypes_check: netsketch_rig_load_memory: {lib.netsketch_status_string(status).decode()}: "
+                     f"{message.value.decode()}")
+        compare(lib, rig, "loaded from the file's bytes in memory", frames, neutral, expected, a.track)
         lib.netsketch_rig_release(rig)
 
 
