@@ -8,15 +8,9 @@ file(MAKE_DIRECTORY ${OUT})
 set(track ${DATA}/tracks/pyfeat_man.lm68.txt)
 file(STRINGS ${track} first LIMIT_COUNT 1)
 string(REGEX MATCH "^[0-9]+" first_frame "${first}")
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  message("${out}${err}")
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc})")
-  endif()
-endfunction()
-run(netsketch-bake ${BAKE} --sketch ${DATA}/london/sketch/001.tem --landmarks ${DATA}/london/neutral/001.pts
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/run_step.cmake)
+run_step(netsketch-bake ${BAKE} --sketch ${DATA}/london/sketch/001.tem --landmarks ${DATA}/london/neutral/001.pts
     --data ${DATA} --out ${OUT}/engine.rig)
-run("netsketch-animate --rig" ${ANIMATE} --track ${track} --rig ${OUT}/engine.rig --neutral-frame ${first_frame}
+run_step("netsketch-animate --rig" ${ANIMATE} --track ${track} --rig ${OUT}/engine.rig --neutral-frame ${first_frame}
     --frame-svgs none --out ${OUT}/animate)
-run("the engine program" ${EXE} ${OUT}/engine.rig ${track} ${OUT}/animate/landmarks.csv)
+run_step("the engine program" ${EXE} ${OUT}/engine.rig ${track} ${OUT}/animate/landmarks.csv)
