@@ -23,7 +23,9 @@ packages=(
   libbenchmark-dev            # benchmarks
   libalglib-dev               # benchmark peer (ALGLIB's dense QP solvers)
   clang-14 libclang-rt-14-dev # scripts/fuzz.sh: clang++-14 and its libFuzzer/sanitizer runtimes
-  python3                     # the C interface's ctypes test (tests/c_api/)
+  python3                     # the C interface's ctypes test (tests/c_api/), netsketch-live's test
+  libcpp-httplib-dev          # netsketch-live's page (HTTP and server-sent events)
+  chromium                    # netsketch-live's test opens its page headless
 )
 if ((video)); then
   # netsketch-track: dlib's HOG face detector and shape predictor (libdlib-data installs

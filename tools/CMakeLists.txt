@@ -102,6 +102,19 @@ if(NETSKETCH_BUILD_TESTS)
   set_tests_properties(tool_animate_long PROPERTIES RUN_SERIAL TRUE TIMEOUT 3000 LABELS long)
 endif()
 
+# netsketch-live (tools/live): with the C interface and cpp-httplib (Debian's libcpp-httplib-dev,
+# which scripts/install-deps.sh installs) for its page.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
+endif()
+if(NETSKETCH_BUILD_C_API AND HTTPLIB_FOUND)
+  add_subdirectory(live)
+else()
+  message(STATUS "netsketch-live skipped: it needs NETSKETCH_BUILD_C_API and cpp-httplib (Debian package "
+                 "libcpp-httplib-dev: scripts/install-deps.sh installs it)")
+endif()
+
 # netsketch-track (tools/track): the video front end, built only when dlib and OpenCV are
 # installed (scripts/install-deps.sh --video); without them the rest of the build is unchanged.
 find_package(dlib QUIET)

@@ -278,3 +278,45 @@ TEST_CASE("openseeface: the inner mouth corner estimate on the shipped dlib trac
   CHECK(estimate_error < 0.02);
   CHECK(estimate_error < corner_error / 2.5);
 }
+
+TEST_CASE("openseeface: the encoder writes the bytes facetracker.py's layout gives, both sizes") {
+  // The datagram built here field by field, decoded, encoded again: the same bytes.
+  for (const bool features : {true, false}) {
+    CAPTURE(features);
+    Datagram d;
+    add_face(d, 2, numbered_points(2), features);
+    netsketch::OpenSeeFaceFace f;
+    REQUIRE(netsketch::decode_openseeface(d.bytes.data(), d.bytes.size(), &f, 1).status == netsketch::Status::ok);
+    std::vector<unsigned char> out(d.bytes.size() + 8, 0xab);
+    REQUIRE(netsketch::encode_openseeface(f, out.data(), out.size()) == d.bytes.size());
+    CHECK(std::equal(d.bytes.begin(), d.bytes.end(), out.begin()));
+    CHECK(out.back() == 0xab);  // nothing past the face
+    std::vector<unsigned char> small(d.bytes.size() - 1, 0xab);
+    CHECK(netsketch::encode_openseeface(f, small.data(), small.size()) == 0);
+    CHECK(std::all_of(small.begin(), small.end(), [](unsigned char c) { return c == 0xab; }));
+  }
+}
+
+TEST_CASE("openseeface: a dlib face as OpenSeeFace's points, and back") {
+  const netsketch::Track<double> track =
+      netsketch::read_track(netsketch_test::require_data("tracks/pexels_woman.lm68.txt"));
+  const Eigen::Matrix2Xd face = track.shape(0);
+  netsketch::OpenSeeFaceFace f;
+  REQUIRE(netsketch::ibug68_to_openseeface(face, f) == netsketch::Status::ok);
+  const std::vector<float> expected = as_openseeface(face);  // the test's own mapping
+  for (int j = 0; j < 66; ++j)
+    for (int r = 0; r < 2; ++r) CHECK(f.points[std::size_t(2 * j + r)] == expected[std::size_t(2 * j + r)]);
+  for (int k = 0; k < 2; ++k)  // the pupils: inside their eye's corners (the test takes lid middles)
+    CHECK((f.points[std::size_t(2 * (66 + k))] > float(face(0, k ? 42 : 36)) &&
+           f.points[std::size_t(2 * (66 + k))] < float(face(0, k ? 45 : 39))));
+  Eigen::Matrix2Xd back(2, 68);
+  REQUIRE(netsketch::openseeface_to_ibug68(f, back) == netsketch::Status::ok);
+  for (int i = 0; i < 68; ++i)
+    if (i != 60 && i != 64) CHECK((back.col(i) - face.col(i)).norm() < 1e-3);
+  Eigen::Matrix2Xd bad = face;
+  bad(1, 5) = std::numeric_limits<double>::infinity();
+  const auto kept = f.points;
+  CHECK(netsketch::ibug68_to_openseeface(bad, f) == netsketch::Status::non_finite_input);
+  CHECK(netsketch::ibug68_to_openseeface(Eigen::Matrix2Xd(2, 67), f) == netsketch::Status::size_mismatch);
+  CHECK(f.points == kept);
+}

@@ -141,6 +141,48 @@ inline OpenSeeFaceDatagram decode_openseeface(const unsigned char* data, std::si
   return d;
 }
 
+namespace detail {
+inline void write_le32(unsigned char*& p, std::uint32_t v) noexcept {
+  for (int i = 0; i < 4; ++i) *p++ = static_cast<unsigned char>((v >> (8 * i)) & 0xffu);
+}
+inline void write_le_float(unsigned char*& p, float v) noexcept {
+  std::uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  write_le32(p, bits);
+}
+template <std::size_t N>
+void write_le_floats(unsigned char*& p, const std::array<float, N>& values) noexcept {
+  for (float v : values) write_le_float(p, v);
+}
+}  // namespace detail
+
+/// One face as OpenSeeFace sends it, the inverse of decode_openseeface: 1785 bytes into `out`
+/// (1729, without the features, when `face.has_features` is false). Returns the bytes written,
+/// 0 (nothing written) when `capacity` is smaller. What netsketch-live --replay sends to stand
+/// in for a tracker; the decoder's tests build their datagrams from the layout, not with this.
+/// Never allocates, never throws.
+inline std::size_t encode_openseeface(const OpenSeeFaceFace& f, unsigned char* out, std::size_t capacity) noexcept {
+  const std::size_t size = f.has_features ? openseeface_face_bytes : openseeface_face_bytes_without_features;
+  if (out == nullptr || capacity < size) return 0;
+  unsigned char* p = out;
+  std::uint64_t time_bits;
+  std::memcpy(&time_bits, &f.time, sizeof time_bits);
+  detail::write_le32(p, std::uint32_t(time_bits & 0xffffffffu));
+  detail::write_le32(p, std::uint32_t(time_bits >> 32));
+  detail::write_le32(p, static_cast<std::uint32_t>(f.id));
+  for (float v : {f.width, f.height, f.right_eye_open, f.left_eye_open}) detail::write_le_float(p, v);
+  *p++ = f.success ? 1 : 0;
+  detail::write_le_float(p, f.fit_error);
+  detail::write_le_floats(p, f.quaternion);
+  detail::write_le_floats(p, f.euler);
+  detail::write_le_floats(p, f.translation);
+  detail::write_le_floats(p, f.confidence);
+  detail::write_le_floats(p, f.points);
+  detail::write_le_floats(p, f.points_3d);
+  if (f.has_features) detail::write_le_floats(p, f.features);
+  return static_cast<std::size_t>(p - out);
+}
+
 /// OpenSeeFace's 66-point face onto iBUG 68: point i of iBUG 68 is OpenSeeFace's
 /// `openseeface_ibug68_source[i]`, or, for the inner mouth corners 60 and 64 that OpenSeeFace
 /// does not track (-1), estimated from the outer corner and the inner lips' middle points
@@ -192,6 +234,32 @@ Status openseeface_to_ibug68(const OpenSeeFaceFace& face, const Eigen::MatrixBas
     for (int r = 0; r < 2; ++r) {
       const T mid = out(r, e.a) / T(2) + out(r, e.b) / T(2);  // no overflow near the largest float
       out(r, e.point) = out(r, e.corner) + T(e.share) * (mid - out(r, e.corner));
+    }
+  return Status::ok;
+}
+
+/// iBUG 68 landmarks (2 x 68) as OpenSeeFace's 68 points, the inverse of openseeface_to_ibug68
+/// where OpenSeeFace tracks a point: its 66 from their iBUG places (iBUG 60 and 64 are dropped,
+/// as OpenSeeFace does not track them), the pupils (its 66 and 67) as the right and left eyes'
+/// centroids (iBUG 36-41 and 42-47; a dlib track has no pupils). Writes `face.points` only.
+/// Returns size_mismatch or non_finite_input with `face` untouched. Never allocates, never throws.
+template <typename Derived>
+Status ibug68_to_openseeface(const Eigen::MatrixBase<Derived>& ibug, OpenSeeFaceFace& face) noexcept {
+  if (ibug.rows() != 2 || ibug.cols() != 68) return Status::size_mismatch;
+  for (Eigen::Index j = 0; j < 68; ++j)
+    if (!netsketch::is_finite(double(ibug(0, j))) || !netsketch::is_finite(double(ibug(1, j))))
+      return Status::non_finite_input;
+  for (int i = 0; i < 68; ++i) {
+    const int s = openseeface_ibug68_source[std::size_t(i)];
+    if (s < 0) continue;
+    face.points[std::size_t(2 * s)] = float(ibug(0, i));
+    face.points[std::size_t(2 * s + 1)] = float(ibug(1, i));
+  }
+  for (int eye = 0; eye < 2; ++eye)  // the right eye (iBUG 36-41) is OpenSeeFace's pupil 66
+    for (int r = 0; r < 2; ++r) {
+      double sum = 0;
+      for (int i = 36 + 6 * eye; i < 42 + 6 * eye; ++i) sum += double(ibug(r, i));
+      face.points[std::size_t(2 * (66 + eye) + r)] = float(sum / 6);
     }
   return Status::ok;
 }
