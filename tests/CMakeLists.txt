@@ -144,7 +144,7 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp
                         io/ict.cpp io/openseeface.cpp io/osc.cpp io/pts.cpp)
   netsketch_unity_group(io_sketch geometry io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp
-                        io/track.cpp io/utf8.cpp)
+                        io/track.cpp io/utf8.cpp io/openface_csv.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
   # without the precompiled header, stays apart).
   netsketch_unity_group(no_malloc_cases no_malloc_cases no_malloc/core.cpp no_malloc/net.cpp

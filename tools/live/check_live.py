@@ -11,6 +11,7 @@ headless (driven over its DevTools pipe: no library beyond Python's own). Checks
   - the parameters: in range, at rest (0, the eyes 1) while calibrating, ParamMouthOpenY
     following the performer's mouth (correlation >= 0.9);
   - the run stops by itself (--idle-exit) with every file complete, garbage datagrams counted;
+  - an OpenFace CSV replays, its unsure rows lost;
   - refusals: a non-loopback --vmc, a port in use.
 Usage: check_live.py EXE DATA OUT
 """
@@ -259,12 +260,41 @@ def refusals():
     check(r.returncode == 1 and "--osf-port" in r.stderr, "an --osf-port in use is refused: " + r.stderr.strip()[:120])
 
 
+def openface_replay():
+    """An OpenFace FeatureExtraction CSV (written here in RecorderCSV's layout: ", " separators,
+    frames from 1, landmarks to 0.1 px) replays too; its unsure rows are lost frames."""
+    track = os.path.join(DATA, "tracks/pyfeat_man.lm68.txt")
+    header = ["frame", "face_id", "timestamp", "confidence", "success", "pose_Tx"] + \
+             [f"x_{i}" for i in range(68)] + [f"y_{i}" for i in range(68)] + ["AU01_r"]
+    rows, kept = [", ".join(header)], 0
+    for n, line in enumerate(l for l in open(track) if l.strip() and not l.startswith("#")):
+        f = [float(v) for v in line.split()]
+        unsure = n % 9 == 4
+        kept += 0 if unsure else 1
+        values = [str(int(f[0]) + 1), "0", f"{f[0] / 25:.3f}", "0.30" if unsure else "0.97", "1", "12.5"] + \
+                 [f"{f[1 + 2 * i]:.1f}" for i in range(68)] + [f"{f[2 + 2 * i]:.1f}" for i in range(68)] + ["0.00"]
+        rows.append(", ".join(values))
+    csv = os.path.join(OUT, "pyfeat_man_openface.csv")
+    open(csv, "w").write("\n".join(rows) + "\n")
+    record = os.path.join(OUT, "record_openface")
+    r = subprocess.run([EXE, "--sketch", os.path.join(DATA, "london/sketch/001.tem"), "--landmarks",
+                        os.path.join(DATA, "london/neutral/001.pts"), "--k", "20", "--lambda", "0.1", "--replay", csv,
+                        "--fps", "100", "--replay-delay", "0.2", "--osf-port", str(free_port(socket.SOCK_DGRAM)),
+                        "--http-port", "0", "--record", record, "--idle-exit", "1"], capture_output=True, text=True, timeout=120)
+    _, packets = read_csv(os.path.join(record, "packets.csv")) if r.returncode == 0 else (None, [])
+    from_tracker = sum(1 for p in packets if p[3] != "lost")
+    check(r.returncode == 0 and f"{len(rows) - 1} rows: {kept} frames" in r.stdout and from_tracker == kept,
+          f"an OpenFace CSV replays: {kept} of {len(rows) - 1} rows kept, {from_tracker} frames from the tracker "
+          f"recorded (exit {r.returncode}) {r.stderr.strip()[:200]}")
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     if not any(os.path.exists(b) for b in ("/usr/lib/chromium/chromium", "/usr/bin/chromium")):
         print("SKIPPED: Debian's chromium is not installed (scripts/install-deps.sh installs it)")
         return
     refusals()
+    openface_replay()
     record = os.path.join(OUT, "record")
     vmc = VmcReceiver(); vmc.start()
     osf_port, http_port = free_port(socket.SOCK_DGRAM), free_port()

@@ -13,6 +13,7 @@
 #include "udp.hpp"
 
 #include <netsketch.h>
+#include <netsketch/io/openface_csv.hpp>
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/io/vmc.hpp>
@@ -44,10 +45,11 @@ const char* const usage =
     "    [--vmc 127.0.0.1:PORT] [--record DIR] [--idle-exit SECONDS] [--calibration-frames N]\n"
     "    [--smoothing 0|1] [--max-streams N] [--data DIR]\n"
     "  Listens for OpenSeeFace's UDP packets on 127.0.0.1:PORT (--osf-port, default 11573, its own\n"
-    "  default); --replay sends a track file (netsketch-animate's --track format) to that port as\n"
-    "  OpenSeeFace would, frame number / --fps (default 25) seconds apart, after --replay-delay\n"
-    "  (default 1) seconds. The first --calibration-frames (default 30) faces choose the performer's\n"
-    "  rest pose (the page's 'rest pose now' button takes the current face instead). The page is\n"
+    "  default); --replay sends a track file (netsketch-animate's --track format, or OpenFace's\n"
+    "  FeatureExtraction CSV: a .csv) to that port as OpenSeeFace would, frame number / --fps\n"
+    "  (default 25) seconds apart, after --replay-delay (default 1) seconds. The first\n"
+    "  --calibration-frames (default 30) faces choose the performer's rest pose (the page's\n"
+    "  'rest pose now' button takes the current face instead). The page is\n"
     "  served on http://127.0.0.1:PORT/ (--http-port, default 8765; 0: none); --vmc sends the ARKit\n"
     "  parameters as VMC blendshapes per frame; --record DIR writes landmarks.csv, parameters.csv,\n"
     "  sketch.csv, packets.csv, page.json, summary.txt and DONE; --idle-exit stops after that many\n"
@@ -120,6 +122,18 @@ Request parse(int argc, char** argv) {
   r.max_streams = options.get_int("--max-streams", 4, 1, 64);
   options.finish();
   return r;
+}
+
+/// --replay's file: an OpenFace FeatureExtraction CSV (.csv; its unsure rows are lost frames), or
+/// a track file (netsketch-animate's --track format).
+netsketch::Track<double> replay_track(const std::string& file) {
+  if (fs::path(file).extension() != ".csv") return netsketch::read_track<double>(fs::path(file));
+  netsketch::OpenFaceCsvCounts c;
+  netsketch::Track<double> track = netsketch::read_openface_csv<double>(fs::path(file), {}, &c);
+  std::printf("netsketch-live: %s: OpenFace CSV, %ld rows: %ld frames, %ld failed (success 0), %ld below confidence "
+              "0.8, %ld of other faces\n",
+              file.c_str(), c.rows, c.frames, c.failed, c.low_confidence, c.other_faces);
+  return track;
 }
 
 /// The C interface's handles, released with the object.
@@ -349,8 +363,7 @@ class Live {
     if (!r_.record.empty()) records.emplace(r_.record, points_);
     std::unique_ptr<live::Replay> replay;
     if (!r_.replay.empty()) {
-      replay = std::make_unique<live::Replay>(netsketch::read_track<double>(fs::path(r_.replay)), r_.fps, r_.replay_delay,
-                                              r_.osf_port);
+      replay = std::make_unique<live::Replay>(replay_track(r_.replay), r_.fps, r_.replay_delay, r_.osf_port);
       replay->start();
     }
     std::printf("netsketch-live: OpenSeeFace packets on 127.0.0.1:%d", r_.osf_port);
