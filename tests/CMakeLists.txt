@@ -4,12 +4,14 @@ include(doctest)
 set(netsketch_test_targets "")  # the test executables this tree builds (options: ../CMakeLists.txt)
 
 # A test executable NAME from the sources given: the library, doctest, the tests' headers, the
-# real data's directory and our warnings.
+# real data's directory, the tests' own data (tests/data: third-party data only tests read) and
+# our warnings.
 function(netsketch_test_executable name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE netsketch::netsketch doctest::doctest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}")
+  target_compile_definitions(${name} PRIVATE NETSKETCH_TEST_DATA_DIR="${NETSKETCH_DATA_DIR}"
+                                             NETSKETCH_TEST_OWN_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   netsketch_warnings(${name})
 endfunction()
 
@@ -142,7 +144,7 @@ if(NETSKETCH_UNITY_TESTS)
                         tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp
-                        io/ict.cpp io/openseeface.cpp io/osc.cpp io/pts.cpp)
+                        io/ict.cpp io/openseeface.cpp io/osc.cpp io/pts.cpp io/mediapipe.cpp)
   netsketch_unity_group(io_sketch geometry io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp
                         io/track.cpp io/utf8.cpp io/openface_csv.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
