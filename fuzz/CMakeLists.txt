@@ -21,7 +21,7 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. netsketch EXCLUDE_FROM_ALL)
 # asserts stay on and count as crashes.
 set(NETSKETCH_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
                          -fno-omit-frame-pointer)
-foreach(target pts track tem ict database_spec sketch_svg rig_file)
+foreach(target pts track tem ict database_spec sketch_svg rig_file openface_csv openseeface)
   add_executable(fuzz_${target} ${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE netsketch::netsketch)
   target_compile_options(fuzz_${target} PRIVATE ${NETSKETCH_FUZZ_FLAGS} -g -O1)

@@ -37,7 +37,7 @@ esac
 data=${NETSKETCH_DATA:-$root/data}
 build=${NETSKETCH_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${NETSKETCH_JOBS:-$(nproc 2>/dev/null || echo 2)}
-all_targets=(pts track tem ict database_spec sketch_svg rig_file)
+all_targets=(pts track tem ict database_spec sketch_svg rig_file openface_csv openseeface)
 read -r -a targets <<< "${NETSKETCH_FUZZ_TARGETS:-${all_targets[*]}}"
 for t in "${targets[@]}"; do
   case " ${all_targets[*]} " in
@@ -122,6 +122,36 @@ SVG
 
 # The rig file reader: payloads of small real rigs (the target puts the header on).
 "$build/rig_file_seed" "$data/london/neutral/001.pts" "$data/london/smiling/001.pts" "$seeds/rig_file"
+
+# OpenFace CSVs in RecorderCSV's layout from a track (the full header's landmark part, a pose
+# column, rows of each kind), and OpenSeeFace datagrams packed as facetracker.py packs them.
+python3 - "$data/tracks/pyfeat_man.lm68.txt" "$seeds" <<'PY'
+import struct, sys
+track, seeds = sys.argv[1], sys.argv[2]
+frames = [[float(v) for v in l.split()] for l in open(track) if l.strip() and not l.startswith("#")][:4]
+header = ["frame", "face_id", "timestamp", "confidence", "success", "pose_Rx"] + \
+         [f"x_{i}" for i in range(68)] + [f"y_{i}" for i in range(68)] + ["AU01_r", "AU45_c"]
+rows = [", ".join(header)]
+for n, f in enumerate(frames):
+    rows.append(", ".join([str(int(f[0]) + 1), "0", f"{f[0] / 25:.3f}", ["0.98", "0.30"][n % 2], ["1", "0"][n == 3],
+                           "0.1"] + [f"{f[1 + 2 * i]:.1f}" for i in range(68)] + [f"{f[2 + 2 * i]:.1f}" for i in range(68)] +
+                          ["0.00", "0.0"]))
+open(f"{seeds}/openface_csv/pyfeat_man.csv", "w").write("\n".join(rows) + "\n")
+open(f"{seeds}/openface_csv/header_only.csv", "w").write(rows[0] + "\n")
+def face(f, features=True):
+    pts = [0.0] * 136
+    osf = list(range(48)) + [58, 48, 49, 50, 51, 52, 62, 53, 54, 55, 56, 57, -1, 59, 60, 61, -1, 63, 64, 65]
+    for i, j in enumerate(osf):
+        if j >= 0:
+            pts[2 * j], pts[2 * j + 1] = f[1 + 2 * i], f[2 + 2 * i]
+    b = struct.pack("<di4f", f[0] / 25, 0, 640, 480, 0.9, 0.9) + struct.pack("<B", 1) + struct.pack("<f", 3.5)
+    b += struct.pack("<10f", 1, 0, 0, 0, 0, 0, 0, 0, 0, 40) + struct.pack("<68f", *([0.9] * 68))
+    b += struct.pack("<136f", *pts) + struct.pack("<210f", *([0.5] * 210))
+    return b + (struct.pack("<14f", *([0.1] * 14)) if features else b"")
+open(f"{seeds}/openseeface/one_face", "wb").write(face(frames[0]))
+open(f"{seeds}/openseeface/two_faces", "wb").write(face(frames[1]) + face(frames[2]))
+open(f"{seeds}/openseeface/older_tracker", "wb").write(face(frames[3], False))
+PY
 
 printf '%s' "$data/london" > "$seeds/database_spec/directory.txt"
 printf '%s' "$ict,identities=3,seed=7" > "$seeds/database_spec/ict.txt"

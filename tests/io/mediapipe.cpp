@@ -162,6 +162,9 @@ TEST_CASE("mediapipe: bad input refused, the output untouched") {
   result[3 * 152 + 1] = std::numeric_limits<float>::quiet_NaN();  // the chin, iBUG 8
   CHECK(netsketch::mediapipe_to_ibug68(result.data(), 478, 3, 640, 480, out) == Status::non_finite_input);
   CHECK(out == kept);
+  result[3 * 152 + 1] = 5000.0f;  // 2.4e6 px: beyond netsketch::max_coordinate
+  CHECK(netsketch::mediapipe_to_ibug68(result.data(), 478, 3, 640, 480, out) == Status::overflow);
+  CHECK(out == kept);
   result[3 * 152 + 1] = 0.5f;
   result[3 * 470] = std::numeric_limits<float>::quiet_NaN();  // an iris point: not used
   CHECK(netsketch::mediapipe_to_ibug68(result.data(), 478, 3, 640, 480, out) == Status::ok);

@@ -176,11 +176,15 @@ TEST_CASE("openface csv: malformed files refused, naming the line and the column
   for (std::size_t i = 0; i < fields.size(); ++i) letters += (i ? "," : "") + fields[i];
   refused(header + letters + "\n", 2, "column 'y_3' (a landmark coordinate, pixels): expected a number, got 'abc'");
   refused(header + row + row, 3, "frame 1 does not come after frame 1");
+  // The order is checked against every row, also one left out as unsure (found by fuzz_openface_csv).
+  refused(header + openface_row(columns, 2, 0, 0.3, 1, track.shape(0)) + openface_row(columns, 2, 0, 0.9, 1, track.shape(0)),
+          3, "frame 2 does not come after frame 2");
   refused(header + openface_row(columns, 0, 0, 0.9, 1, track.shape(0)), 2, "column 'frame'");
   refused(header + openface_row(columns, 1, 0, 0.9, 2, track.shape(0)), 2, "column 'success'");
   Eigen::Matrix2Xd far = track.shape(0);
   far(0, 10) = 5e6;
   refused(header + openface_row(columns, 1, 0, 0.9, 1, far), 2, "column 'x_10'");
+  refused(header + openface_row(columns, 1, 0, 0.3, 1, far), 2, "column 'x_10'");  // unsure rows are checked too
   // A header alone: an empty track, not an error (OpenFace found no frame).
   std::istringstream only(header);
   CHECK(netsketch::read_openface_csv(only, "empty.csv").size() == 0);

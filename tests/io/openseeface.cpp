@@ -227,8 +227,14 @@ TEST_CASE("openseeface: onto iBUG 68, the inner mouth corners estimated; a NaN r
   }
   Eigen::Matrix2Xf wrong(2, 66);
   CHECK(netsketch::openseeface_to_ibug68(f, wrong) == netsketch::Status::size_mismatch);
-  f.points[2 * 33 + 1] = std::numeric_limits<float>::quiet_NaN();
   Eigen::Matrix2Xd kept = ibug;
+  f.points[2 * 20] = 2e6f;  // beyond netsketch::max_coordinate: refused as the file readers refuse it
+  CHECK(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::overflow);
+  CHECK(ibug == kept);
+  f.points[2 * 20] = -1e6f;  // the limit itself is accepted
+  CHECK(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::ok);
+  kept = ibug;
+  f.points[2 * 33 + 1] = std::numeric_limits<float>::quiet_NaN();
   CHECK(netsketch::openseeface_to_ibug68(f, ibug) == netsketch::Status::non_finite_input);
   CHECK(ibug == kept);
 }

@@ -10,7 +10,8 @@ headless (driven over its DevTools pipe: no library beyond Python's own). Checks
   - the VMC receiver got, bundle for bundle, the ARKit values parameters.csv records;
   - the parameters: in range, at rest (0, the eyes 1) while calibrating, ParamMouthOpenY
     following the performer's mouth (correlation >= 0.9);
-  - the run stops by itself (--idle-exit) with every file complete, garbage datagrams counted;
+  - the run stops by itself (--idle-exit) with every file complete, garbage datagrams counted,
+    every packet animated although one page stopped reading its stream;
   - an OpenFace CSV replays, its unsure rows lost;
   - refusals: a non-loopback --vmc, a port in use.
 Usage: check_live.py EXE DATA OUT
@@ -315,6 +316,11 @@ def main():
     else:
         tool.kill()
         sys.exit("the page never came up: " + open(log.name).read())
+    # A page that stops reading: its stream fills the socket buffers and its thread waits; the
+    # frame loop must not (every packet still becomes a frame, checked below).
+    stalled = socket.create_connection(("127.0.0.1", http_port))
+    stalled.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+    stalled.sendall(b"GET /events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:  # not OpenSeeFace packets: counted, ignored
         for garbage in (b"hello", b"\0" * 1784, b"\xff" * 1786):
             s.sendto(garbage, ("127.0.0.1", osf_port))
@@ -341,6 +347,12 @@ def main():
     check(tool.returncode == 0, f"netsketch-live stopped by itself (--idle-exit), exit {tool.returncode}")
     check(os.path.exists(os.path.join(record, "DONE")), "the record is complete (DONE)")
     check("3 not OpenSeeFace packets" in output, "the three garbage datagrams counted, nothing else")
+    stalled.close()
+    replayed = sum(1 for l in open(TRACK) if l.strip() and not l.startswith("#"))
+    _, packet_rows = read_csv(os.path.join(record, "packets.csv"))
+    animated = sum(1 for p in packet_rows if p[3] != "lost")
+    check(animated == replayed, f"every one of the {replayed} replayed packets became a frame ({animated}), "
+                                f"with a page that stopped reading its stream")
 
     # The page shows the rig's frames.
     _, sketch_rows = read_csv(os.path.join(record, "sketch.csv"))

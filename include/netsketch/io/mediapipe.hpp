@@ -15,11 +15,13 @@
 
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/detail/text_io.hpp>
 #include <netsketch/status.hpp>
 
 #include <Eigen/Core>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 namespace netsketch {
@@ -45,8 +47,9 @@ inline constexpr std::size_t mediapipe_face_points_with_irises = 478;
 /// (468 or 478), each `stride` floats from the previous (x, y, z: 3), x and y normalised to the
 /// image as MediaPipe gives them (0..1 of `width` and `height`, y down); `out` is 2 x 68 (any
 /// writable Eigen expression). Returns size_mismatch (another count, a stride below 2, `out` not
-/// 2 x 68), invalid_parameter (a width or height not finite and positive) or non_finite_input (a
-/// NaN among the points used), with `out` untouched. Never allocates, never throws.
+/// 2 x 68), invalid_parameter (a width or height not finite and positive), non_finite_input (a
+/// NaN among the points used) or overflow (a point beyond netsketch::max_coordinate, 10^6 px),
+/// with `out` untouched. Never allocates, never throws.
 template <typename Derived>
 Status mediapipe_to_ibug68(const float* landmarks, std::size_t count, std::size_t stride, float width, float height,
                            const Eigen::MatrixBase<Derived>& out_) noexcept {
@@ -59,6 +62,8 @@ Status mediapipe_to_ibug68(const float* landmarks, std::size_t count, std::size_
   for (const int v : mediapipe_ibug68_source) {
     const float* p = landmarks + std::size_t(v) * stride;
     if (!netsketch::is_finite(p[0]) || !netsketch::is_finite(p[1])) return Status::non_finite_input;
+    if (!(std::abs(double(p[0]) * width) <= max_coordinate && std::abs(double(p[1]) * height) <= max_coordinate))
+      return Status::overflow;  // beyond the readers' limit (10^6 px)
   }
   using T = typename Derived::Scalar;
   for (int i = 0; i < 68; ++i) {

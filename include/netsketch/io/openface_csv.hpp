@@ -111,7 +111,8 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
 
   OpenFaceCsvCounts c;
   std::vector<typename Track<Scalar>::FrameIndex> frames;
-  std::vector<Scalar> coordinates;
+  std::vector<Scalar> coordinates, row(136);
+  std::int64_t last_index = -1;
   long face = settings.face_id;
   const auto number = [&](long col, const char* what) {
     double v = 0;
@@ -140,11 +141,23 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     if (!(frame >= 1 && frame <= 1e15 && frame == double(std::int64_t(frame))))
       fail("column 'frame': expected a whole number from 1, got '" + std::string(fields[std::size_t(frame_col)]) + "'");
     const auto index = static_cast<std::int64_t>(frame) - 1;
-    if (!frames.empty() && index <= frames.back())
-      fail("frame " + std::to_string(index + 1) + " does not come after frame " + std::to_string(frames.back() + 1));
+    // Against the face's previous row, kept or not: the order is the file's, whatever the threshold.
+    if (last_index >= 0 && index <= last_index)
+      fail("frame " + std::to_string(index + 1) + " does not come after frame " + std::to_string(last_index + 1));
+    last_index = index;
     const double success = number(success_col, "0 or 1"), confidence = number(confidence_col, "0 to 1");
     if (success != 0 && success != 1)
       fail("column 'success': expected 0 or 1, got '" + std::string(fields[std::size_t(success_col)]) + "'");
+    // Every row's landmarks are checked, kept or not: a malformed file is refused whatever the
+    // threshold.
+    for (std::size_t k = 0; k < 136; ++k) {
+      const long col = xy[k];
+      const double v = number(col, "a landmark coordinate, pixels");
+      if (!detail::within_coordinate_limit(v))
+        fail("column '" + header[std::size_t(col)] + "': " + std::string(fields[std::size_t(col)]) + " is " +
+             detail::coordinate_limit_text());
+      row[k] = Scalar(v);
+    }
     if (success == 0) {
       ++c.failed;
       continue;
@@ -153,13 +166,7 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
       ++c.low_confidence;
       continue;
     }
-    for (long col : xy) {
-      const double v = number(col, "a landmark coordinate, pixels");
-      if (!detail::within_coordinate_limit(v))
-        fail("column '" + header[std::size_t(col)] + "': " + std::string(fields[std::size_t(col)]) + " is " +
-             detail::coordinate_limit_text());
-      coordinates.push_back(Scalar(v));
-    }
+    coordinates.insert(coordinates.end(), row.begin(), row.end());
     frames.push_back(index);
     ++c.frames;
   }

@@ -27,11 +27,13 @@
 
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/detail/text_io.hpp>
 #include <netsketch/status.hpp>
 
 #include <Eigen/Core>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -214,15 +216,19 @@ inline constexpr std::array<InnerCornerEstimate, 2> openseeface_inner_corner_est
 
 /// The face's landmarks in iBUG 68 order, pixels (2 x 68, any writable Eigen expression, e.g.
 /// map_interleaved over a float buffer). Returns non_finite_input (a NaN or an infinity among
-/// the points used) with `out` untouched; a face the tracker lost (`success` false) is for the
+/// the points used) or overflow (a point beyond netsketch::max_coordinate, 10^6 px, which the
+/// file readers refuse too) with `out` untouched; a face the tracker lost (`success` false) is for the
 /// caller to treat as lost (LiveTransfer::lost), as its points are stale. Never allocates, never
 /// throws.
 template <typename Derived>
 Status openseeface_to_ibug68(const OpenSeeFaceFace& face, const Eigen::MatrixBase<Derived>& out_) noexcept {
   auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
   if (out.rows() != 2 || out.cols() != 68) return Status::size_mismatch;
-  for (int i = 0; i < 2 * 66; ++i)
-    if (!netsketch::is_finite(face.points[std::size_t(i)])) return Status::non_finite_input;
+  for (int i = 0; i < 2 * 66; ++i) {
+    const float v = face.points[std::size_t(i)];
+    if (!netsketch::is_finite(v)) return Status::non_finite_input;
+    if (!(std::abs(double(v)) <= max_coordinate)) return Status::overflow;  // the readers' limit
+  }
   using T = typename Derived::Scalar;
   for (int i = 0; i < 68; ++i) {
     const int s = openseeface_ibug68_source[std::size_t(i)];
