@@ -40,8 +40,9 @@ std::vector<std::array<double, 3>> canonical_vertices() {
   return v;
 }
 
-// The model seen from the front as a landmarker result: 478 points (the 10 iris points at the
-// eye centres' height, unused), x and y normalised to a 640 x 480 image, y down, z as given.
+// The model seen from the front as a landmarker result: 478 points (the 10 iris points copies of
+// vertices 467 down to 458: the mapping never reads them), x and y normalised to a 640 x 480
+// image, y down, z as given.
 std::vector<float> landmarker_result(const std::vector<std::array<double, 3>>& v) {
   std::vector<float> r;
   for (std::size_t i = 0; i < 478; ++i) {
@@ -92,6 +93,7 @@ TEST_CASE("mediapipe: the table's points where dlib puts them, on MediaPipe's ca
   const std::vector<float> result = landmarker_result(canonical_vertices());
   Eigen::Matrix2Xd ibug(2, 68);
   REQUIRE(netsketch::mediapipe_to_ibug68(result.data(), 478, 3, 640, 480, ibug) == netsketch::Status::ok);
+  // The function is the table read at its stride and scaled to pixels.
   CHECK((ibug - mapped(result, netsketch::mediapipe_ibug68_source)).cwiseAbs().maxCoeff() < 1e-3);
   const std::vector<double> r = residuals(ibug, london_mean());
   double mean = 0, largest = 0;

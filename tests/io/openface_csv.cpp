@@ -181,10 +181,26 @@ TEST_CASE("openface csv: malformed files refused, naming the line and the column
           3, "frame 2 does not come after frame 2");
   refused(header + openface_row(columns, 0, 0, 0.9, 1, track.shape(0)), 2, "column 'frame'");
   refused(header + openface_row(columns, 1, 0, 0.9, 2, track.shape(0)), 2, "column 'success'");
+  refused(header + openface_row(columns, 1, 0, -0.5, 1, track.shape(0)), 2,
+          "column 'confidence': expected a number from 0 to 1, got '-0.50'");  // found by fuzz_openface_csv
   Eigen::Matrix2Xd far = track.shape(0);
   far(0, 10) = 5e6;
   refused(header + openface_row(columns, 1, 0, 0.9, 1, far), 2, "column 'x_10'");
   refused(header + openface_row(columns, 1, 0, 0.3, 1, far), 2, "column 'x_10'");  // unsure rows are checked too
+  {  // A face asked for that the file does not have.
+    netsketch::OpenFaceCsvSettings face3;
+    face3.face_id = 3;
+    const std::string text = header + row;
+    netsketch_test::expect_parse_error(
+        "bad.csv", [&] { std::istringstream in(text); (void)netsketch::read_openface_csv(in, "bad.csv", face3); }, 2,
+        "no row of face 3", text.substr(0, 300));
+    std::vector<std::string> no_id = columns;
+    no_id.erase(no_id.begin() + 1);  // face_id
+    const std::string plain = csv_line(no_id);
+    netsketch_test::expect_parse_error(
+        "bad.csv", [&] { std::istringstream in(plain); (void)netsketch::read_openface_csv(in, "bad.csv", face3); }, 1,
+        "no 'face_id' column", plain.substr(0, 300));
+  }
   // A header alone: an empty track, not an error (OpenFace found no frame).
   std::istringstream only(header);
   CHECK(netsketch::read_openface_csv(only, "empty.csv").size() == 0);

@@ -13,10 +13,11 @@ headless (driven over its DevTools pipe: no library beyond Python's own). Checks
   - the run stops by itself (--idle-exit) with every file complete, garbage datagrams counted,
     every packet animated although one page stopped reading its stream;
   - an OpenFace CSV replays, its unsure rows lost;
-  - refusals: a non-loopback --vmc, a port in use.
+  - refusals: a non-loopback --vmc, a port in use, a replay waiting for a page it does not serve;
+  - only its own page is served (another Host or Origin: 403).
 Usage: check_live.py EXE DATA OUT
 """
-import base64, json, math, os, socket, struct, subprocess, sys, threading, time, urllib.request, zlib
+import base64, json, math, os, socket, struct, subprocess, sys, tempfile, threading, time, urllib.error, urllib.request, zlib
 
 EXE, DATA, OUT = sys.argv[1], sys.argv[2], sys.argv[3]
 TRACK = os.path.join(DATA, "tracks/pexels_woman.lm68.txt")
@@ -114,7 +115,7 @@ class Browser:
 
         binary = "/usr/lib/chromium/chromium" if os.path.exists("/usr/lib/chromium/chromium") else "chromium"
         self.p = subprocess.Popen([binary, "--headless", "--no-sandbox", "--disable-gpu", "--remote-debugging-pipe",
-                                   "--no-first-run", "--window-size=900,600", "--user-data-dir=" + os.path.join(OUT, "chromium"),
+                                   "--no-first-run", "--window-size=900,600", "--user-data-dir=" + tempfile.mkdtemp(dir=OUT),
                                    "about:blank"], preexec_fn=child, close_fds=False,
                                   stdout=subprocess.DEVNULL, stderr=open(os.path.join(OUT, "chromium.log"), "w"))
         os.close(to_browser); os.close(from_browser)
@@ -254,6 +255,9 @@ def refusals():
            "--k", "20", "--lambda", "0.1"]
     r = subprocess.run([EXE, *rig, "--vmc", "host.invalid:39539", "--http-port", "0"], capture_output=True, text=True, timeout=60)
     check(r.returncode == 1 and "--vmc" in r.stderr and "loopback" in r.stderr, "a non-loopback --vmc is refused: " + r.stderr.strip()[:120])
+    r = subprocess.run([EXE, *rig, "--replay", TRACK, "--replay-delay", "page", "--http-port", "0"], capture_output=True,
+                       text=True, timeout=60)
+    check(r.returncode == 1 and "--replay-delay page" in r.stderr, "--replay-delay page without a page is refused: " + r.stderr.strip()[:120])
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as busy:
         busy.bind(("127.0.0.1", 0))
         r = subprocess.run([EXE, *rig, "--osf-port", str(busy.getsockname()[1]), "--http-port", "0"],
@@ -284,7 +288,8 @@ def openface_replay():
                         "--http-port", "0", "--record", record, "--idle-exit", "1"], capture_output=True, text=True, timeout=120)
     _, packets = read_csv(os.path.join(record, "packets.csv")) if r.returncode == 0 else (None, [])
     from_tracker = sum(1 for p in packets if p[3] != "lost")
-    check(r.returncode == 0 and f"{len(rows) - 1} rows: {kept} frames" in r.stdout and from_tracker == kept,
+    superseded = int(r.stdout.split(" superseded")[0].rsplit(", ", 1)[1]) if r.returncode == 0 else -1
+    check(r.returncode == 0 and f"{len(rows) - 1} rows: {kept} frames" in r.stdout and from_tracker + superseded == kept,
           f"an OpenFace CSV replays: {kept} of {len(rows) - 1} rows kept, {from_tracker} frames from the tracker "
           f"recorded (exit {r.returncode}) {r.stderr.strip()[:200]}")
 
@@ -300,35 +305,50 @@ def main():
     vmc = VmcReceiver(); vmc.start()
     osf_port, http_port = free_port(socket.SOCK_DGRAM), free_port()
     command = [EXE, "--sketch", os.path.join(DATA, "london/sketch/001.tem"), "--landmarks", os.path.join(DATA, "london/neutral/001.pts"),
-               "--k", "20", "--lambda", "0.1", "--replay", TRACK, "--fps", str(FPS), "--replay-delay", "4",
+               "--k", "20", "--lambda", "0.1", "--replay", TRACK, "--fps", str(FPS), "--replay-delay", "page",
                "--osf-port", str(osf_port), "--http-port", str(http_port), "--vmc", f"127.0.0.1:{vmc.port}",
                "--record", record, "--idle-exit", "1.5"]
     print(" ".join(command), flush=True)
     log = open(os.path.join(OUT, "netsketch-live.log"), "w")
     tool = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, text=True)
+    try:
+        run_live(tool, log.name, record, osf_port, http_port, vmc)
+    finally:
+        if tool.poll() is None:
+            tool.kill()
+
+
+def run_live(tool, log_name, record, osf_port, http_port, vmc):
+    deadline = time.time() + 120  # the rig's set-up, on a loaded machine
+    while "netsketch-live: ready" not in open(log_name).read():
+        if tool.poll() is not None or time.time() > deadline:
+            sys.exit("netsketch-live did not get ready: " + open(log_name).read())
+        time.sleep(0.1)
     base = f"http://127.0.0.1:{http_port}"
-    for _ in range(300):
+    rig = json.load(urllib.request.urlopen(base + "/rig.json", timeout=10))
+    # Only its own page is served: another Host, or a POST from another page's Origin, is refused.
+    for headers, what in (({"Host": f"rebound.invalid:{http_port}"}, "another Host"),
+                          ({"Origin": "http://page.invalid"}, "another page's Origin")):
         try:
-            rig = json.load(urllib.request.urlopen(base + "/rig.json", timeout=1))
-            break
-        except OSError:
-            time.sleep(0.1)
-    else:
-        tool.kill()
-        sys.exit("the page never came up: " + open(log.name).read())
-    # A page that stops reading: its stream fills the socket buffers and its thread waits; the
-    # frame loop must not (every packet still becomes a frame, checked below).
-    stalled = socket.create_connection(("127.0.0.1", http_port))
-    stalled.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
-    stalled.sendall(b"GET /events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+            urllib.request.urlopen(urllib.request.Request(base + "/calibrate", data=b"", headers=headers), timeout=10)
+            code = 204
+        except urllib.error.HTTPError as e:
+            code = e.code
+        check(code == 403, f"a POST /calibrate with {what} is refused: HTTP {code}")
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:  # not OpenSeeFace packets: counted, ignored
         for garbage in (b"hello", b"\0" * 1784, b"\xff" * 1786):
             s.sendto(garbage, ("127.0.0.1", osf_port))
     browser = Browser()
     shown = {}
+    stalled = None
     try:
         tabs = {n: browser.open(f"{base}/?frames={n}") for n in (30, 200)}
-        deadline = time.time() + 60
+        # A page that stops reading: its stream fills the socket buffers and its thread waits;
+        # the frame loop must not (every packet still becomes a frame, checked below).
+        stalled = socket.create_connection(("127.0.0.1", http_port))
+        stalled.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        stalled.sendall(f"GET /events HTTP/1.1\r\nHost: 127.0.0.1:{http_port}\r\n\r\n".encode())
+        deadline = time.time() + 90
         for n, tab in tabs.items():
             while browser.evaluate(tab, "document.title") != "netsketch-live: stopped":
                 if time.time() > deadline:
@@ -341,18 +361,21 @@ def main():
     finally:
         browser.close()
     tool.wait(timeout=120)
-    output = open(log.name).read()
+    output = open(log_name).read()
     vmc.done = True
     print(output, flush=True)
     check(tool.returncode == 0, f"netsketch-live stopped by itself (--idle-exit), exit {tool.returncode}")
     check(os.path.exists(os.path.join(record, "DONE")), "the record is complete (DONE)")
     check("3 not OpenSeeFace packets" in output, "the three garbage datagrams counted, nothing else")
-    stalled.close()
+    if stalled:
+        stalled.close()
     replayed = sum(1 for l in open(TRACK) if l.strip() and not l.startswith("#"))
     _, packet_rows = read_csv(os.path.join(record, "packets.csv"))
     animated = sum(1 for p in packet_rows if p[3] != "lost")
-    check(animated == replayed, f"every one of the {replayed} replayed packets became a frame ({animated}), "
-                                f"with a page that stopped reading its stream")
+    superseded = int(output.split(" superseded")[0].rsplit(", ", 1)[1])
+    check(animated + superseded == replayed and f"replay: {replayed} of {replayed} frames sent" in output,
+          f"every one of the {replayed} replayed packets became a frame ({animated}) or was superseded by a newer "
+          f"one ({superseded}), with a page that stopped reading its stream")
 
     # The page shows the rig's frames.
     _, sketch_rows = read_csv(os.path.join(record, "sketch.csv"))

@@ -17,7 +17,7 @@ namespace live {
 /// One animated frame as the page sees it.
 struct LiveFrame {
   long number = -1;            ///< the tool's frame count, from 0 (the record's `frame`)
-  const char* state = "";      ///< "calibrating", "live" or "lost" (a static string)
+  const char* state = "";      ///< "calibrating", "live", "held" (a refused face) or "lost" (a static string)
   double received_ms = 0;      ///< when its packet came, wall-clock milliseconds since 1970
   double animate_us = 0;       ///< the rig's step
   double in_out_us = 0;        ///< packet received to frame out (decode, step, parameters)

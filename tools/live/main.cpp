@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -41,20 +42,21 @@ using Clock = std::chrono::steady_clock;
 
 const char* const usage =
     "netsketch-live (--rig RIG | --sketch SKETCH --landmarks PTS [--database SOURCE]... [--k K --lambda L])\n"
-    "    [--osf-port PORT] [--replay TRACK [--fps F] [--replay-delay S]] [--http-port PORT]\n"
+    "    [--osf-port PORT] [--replay TRACK [--fps F] [--replay-delay S|page]] [--http-port PORT]\n"
     "    [--vmc 127.0.0.1:PORT] [--record DIR] [--idle-exit SECONDS] [--calibration-frames N]\n"
     "    [--smoothing 0|1] [--max-streams N] [--data DIR]\n"
-    "  Listens for OpenSeeFace's UDP packets on 127.0.0.1:PORT (--osf-port, default 11573, its own\n"
-    "  default); --replay sends a track file (netsketch-animate's --track format, or OpenFace's\n"
+    "  Listens for OpenSeeFace's UDP packets on 127.0.0.1:PORT (--osf-port, default 11573, its\n"
+    "  own default). --replay sends a track file (netsketch-animate's --track format, or OpenFace's\n"
     "  FeatureExtraction CSV: a .csv) to that port as OpenSeeFace would, frame number / --fps\n"
-    "  (default 25) seconds apart, after --replay-delay (default 1) seconds. The first\n"
-    "  --calibration-frames (default 30) faces choose the performer's rest pose (the page's\n"
-    "  'rest pose now' button takes the current face instead). The page is\n"
-    "  served on http://127.0.0.1:PORT/ (--http-port, default 8765; 0: none); --vmc sends the ARKit\n"
-    "  parameters as VMC blendshapes per frame; --record DIR writes landmarks.csv, parameters.csv,\n"
-    "  sketch.csv, packets.csv, page.json, summary.txt and DONE; --idle-exit stops after that many\n"
-    "  seconds without a packet (counted from the first one's due time with --replay; SIGINT and\n"
-    "  SIGTERM stop too), completing every file.\n"
+    "  (default 25) seconds apart, after --replay-delay seconds (default 1; 'page': when the first\n"
+    "  page opens its stream, as for an OBS scene). The first --calibration-frames faces (default\n"
+    "  30) choose the performer's rest pose; the page's 'rest pose now' button takes the current\n"
+    "  face instead. The page is served on http://127.0.0.1:PORT/ (--http-port, default 8765; 0:\n"
+    "  none), to --max-streams pages at once (default 4, at most 16). --vmc sends the ARKit\n"
+    "  parameters as VMC blendshapes per frame. --record DIR writes landmarks.csv, parameters.csv,\n"
+    "  sketch.csv, packets.csv, page.json, summary.txt and, last, DONE. --idle-exit stops after\n"
+    "  that many seconds without a packet (with --replay, counted from its last frame); SIGINT and\n"
+    "  SIGTERM stop too (a second one at once); every file is completed.\n"
     "  The rig: a baked --rig (netsketch-bake), or built from --sketch, --landmarks and --database\n"
     "  (default DATA/london and 40 ICT identities) with level 2's --k and --lambda (default: both\n"
     "  cross-validated, seconds more).";
@@ -70,6 +72,7 @@ struct Request {
   int osf_port = 11573, http_port = 8765, vmc_port = 0;
   std::string replay, record;
   double fps = 25, replay_delay = 1, idle_exit = 0;
+  bool replay_on_page = false;  // --replay-delay page: the replay starts when a page opens
   long calibration_frames = 30, max_streams = 4;
   bool smoothing = true;
 };
@@ -111,7 +114,11 @@ Request parse(int argc, char** argv) {
   if (options.has("--vmc")) r.vmc_port = vmc_port(options.get("--vmc", ""));
   r.replay = options.get("--replay", "");
   r.fps = options.get_double("--fps", 25, 1e-3, 1e4);
-  r.replay_delay = options.get_double("--replay-delay", 1, 0, 3600);
+  if (options.get("--replay-delay", "") == "page") {
+    r.replay_on_page = true;
+  } else {
+    r.replay_delay = options.get_double("--replay-delay", 1, 0, 3600);
+  }
   if (r.replay.empty())
     for (const char* name : {"--fps", "--replay-delay"})
       if (options.has(name)) throw std::invalid_argument(std::string(name) + ": only with --replay TRACK");
@@ -119,8 +126,10 @@ Request parse(int argc, char** argv) {
   r.idle_exit = options.get_double("--idle-exit", 0, 1e-3, 1e6);
   r.calibration_frames = options.get_int("--calibration-frames", 30, 1, 100000);
   r.smoothing = options.get_flag("--smoothing", true);
-  r.max_streams = options.get_int("--max-streams", 4, 1, 64);
+  r.max_streams = options.get_int("--max-streams", 4, 1, 16);
   options.finish();
+  if (r.replay_on_page && r.http_port == 0)
+    throw std::invalid_argument("--replay-delay page: starts the replay when a page opens, but --http-port 0 serves none");
   return r;
 }
 
@@ -209,7 +218,8 @@ std::string frame_event(const live::LiveFrame& f) {
   std::string e = head;
   for (std::size_t i = 0; i < f.parameters.size(); ++i) {
     if (i) e += ',';
-    netsketch::detail::append_number(e, f.parameters[i]);
+    if (std::isfinite(f.parameters[i])) netsketch::detail::append_number(e, f.parameters[i]);
+    else e += "null";  // JSON has no NaN
   }
   e += "],\"sketch\":[";
   char number[32];
@@ -222,10 +232,30 @@ std::string frame_event(const live::LiveFrame& f) {
 
 /// The page's server on 127.0.0.1: /, /rig.json, /events (the frames), /report (the page's
 /// latencies, kept for the summary), /calibrate (the "rest pose now" button).
+///
+/// Each open stream holds one of the server's threads: the pool has max_streams of them for
+/// streams and `other_requests` more, so the page, /report and /calibrate are answered while
+/// every stream is open, and a stream beyond max_streams gets 503. Requests must name this
+/// server as their Host (127.0.0.1:PORT or localhost:PORT) and, when they carry an Origin, come
+/// from its own page: another web page the user has open cannot reach /events or press
+/// "rest pose now" (nor can a DNS-rebinding name).
 class PageServer {
  public:
+  static constexpr long other_requests = 4;
+
   PageServer(int port, long max_streams, std::string rig, live::FrameSlot& slot)
-      : rig_(std::move(rig)), slot_(slot), max_streams_(max_streams) {
+      : rig_(std::move(rig)), slot_(slot), max_streams_(max_streams), port_(port) {
+    const auto threads = std::size_t(max_streams + other_requests);
+    server_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+    server_.set_payload_max_length(4096);  // /report's body; refused before it is read whole
+    server_.set_keep_alive_timeout(1);     // an idle browser connection frees its thread soon
+    server_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (from_own_page(req)) return httplib::Server::HandlerResponse::Unhandled;
+      res.status = 403;
+      res.set_content("netsketch-live: only its own page on 127.0.0.1:" + std::to_string(port_) + " is served\n",
+                      "text/plain");
+      return httplib::Server::HandlerResponse::Handled;
+    });
     server_.Get("/", [](const httplib::Request&, httplib::Response& res) {
       res.set_content(live::page_html, "text/html; charset=utf-8");
     });
@@ -235,8 +265,8 @@ class PageServer {
     server_.Get("/events", [this](const httplib::Request&, httplib::Response& res) { stream(res); });
     server_.Post("/report", [this](const httplib::Request& req, httplib::Response& res) {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (req.body.size() <= 4096) report_ = req.body;
-      res.status = req.body.size() <= 4096 ? 204 : 413;
+      report_ = req.body;
+      res.status = 204;
     });
     server_.Post("/calibrate", [this](const httplib::Request&, httplib::Response& res) {
       calibrate_ = true;
@@ -245,7 +275,10 @@ class PageServer {
     if (!server_.bind_to_port("127.0.0.1", port))
       throw std::runtime_error("--http-port " + std::to_string(port) + ": cannot listen on 127.0.0.1:" +
                                std::to_string(port) + " (in use?)");
-    thread_ = std::thread([this] { server_.listen_after_bind(); });
+    thread_ = std::thread([this] {
+      server_.listen_after_bind();
+      listen_returned_ = true;
+    });
   }
   PageServer(const PageServer&) = delete;
   PageServer& operator=(const PageServer&) = delete;
@@ -253,6 +286,9 @@ class PageServer {
 
   void stop() {
     slot_.close();
+    // httplib's stop() does nothing before its thread has started listening: wait for that
+    // (or for the thread to have returned), else join() would wait forever.
+    while (!server_.is_running() && !listen_returned_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server_.stop();
     if (thread_.joinable()) thread_.join();
   }
@@ -263,10 +299,19 @@ class PageServer {
     return report_;
   }
   bool take_calibrate_request() { return calibrate_.exchange(false); }
+  /// Whether a page has opened its stream (--replay-delay page starts the replay then).
+  bool page_connected() const { return connected_; }
   long streams_refused() const { return refused_; }
 
  private:
-  // Each stream holds one of the server's threads while open: at most max_streams at once.
+  bool from_own_page(const httplib::Request& req) const {
+    const std::string host = req.get_header_value("Host");
+    const std::string port = ":" + std::to_string(port_);
+    if (host != "127.0.0.1" + port && host != "localhost" + port) return false;
+    const std::string origin = req.get_header_value("Origin");
+    return origin.empty() || origin == "http://127.0.0.1" + port || origin == "http://localhost" + port;
+  }
+
   void stream(httplib::Response& res) {
     if (streams_.fetch_add(1) >= max_streams_) {
       --streams_;
@@ -275,6 +320,7 @@ class PageServer {
       res.set_content("netsketch-live: too many open pages (--max-streams)\n", "text/plain");
       return;
     }
+    connected_ = true;
     res.set_header("Cache-Control", "no-cache");
     auto seen = std::make_shared<std::uint64_t>(0);
     auto frame = std::make_shared<live::LiveFrame>();
@@ -284,7 +330,8 @@ class PageServer {
           if (slot_.closed()) return false;
           if (!slot_.wait_newer(*seen, *frame, std::chrono::milliseconds(1000))) {
             if (slot_.closed()) return false;
-            return sink.write(": idle\n\n", 9);  // a comment: keeps the connection (and its check) alive
+            const std::string_view idle = ": idle\n\n";  // a comment: keeps the connection (and its check) alive
+            return sink.write(idle.data(), idle.size());
           }
           const std::string e = frame_event(*frame);
           return sink.write(e.data(), e.size());
@@ -296,8 +343,9 @@ class PageServer {
   std::string rig_;
   live::FrameSlot& slot_;
   long max_streams_;
+  int port_;
   std::atomic<long> streams_{0}, refused_{0};
-  std::atomic<bool> calibrate_{false};
+  std::atomic<bool> calibrate_{false}, connected_{false}, listen_returned_{false};
   std::mutex mutex_;
   std::string report_;
   std::thread thread_;
@@ -352,23 +400,26 @@ class Live {
   }
 
   int run() {
-    live::FrameSlot slot(frame_.sketch.size());
-    std::optional<PageServer> page;
-    if (r_.http_port != 0) page.emplace(r_.http_port, r_.max_streams, rig_json(strokes_, neutral_sketch_), slot);
+    // Everything that can fail comes before the page server starts (whose threads a failure
+    // would otherwise have to stop), and nothing is written before the tool is ready.
     live::UdpSocket socket;
     socket.bind_loopback(r_.osf_port, "--osf-port");
     std::optional<live::UdpSocket> vmc;
     if (r_.vmc_port) vmc.emplace();
+    std::unique_ptr<live::Replay> replay;
+    if (!r_.replay.empty())
+      replay = std::make_unique<live::Replay>(replay_track(r_.replay), r_.fps, r_.replay_on_page ? 0 : r_.replay_delay,
+                                              r_.osf_port);
+    live::FrameSlot slot(frame_.sketch.size());
     std::optional<live::Records> records;
     if (!r_.record.empty()) records.emplace(r_.record, points_);
-    std::unique_ptr<live::Replay> replay;
-    if (!r_.replay.empty()) {
-      replay = std::make_unique<live::Replay>(replay_track(r_.replay), r_.fps, r_.replay_delay, r_.osf_port);
-      replay->start();
-    }
-    std::printf("netsketch-live: OpenSeeFace packets on 127.0.0.1:%d", r_.osf_port);
+    std::optional<PageServer> page;
+    if (r_.http_port != 0) page.emplace(r_.http_port, r_.max_streams, rig_json(strokes_, neutral_sketch_), slot);
+    if (replay && !r_.replay_on_page) replay->start();
+    std::printf("netsketch-live: ready: OpenSeeFace packets on 127.0.0.1:%d", r_.osf_port);
     if (page) std::printf(", the page on http://127.0.0.1:%d/", r_.http_port);
     if (vmc) std::printf(", VMC to 127.0.0.1:%d", r_.vmc_port);
+    if (replay) std::printf(r_.replay_on_page ? ", the replay when a page opens" : ", the replay started");
     std::printf("\n");
     std::fflush(stdout);
 
@@ -379,51 +430,55 @@ class Live {
     start_ = Clock::now();
     // --idle-exit counts from the last packet, or from when the first one is due.
     last_packet_ = start_ + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>(r_.replay.empty() ? 0 : r_.replay_delay));
+                                std::chrono::duration<double>(replay && !r_.replay_on_page ? r_.replay_delay : 0));
+    const Outputs out{slot, records, vmc, vmc_buffer};
     while (!stop_requested) {
+      if (replay && r_.replay_on_page && !replay_started_ && page && page->page_connected()) {
+        replay->start();
+        replay_started_ = true;
+        last_packet_ = Clock::now();
+      }
       const long size = socket.receive(buffer.data(), buffer.size(), 20);
       const Clock::time_point now = Clock::now();
-      if (size < 0) {
-        if (r_.idle_exit > 0 && std::chrono::duration<double>(now - last_packet_).count() >= r_.idle_exit) break;
-        if (lost_since_ && seconds(now) - *lost_since_ <= ease_end()) emit_lost(now, slot, records, vmc, vmc_buffer);
-        else if (state_ == State::live && seconds(now) - seconds(last_packet_) > lost_after) lost_since_ = seconds(now), emit_lost(now, slot, records, vmc, vmc_buffer);
-        continue;
-      }
       // A flood: every datagram waiting is read, the newest face animated (an older one would
       // only be shown late), the others counted.
-      long n = size;
       const netsketch::OpenSeeFaceFace* chosen = nullptr;
-      while (n >= 0) {
+      for (long n = size; n >= 0; n = socket.receive_now(buffer.data(), buffer.size())) {
         ++datagrams_;
         const auto d = n <= long(buffer.size()) ? netsketch::decode_openseeface(buffer.data(), std::size_t(n), faces, 8)
                                                 : netsketch::OpenSeeFaceDatagram{netsketch::Status::size_mismatch};
-        if (d.status != netsketch::Status::ok || d.decoded == 0) ++garbage_;
-        else {
-          if (chosen) ++superseded_;
-          chosen = pick(faces, d.decoded);
-          if (chosen) chosen_copy_ = *chosen, chosen = &chosen_copy_;
+        if (d.status != netsketch::Status::ok || d.decoded == 0) {
+          ++garbage_;
+          continue;
         }
-        n = socket.receive_now(buffer.data(), buffer.size());
+        if (chosen) ++superseded_;
+        chosen_copy_ = *pick(faces, d.decoded);
+        chosen = &chosen_copy_;
       }
-      if (!chosen) continue;
-      last_packet_ = now;
-      const double received_ms = wall_ms();
-      if (!chosen->success || netsketch::openseeface_to_ibug68(*chosen, face) != netsketch::Status::ok) {
-        ++lost_packets_;
-        if (state_ == State::live) {
-          if (!lost_since_) lost_since_ = seconds(now);
-          emit_lost(now, slot, records, vmc, vmc_buffer);
+      if (chosen) {
+        last_packet_ = now;
+        if (chosen->success && netsketch::openseeface_to_ibug68(*chosen, face) == netsketch::Status::ok) {
+          last_face_ = now;
+          lost_since_.reset();
+          animate(face, now, wall_ms(), page ? page->take_calibrate_request() : false);
+          emit(out, chosen->time, seconds(now));
+        } else {
+          ++lost_packets_;
         }
-        continue;
       }
-      lost_since_.reset();
-      animate(face, chosen->time, now, received_ms, page ? page->take_calibrate_request() : false);
-      emit(slot, records, vmc, vmc_buffer, chosen->time, seconds(now));
+      // The timers, on every pass (a stream of faceless packets must not freeze them).
+      const bool replaying = replay && (!replay->finished() || (r_.replay_on_page && !replay_started_));
+      if (!replaying && r_.idle_exit > 0 && std::chrono::duration<double>(now - last_packet_).count() >= r_.idle_exit)
+        break;
+      if (state_ == State::live && !lost_since_ && std::chrono::duration<double>(now - last_face_).count() > lost_after)
+        lost_since_ = seconds(now);
+      if (lost_since_ && seconds(now) - *lost_since_ <= ease_end() && now - last_lost_emit_ >= lost_tick)
+        emit_lost(now, out);
     }
     if (replay) replay->stop();
     const std::string report = page ? page->report() : "";
     if (page) page->stop();
-    const std::string s = summary(report, page ? page->streams_refused() : 0);
+    const std::string s = summary(report, page ? page->streams_refused() : 0, replay.get());
     if (records) records->finish(report, s);
     std::fputs(s.c_str(), stdout);
     return 0;
@@ -431,7 +486,16 @@ class Live {
 
  private:
   enum class State { calibrating, live, lost };
-  static constexpr double lost_after = 0.1;  // s without a packet: the face is lost
+  static constexpr double lost_after = 0.1;  // s without a face: the face is lost
+  static constexpr std::chrono::milliseconds lost_tick{20};  // the lost face's frames, 50 a second
+
+  // Where a frame goes.
+  struct Outputs {
+    live::FrameSlot& slot;
+    std::optional<live::Records>& records;
+    std::optional<live::UdpSocket>& vmc;
+    unsigned char* vmc_buffer;
+  };
 
   double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - start_).count(); }
   double ease_end() const { return settings_.hold_seconds + settings_.ease_seconds + 0.05; }
@@ -450,18 +514,20 @@ class Live {
     return count ? &faces[0] : nullptr;
   }
 
-  void animate(const Eigen::Matrix<float, 2, 68>& face, double, Clock::time_point received, double received_ms,
-               bool recalibrate) {
+  void animate(const Eigen::Matrix<float, 2, 68>& face, Clock::time_point received, double received_ms,
+               bool rest_pose_now) {
     frame_.received_ms = received_ms;
     const double t = performer_time(received);
     if (!performer_.performer) {
-      calibrate(face);
+      calibrate(face, rest_pose_now);
       frame_.state = "calibrating";
       frame_.animate_us = 0;
     } else {
-      if (recalibrate) {
+      if (rest_pose_now) {
         const netsketch_status s = netsketch_performer_recalibrate(performer_.performer, face.data(), 68);
+        if (s == NETSKETCH_OK) rest_frame_ = frame_count_, rest_how_ = "marked with 'rest pose now'";
         std::printf("netsketch-live: rest pose now (frame %ld): %s\n", frame_count_, netsketch_status_string(s));
+        std::fflush(stdout);
       }
       const Clock::time_point t0 = Clock::now();
       const netsketch_status s = netsketch_performer_step(performer_.performer, face.data(), 68, t, out_landmarks_.data(),
@@ -477,27 +543,35 @@ class Live {
     if (performer_.performer) in_out_us_.add(frame_.in_out_us);
   }
 
-  // The first faces choose the rest pose (RestPose over them); the output is the rig's neutral
-  // meanwhile.
-  void calibrate(const Eigen::Matrix<float, 2, 68>& face) {
+  // The first faces choose the rest pose (RestPose over them; "rest pose now" takes the current
+  // face instead); the output is the rig's neutral meanwhile. Runs once (about 15 ms, the
+  // statistics and the performer's set-up), on the frame that ends calibration.
+  void calibrate(const Eigen::Matrix<float, 2, 68>& face, bool rest_pose_now) {
     calibration_.emplace_back(face);
-    if (long(calibration_.size()) < r_.calibration_frames) return;
+    const long first = frame_count_ - long(calibration_.size()) + 1;
     Eigen::Index rest = -1;
-    try {
-      const netsketch::FramePlausibility<float> plausibility(calibration_);
-      const netsketch::RestPose<float> pose(calibration_, plausibility);
-      rest = netsketch::choose_rest_frame(calibration_, pose);
-    } catch (const std::exception& e) {
-      std::printf("netsketch-live: calibration: %s; trying the next %ld faces\n", e.what(), r_.calibration_frames);
+    if (rest_pose_now) {
+      rest = Eigen::Index(calibration_.size()) - 1;
+      rest_how_ = "marked with 'rest pose now'";
+    } else if (long(calibration_.size()) < r_.calibration_frames) {
+      return;
+    } else {
+      try {
+        const netsketch::FramePlausibility<float> plausibility(calibration_);
+        const netsketch::RestPose<float> pose(calibration_, plausibility);
+        rest = netsketch::choose_rest_frame(calibration_, pose);
+        rest_how_ = "the most rest-like of frames " + std::to_string(first) + "-" + std::to_string(frame_count_);
+      } catch (const std::exception& e) {
+        std::printf("netsketch-live: calibration: %s; trying the next %ld faces\n", e.what(), r_.calibration_frames);
+      }
     }
     if (rest >= 0) {
       char message[512] = "";
       check(netsketch_performer_create(rig_.rig, calibration_[std::size_t(rest)].data(), 68, &settings_,
                                        &performer_.performer, message, sizeof message),
             "the performer", message);
-      rest_frame_ = frame_count_ - long(calibration_.size()) + 1 + long(rest);
-      std::printf("netsketch-live: rest pose: frame %ld (the most rest-like of frames %ld-%ld)\n", rest_frame_,
-                  frame_count_ - long(calibration_.size()) + 1, frame_count_);
+      rest_frame_ = first + long(rest);
+      std::printf("netsketch-live: rest pose: frame %ld (%s)\n", rest_frame_, rest_how_.c_str());
       std::fflush(stdout);
     }
     calibration_.clear();
@@ -510,8 +584,8 @@ class Live {
   }
 
   // No face (lost, or a tracker that stopped): the held, then easing output, until it rests.
-  template <typename R, typename V>
-  void emit_lost(Clock::time_point now, live::FrameSlot& slot, R& records, V& vmc, unsigned char* vmc_buffer) {
+  void emit_lost(Clock::time_point now, const Outputs& out) {
+    last_lost_emit_ = now;
     if (!performer_.performer) return;
     state_ = State::lost;
     frame_.received_ms = wall_ms();
@@ -522,30 +596,33 @@ class Live {
     frame_.state = "lost";
     measure_parameters();
     frame_.in_out_us = microseconds(t0, Clock::now());
-    emit(slot, records, vmc, vmc_buffer, std::numeric_limits<double>::quiet_NaN(), seconds(now));
+    emit(out, std::numeric_limits<double>::quiet_NaN(), seconds(now));
   }
 
-  template <typename R, typename V>
-  void emit(live::FrameSlot& slot, R& records, V& vmc, unsigned char* vmc_buffer, double tracker_time, double received_s) {
+  void emit(const Outputs& out, double tracker_time, double received_s) {
     frame_.number = frame_count_++;
-    slot.publish(frame_);
-    if (vmc) {
-      netsketch::OscWriter osc(vmc_buffer, 2048);
+    out.slot.publish(frame_);
+    if (out.vmc) {
+      netsketch::OscWriter osc(out.vmc_buffer, 2048);
       const std::size_t first = netsketch::first_arkit_parameter;
       if (netsketch::write_vmc_blendshapes(osc, netsketch::face_parameter_names.data() + first,
                                            frame_.parameters.data() + first, frame_.parameters.size() - first) ==
           netsketch::Status::ok)
-        vmc_sent_ += vmc->send_to(vmc_buffer, osc.size(), r_.vmc_port) ? 1 : 0;
+        vmc_sent_ += out.vmc->send_to(out.vmc_buffer, osc.size(), r_.vmc_port) ? 1 : 0;
     }
-    if (records) records->frame(frame_, out_landmarks_.data(), tracker_time, received_s);
+    if (out.records) out.records->frame(frame_, out_landmarks_.data(), tracker_time, received_s);
   }
 
-  std::string summary(const std::string& page_report, long refused_streams) const {
+  std::string summary(const std::string& page_report, long refused_streams, const live::Replay* replay) const {
     std::string s = "netsketch-live: " + std::to_string(frame_count_) + " frames out from " + std::to_string(datagrams_) +
                     " datagrams (" + std::to_string(garbage_) + " not OpenSeeFace packets, " +
                     std::to_string(superseded_) + " superseded by a newer one, " + std::to_string(lost_packets_) +
                     " without a face, " + std::to_string(refused_frames_) + " frames refused and held)\n";
-    s += "  rest pose: " + (rest_frame_ >= 0 ? "frame " + std::to_string(rest_frame_) : std::string("never chosen")) + "\n";
+    if (replay)
+      s += "  replay: " + std::to_string(replay->sent()) + " of " + std::to_string(replay->frames()) + " frames sent" +
+           (replay->sent() < replay->frames() ? " (stopped before its end)" : "") + "\n";
+    s += "  rest pose: " + (rest_frame_ >= 0 ? "frame " + std::to_string(rest_frame_) + " (" + rest_how_ + ")"
+                                             : std::string("never chosen")) + "\n";
     s += "  packet in to frame out: " + in_out_us_.quantiles("us") + "\n";
     s += "  the rig's step: " + animate_us_.quantiles("us") + "\n";
     if (vmc_sent_) s += "  VMC bundles sent: " + std::to_string(vmc_sent_) + "\n";
@@ -568,8 +645,10 @@ class Live {
   std::optional<std::int32_t> followed_id_;
   State state_ = State::calibrating;
   std::optional<double> lost_since_;
-  Clock::time_point start_, last_packet_;
+  Clock::time_point start_, last_packet_, last_face_, last_lost_emit_;
   double last_time_ = -1;
+  bool replay_started_ = false;
+  std::string rest_how_;
   long frame_count_ = 0, rest_frame_ = -1, datagrams_ = 0, garbage_ = 0, superseded_ = 0, lost_packets_ = 0,
        refused_frames_ = 0, vmc_sent_ = 0;
   TimeLog in_out_us_, animate_us_;
@@ -578,12 +657,22 @@ class Live {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // A first SIGINT or SIGTERM stops the loop and completes every file; a second one (the
+  // handler resets itself) ends the tool at once, as the user asked twice.
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   std::signal(SIGPIPE, SIG_IGN);  // a browser that closed its page is a failed write, not a death
   try {
     const Request r = parse(argc, argv);
     Live live(r);
+    if (stop_requested) {  // during the rig's set-up: nothing was animated, nothing is written
+      std::fprintf(stderr, "netsketch-live: interrupted while preparing the rig; nothing written\n");
+      return 130;
+    }
     return live.run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "netsketch-live: %s\n", e.what());

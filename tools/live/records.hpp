@@ -27,8 +27,10 @@ class Records {
  public:
   /// The names the tool writes in DIR (a previous run's are removed first, with their .partial).
   static const std::vector<std::string>& file_names() {
-    static const std::vector<std::string> names{"landmarks.csv", "parameters.csv", "sketch.csv", "packets.csv",
-                                                "page.json", "summary.txt", "DONE"};
+    // DONE first: removed before anything else, so a removal that fails never leaves an old
+    // DONE beside missing files.
+    static const std::vector<std::string> names{"DONE", "landmarks.csv", "parameters.csv", "sketch.csv",
+                                                "packets.csv", "page.json", "summary.txt"};
     return names;
   }
 

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 namespace live {
@@ -34,6 +35,7 @@ class Replay {
   }
   /// The packets sent so far, and whether the last one has gone.
   long sent() const noexcept { return sent_; }
+  long frames() const noexcept { return long(track_.size()); }
   bool finished() const noexcept { return finished_; }
 
  private:
@@ -50,8 +52,9 @@ class Replay {
       const auto shape = track_.shape(i);
       if (netsketch::ibug68_to_openseeface(shape, face) != netsketch::Status::ok) continue;
       face.time = double(track_.frame(i)) / fps_;
-      face.width = float(shape.row(0).maxCoeff() + shape.row(0).minCoeff());
-      face.height = float(shape.row(1).maxCoeff() + shape.row(1).minCoeff());
+      // The image's size is not in a track: the smallest that holds the face.
+      face.width = float(std::ceil(shape.row(0).maxCoeff()) + 1);
+      face.height = float(std::ceil(shape.row(1).maxCoeff()) + 1);
       const std::size_t size = netsketch::encode_openseeface(face, packet, sizeof packet);
       const auto due = begin + std::chrono::duration_cast<clock::duration>(
                                    std::chrono::duration<double>((double(track_.frame(i)) - first) / fps_));

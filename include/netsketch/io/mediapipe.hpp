@@ -8,9 +8,10 @@
 /// mesh contour MediaPipe itself names for that feature (face_mesh_connections.py: the face oval
 /// for the jaw, the upper arc of each eyebrow, the upper or lower arc of each eye and lip), the
 /// corners of the eyes and mouth the contours' own end vertices, the nose any vertex; two pairs
-/// were then made mirror-symmetric. tests/io/mediapipe.cpp checks it on the model: 0.033 eye
-/// distances (IOD) from the dlib mean on average, 0.094 at most (the jaw's sides, where dlib's
-/// contour and the mesh's silhouette differ), every left-right pair mirrored.
+/// were then made mirror-symmetric. On the model it is 0.033 eye distances (IOD) from the dlib
+/// mean on average and 0.094 at most (the jaw's sides, where dlib's contour and the mesh's
+/// silhouette differ); tests/io/mediapipe.cpp requires under 0.04 and 0.12, and every left-right
+/// pair mirrored.
 #pragma once
 
 #include <netsketch/config.hpp>

@@ -71,9 +71,12 @@ inline void split_openface_fields(std::string_view line, std::vector<std::string
 /// frame f of the file (OpenFace counts from 1) is video frame f - 1, as netsketch-track numbers
 /// them. Throws netsketch::parse_error naming the file, the line and the column for: a header
 /// without `frame`, `confidence`, `success` or any of x_0..x_67, y_0..y_67 (or with one twice);
-/// a row with another number of fields than the header; a value that is not a number; a face id that is not a whole number; a frame
-/// number below 1 or not after the one before for the same face; a coordinate beyond
-/// netsketch::max_coordinate. `counts`, when given, says what was left out.
+/// a row with another number of fields than the header; a value that is not a number; a face id
+/// that is not a whole number; a frame number below 1 or not after the face's row before (kept
+/// or not); a `success` other than 0 or 1; a `confidence` outside 0..1; a coordinate beyond
+/// netsketch::max_coordinate (in any row: what the threshold leaves out is checked too).
+/// A face_id asked for is refused when the header has no `face_id` column or no row has it.
+/// `counts`, when given, says what was left out.
 template <typename Scalar = double>
 Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const OpenFaceCsvSettings& settings = {},
                                 OpenFaceCsvCounts* counts = nullptr) {
@@ -106,6 +109,9 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     xy[std::size_t(2 * i)] = column("x_" + std::to_string(i), true);
     xy[std::size_t(2 * i + 1)] = column("y_" + std::to_string(i), true);
   }
+  if (settings.face_id >= 0 && face_col < 0)
+    fail("face " + std::to_string(settings.face_id) + " asked for (OpenFaceCsvSettings::face_id), but the header has no "
+         "'face_id' column");
   if (column("x_68", false) >= 0)
     fail("expected OpenFace's 68 landmarks (x_0..x_67), the header has x_68 too (another landmark model)");
 
@@ -118,7 +124,7 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     double v = 0;
     const std::string_view f = fields[std::size_t(col)];
     if (!detail::parse_number(f, v))
-      fail(std::string("column '") + header[std::size_t(col)] + "' (" + what + "): expected a number, got '" + std::string(f) + "'");
+      fail(std::string("column '") + header[std::size_t(col)] + "' (" + what + "): expected a number, got " + detail::shown(f));
     return v;
   };
   while (reader.next(line)) {
@@ -130,7 +136,7 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     if (face_col >= 0) {
       const double id = number(face_col, "the face's id");
       if (!(id >= 0 && id <= 1e9 && id == double(long(id))))
-        fail("column 'face_id': expected a whole number from 0, got '" + std::string(fields[std::size_t(face_col)]) + "'");
+        fail("column 'face_id': expected a whole number from 0, got " + detail::shown(fields[std::size_t(face_col)]));
       if (face < 0) face = long(id);
       if (id != double(face)) {
         ++c.other_faces;
@@ -139,7 +145,7 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     }
     const double frame = number(frame_col, "the frame, from 1");
     if (!(frame >= 1 && frame <= 1e15 && frame == double(std::int64_t(frame))))
-      fail("column 'frame': expected a whole number from 1, got '" + std::string(fields[std::size_t(frame_col)]) + "'");
+      fail("column 'frame': expected a whole number from 1, got " + detail::shown(fields[std::size_t(frame_col)]));
     const auto index = static_cast<std::int64_t>(frame) - 1;
     // Against the face's previous row, kept or not: the order is the file's, whatever the threshold.
     if (last_index >= 0 && index <= last_index)
@@ -147,14 +153,16 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     last_index = index;
     const double success = number(success_col, "0 or 1"), confidence = number(confidence_col, "0 to 1");
     if (success != 0 && success != 1)
-      fail("column 'success': expected 0 or 1, got '" + std::string(fields[std::size_t(success_col)]) + "'");
+      fail("column 'success': expected 0 or 1, got " + detail::shown(fields[std::size_t(success_col)]));
+    if (!(confidence >= 0 && confidence <= 1))
+      fail("column 'confidence': expected a number from 0 to 1, got " + detail::shown(fields[std::size_t(confidence_col)]));
     // Every row's landmarks are checked, kept or not: a malformed file is refused whatever the
     // threshold.
     for (std::size_t k = 0; k < 136; ++k) {
       const long col = xy[k];
       const double v = number(col, "a landmark coordinate, pixels");
       if (!detail::within_coordinate_limit(v))
-        fail("column '" + header[std::size_t(col)] + "': " + std::string(fields[std::size_t(col)]) + " is " +
+        fail("column '" + header[std::size_t(col)] + "': " + detail::shown(fields[std::size_t(col)]) + " is " +
              detail::coordinate_limit_text());
       row[k] = Scalar(v);
     }
@@ -170,6 +178,9 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
     frames.push_back(index);
     ++c.frames;
   }
+  if (settings.face_id >= 0 && c.rows > 0 && c.other_faces == c.rows)
+    fail("no row of face " + std::to_string(settings.face_id) + " (OpenFaceCsvSettings::face_id) among the " +
+         std::to_string(c.rows) + " rows");
   if (counts) *counts = c;
   typename Track<Scalar>::Coordinates m =
       Eigen::Map<const typename Track<Scalar>::Coordinates>(coordinates.data(), 136, Eigen::Index(frames.size()));
