@@ -10,7 +10,7 @@
 #include "page.hpp"
 #include "records.hpp"
 #include "replay.hpp"
-#include "udp.hpp"
+#include "../udp.hpp"
 
 #include <netsketch.h>
 #include <netsketch/io/openface_csv.hpp>
@@ -77,15 +77,6 @@ struct Request {
   bool smoothing = true;
 };
 
-/// --vmc HOST:PORT with a loopback host: 127.0.0.1 or localhost (nothing leaves the machine).
-int vmc_port(const std::string& text) {
-  const auto colon = text.rfind(':');
-  const std::string host = colon == std::string::npos ? "" : text.substr(0, colon);
-  if (host != "127.0.0.1" && host != "localhost")
-    throw std::invalid_argument("--vmc: expected 127.0.0.1:PORT or localhost:PORT (loopback only), got '" + text + "'");
-  return examples::parse_value<int>("--vmc (its port)", text.substr(colon + 1), 1, 65535);
-}
-
 Request parse(int argc, char** argv) {
   examples::Options options(argc, argv, usage);
   Request r;
@@ -111,7 +102,7 @@ Request parse(int argc, char** argv) {
   }
   r.osf_port = int(options.get_int("--osf-port", 11573, 1, 65535));
   r.http_port = int(options.get_int("--http-port", 8765, 0, 65535));
-  if (options.has("--vmc")) r.vmc_port = vmc_port(options.get("--vmc", ""));
+  if (options.has("--vmc")) r.vmc_port = tools::loopback_port("--vmc", options.get("--vmc", ""));
   r.replay = options.get("--replay", "");
   r.fps = options.get_double("--fps", 25, 1e-3, 1e4);
   if (options.get("--replay-delay", "") == "page") {
@@ -402,9 +393,9 @@ class Live {
   int run() {
     // Everything that can fail comes before the page server starts (whose threads a failure
     // would otherwise have to stop), and nothing is written before the tool is ready.
-    live::UdpSocket socket;
+    tools::UdpSocket socket;
     socket.bind_loopback(r_.osf_port, "--osf-port");
-    std::optional<live::UdpSocket> vmc;
+    std::optional<tools::UdpSocket> vmc;
     if (r_.vmc_port) vmc.emplace();
     std::unique_ptr<live::Replay> replay;
     if (!r_.replay.empty())
@@ -493,7 +484,7 @@ class Live {
   struct Outputs {
     live::FrameSlot& slot;
     std::optional<live::Records>& records;
-    std::optional<live::UdpSocket>& vmc;
+    std::optional<tools::UdpSocket>& vmc;
     unsigned char* vmc_buffer;
   };
 

@@ -4,7 +4,7 @@
 /// it (through the socket, the decoder and the iBUG 68 mapping).
 #pragma once
 
-#include "udp.hpp"
+#include "../udp.hpp"
 
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
@@ -68,7 +68,7 @@ class Replay {
   netsketch::Track<double> track_;
   double fps_, delay_;
   int port_;
-  UdpSocket socket_;
+  tools::UdpSocket socket_;
   std::atomic<bool> stop_{false}, finished_{false};
   std::atomic<long> sent_{0};
   std::thread thread_;

@@ -29,4 +29,13 @@ if(NETSKETCH_BUILD_TESTS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_track.cmake)
   # The videos are not in the repository: without ../shared the test says it is skipped.
   set_tests_properties(tool_track_pyfeat PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # Live: the same 20 frames sent with --osf to a receiver written from OpenSeeFace's layout,
+  # and the refusals of --camera and --osf (check_track_osf.py).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME tool_track_osf
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_track_osf.py $<TARGET_FILE:netsketch-track>
+              ${NETSKETCH_DATA_DIR} ${NETSKETCH_REFERENCE_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/track_osf_out)
+    set_tests_properties(tool_track_osf PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  endif()
 endif()

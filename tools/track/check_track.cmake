@@ -128,4 +128,4 @@ expect_error("missing predictor" "shape predictor not found: .*missing.dat.*libd
 expect_error("bad option value" "--every: expected an integer >= 1, got 'x'"
              ${video} --out ${OUT}/x.txt --every x)
 expect_error("unknown option" "unknown option --bogus" ${video} --out ${OUT}/x.txt --bogus 1)
-expect_error("missing --out" "--out: required" ${video})
+expect_error("missing --out" "--out FILE or --osf 127.0.0.1:PORT: required" ${video})

@@ -4,18 +4,26 @@
 // frame the 0-based index in the video, frames without a face absent. The same format as
 // ../shared/data/tracks/*.lm68.txt, which this reproduces exactly with the default settings
 // (face_tracker.cpp says how; tools/track/check_track.cmake checks it). Errors exit with 1.
+// Live: --camera N reads a webcam instead, and --osf 127.0.0.1:PORT sends each face as an
+// OpenSeeFace packet as it is tracked (what netsketch-live reads), at the video's own pace.
 //
-//   netsketch-track VIDEO --out FILE [--predictor PATH] [--every N] [--max-frames N]
-//                   [--upsample N]
+//   netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT)... [--predictor PATH]
+//                   [--every N] [--max-frames N] [--upsample N]
+#include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
 
+#include "../udp.hpp"
 #include "face_tracker.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
+#include <optional>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -34,11 +42,18 @@
 namespace {
 
 const char* const usage =
-    "netsketch-track VIDEO --out FILE [--predictor PATH] [--every N] [--max-frames N] "
-    "[--upsample N]\n"
+    "netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT)... [--predictor PATH]\n"
+    "                [--every N] [--max-frames N] [--upsample N]\n"
     "  VIDEO            any video OpenCV can read (FFmpeg backend)\n"
+    "  --camera N       a camera instead (OpenCV's V4L2 device /dev/videoN), until SIGINT or\n"
+    "                   --max-frames\n"
     "  --out FILE       the track to write: one line 'frame x0 y0 ... x67 y67' per frame with a\n"
-    "                   face (0-based frame index; frames without a face are absent)\n"
+    "                   face (0-based frame index; frames without a face are absent); written\n"
+    "                   at the end, also after SIGINT with a camera (a video interrupted writes\n"
+    "                   nothing)\n"
+    "  --osf HOST:PORT  send each face as an OpenSeeFace packet to 127.0.0.1:PORT as it is\n"
+    "                   tracked (netsketch-live --osf-port PORT reads it); a video is then read\n"
+    "                   at its own frame rate, as a camera would deliver it\n"
     "  --predictor PATH dlib's 68-point shape predictor (default " NETSKETCH_DLIB_PREDICTOR
     ",\n"
     "                   installed by the Debian package libdlib-data)\n"
@@ -50,8 +65,13 @@ const char* const usage =
 
 constexpr long progress_every = 50;  // frames read between two progress lines
 
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) { interrupted = true; }
+
 struct Settings {
   std::filesystem::path video;
+  std::optional<int> camera;  // --camera N
+  int osf_port = 0;           // --osf 127.0.0.1:PORT
   std::filesystem::path out;
   std::filesystem::path predictor = NETSKETCH_DLIB_PREDICTOR;
   long every = 1;
@@ -97,7 +117,7 @@ Settings parse_arguments(int argc, char** argv) {
       continue;
     }
     if (arg != "--out" && arg != "--predictor" && arg != "--every" && arg != "--max-frames" &&
-        arg != "--upsample")
+        arg != "--upsample" && arg != "--camera" && arg != "--osf")
       throw usage_error("unknown option " + arg);
     for (const auto& o : seen)
       if (o == arg) throw usage_error(arg + ": given twice, expected once");
@@ -108,6 +128,16 @@ Settings parse_arguments(int argc, char** argv) {
       if (value.empty()) throw usage_error("--out: expected a file name, got ''");
       s.out = value;
       have_out = true;
+    } else if (arg == "--camera") {
+      const long n = parse_count(arg, value, 0);
+      if (n > 99) throw usage_error("--camera: expected a device number in [0, 99], got '" + value + "'");
+      s.camera = int(n);
+    } else if (arg == "--osf") {
+      try {
+        s.osf_port = tools::loopback_port("--osf", value);
+      } catch (const std::invalid_argument& e) {
+        throw usage_error(e.what());
+      }
     } else if (arg == "--predictor") {
       s.predictor = value;
     } else if (arg == "--every") {
@@ -121,8 +151,10 @@ Settings parse_arguments(int argc, char** argv) {
       s.upsample = static_cast<unsigned>(n);
     }
   }
-  if (!have_video) throw usage_error("missing the VIDEO argument");
-  if (!have_out) throw usage_error("--out: required");
+  if (have_video == s.camera.has_value())
+    throw usage_error(have_video ? "a VIDEO and --camera: give one or the other"
+                                 : "missing the VIDEO argument (or --camera N)");
+  if (!have_out && s.osf_port == 0) throw usage_error("--out FILE or --osf 127.0.0.1:PORT: required (or both)");
   return s;
 }
 
@@ -140,8 +172,9 @@ int run(const Settings& s) {
                            "libdlib-data; or pass --predictor PATH)")
              : std::string(" (given with --predictor; the default, " NETSKETCH_DLIB_PREDICTOR
                            ", is installed by the Debian package libdlib-data)")));
-  if (!std::filesystem::is_regular_file(s.video, ec))
+  if (!s.camera && !std::filesystem::is_regular_file(s.video, ec))
     throw std::runtime_error("cannot open the video " + s.video.string() + ": no such file");
+  const std::string source = s.camera ? "camera " + std::to_string(*s.camera) : s.video.string();
   // OpenCV and FFmpeg log their own lines for an unreadable file ("moov atom not found"); our
   // message says it once. OPENCV_FFMPEG_LOGLEVEL set by the user still wins (debugging).
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
@@ -150,27 +183,51 @@ int run(const Settings& s) {
 #else
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
 #endif
-  // FFmpeg only, never the other backends: the shipped tracks were decoded by it, and a
-  // GStreamer fallback would decode differently (or fill stderr with its own errors).
-  cv::VideoCapture video(s.video.string(), cv::CAP_FFMPEG);
+  // A file through FFmpeg only, never the other backends: the shipped tracks were decoded by
+  // it, and a GStreamer fallback would decode differently (or fill stderr with its own errors).
+  // A camera through V4L2, Linux's own interface.
+  cv::VideoCapture video;
+  if (s.camera) video.open(*s.camera, cv::CAP_V4L2);
+  else video.open(s.video.string(), cv::CAP_FFMPEG);
+  // A camera's newest frame, not its oldest buffered one: tracking (about 10 frames/s at
+  // --upsample 1, 28 at 0) is slower than most cameras, and a queue would only add latency.
+  if (s.camera && video.isOpened()) video.set(cv::CAP_PROP_BUFFERSIZE, 1);
   if (!video.isOpened())
-    throw std::runtime_error("cannot open the video " + s.video.string() +
-                             " (OpenCV's FFmpeg backend cannot read it)");
+    throw std::runtime_error(s.camera ? "--camera " + std::to_string(*s.camera) + ": cannot open /dev/video" +
+                                            std::to_string(*s.camera) + " (no such camera, or it is in use)"
+                                      : "cannot open the video " + s.video.string() +
+                                            " (OpenCV's FFmpeg backend cannot read it)");
   const double fps = video.get(cv::CAP_PROP_FPS);
-  const auto reported = static_cast<long>(video.get(cv::CAP_PROP_FRAME_COUNT));  // an estimate
+  const auto reported = s.camera ? 0L : static_cast<long>(video.get(cv::CAP_PROP_FRAME_COUNT));  // an estimate
   const long expected = reported > 0 ? std::min(reported, s.max_frames) : 0;
+  const int width = static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH));
+  const int height = static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT));
 
   // Opened now, written at the end: a bad --out fails before minutes of tracking.
-  std::ofstream out(s.out);
-  if (!out) throw std::runtime_error(s.out.string() + ": cannot open the file for writing");
+  std::optional<std::ofstream> out;
+  if (!s.out.empty()) {
+    out.emplace(s.out);
+    if (!*out) throw std::runtime_error(s.out.string() + ": cannot open the file for writing");
+  }
+  std::optional<tools::UdpSocket> osf;
+  if (s.osf_port) osf.emplace();
 
   track::FaceTracker tracker(s.predictor, s.upsample);
 
-  std::fprintf(stderr, "netsketch-track: %s: %dx%d, %.3g fps, %s frames; upsample %u%s\n",
-               s.video.string().c_str(), static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)),
-               static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT)), fps,
-               reported > 0 ? std::to_string(reported).c_str() : "an unknown number of", s.upsample,
-               s.every > 1 ? (", one frame in " + std::to_string(s.every)).c_str() : "");
+  std::fprintf(stderr, "netsketch-track: %s: %dx%d, %.3g fps, %s frames; upsample %u%s%s\n", source.c_str(), width,
+               height, fps, reported > 0 ? std::to_string(reported).c_str() : "an unknown number of", s.upsample,
+               s.every > 1 ? (", one frame in " + std::to_string(s.every)).c_str() : "",
+               s.osf_port ? (", OpenSeeFace packets to 127.0.0.1:" + std::to_string(s.osf_port)).c_str() : "");
+  // A video sent live is read at its own frame rate (a camera delivers at its own).
+  const bool paced = s.osf_port && !s.camera && fps > 0;
+  netsketch::OpenSeeFaceFace packet_face;
+  packet_face.success = true;
+  packet_face.has_features = true;
+  packet_face.right_eye_open = packet_face.left_eye_open = 1;  // not measured here
+  packet_face.confidence.fill(1);
+  packet_face.width = float(width), packet_face.height = float(height);
+  unsigned char packet[netsketch::openseeface_face_bytes];
+  long sent = 0;
 
   std::vector<netsketch::Track<double>::FrameIndex> frames;
   std::vector<double> xy;
@@ -184,8 +241,11 @@ int run(const Settings& s) {
     return seconds > 0 ? static_cast<double>(n) / seconds : 0.0;
   };
   const auto track_start = clock::now();
-  while (read < s.max_frames) {
+  while (read < s.max_frames && !interrupted) {
     const long index = read;
+    if (paced)
+      std::this_thread::sleep_until(track_start + std::chrono::duration_cast<clock::duration>(
+                                                      std::chrono::duration<double>(double(index) / fps)));
     const bool wanted = index % s.every == 0;
     // A skipped frame is demuxed and decoded (the next one needs it) but not converted to BGR.
     if (!(wanted ? video.read(frame) && !frame.empty() : video.grab())) break;
@@ -201,6 +261,13 @@ int run(const Settings& s) {
         if (faces > 1) ++several;
         frames.push_back(index);
         for (const long v : landmarks) xy.push_back(static_cast<double>(v));
+        if (osf) {
+          const Eigen::Map<const Eigen::Matrix<double, 2, 68>> face(xy.data() + xy.size() - 136);
+          packet_face.time = s.camera ? seconds_since(track_start) : double(index) / (fps > 0 ? fps : 25);
+          if (netsketch::ibug68_to_openseeface(face, packet_face) == netsketch::Status::ok &&
+              osf->send_to(packet, netsketch::encode_openseeface(packet_face, packet, sizeof packet), s.osf_port))
+            ++sent;
+        }
       }
     }
     if (read % progress_every == 0)
@@ -209,37 +276,57 @@ int run(const Settings& s) {
                    expected > 0 ? " of " : "", expected > 0 ? std::to_string(expected).c_str() : "",
                    frames.size(), per_second(tracked, seconds_since(track_start)));
   }
+  if (interrupted && !s.camera) {
+    // A video has an end: a track cut short by SIGINT is not the video's, so none is written.
+    if (out) {
+      out->close();
+      std::filesystem::remove(s.out, ec);
+    }
+    std::fprintf(stderr, "netsketch-track: interrupted after %ld frames%s\n", read,
+                 out ? "; no track written" : "");
+    return 130;
+  }
   if (read == 0)
-    throw std::runtime_error("cannot read the video " + s.video.string() +
-                             ": it opened but no frame could be decoded");
+    throw std::runtime_error("cannot read " + source + ": it opened but no frame could be decoded");
 
   const auto count = static_cast<Eigen::Index>(frames.size());
   netsketch::Track<double>::Coordinates coordinates =
       Eigen::Map<const netsketch::Track<double>::Coordinates>(xy.data(), 2 * track::landmark_count,
                                                               count);
   const netsketch::Track<double> result(std::move(frames), std::move(coordinates));
-  netsketch::write_track(out, result);
-  out.close();
-  if (!out) throw std::runtime_error(s.out.string() + ": writing failed");
+  if (out) {
+    netsketch::write_track(*out, result);
+    out->close();
+    if (!*out) throw std::runtime_error(s.out.string() + ": writing failed");
+  }
 
   const double t = seconds_since(start);
   const double t_track = seconds_since(track_start);
   std::fprintf(
       stderr,
       "netsketch-track: read %ld frames, tracked %ld, a face in %ld (%.0f%%)%s; "
-      "%.2f s (%.1f tracked frames/s); wrote %s\n",
+      "%.2f s (%.1f tracked frames/s)%s%s\n",
       read, tracked, static_cast<long>(result.size()),
       tracked > 0 ? 100.0 * static_cast<double>(result.size()) / static_cast<double>(tracked) : 0.0,
       several > 0
           ? (", several faces in " + std::to_string(several) + " (kept the largest)").c_str()
           : "",
-      t, per_second(tracked, t_track), s.out.string().c_str());
+      t, per_second(tracked, t_track), out ? ("; wrote " + s.out.string()).c_str() : "",
+      osf ? ("; sent " + std::to_string(sent) + " OpenSeeFace packets").c_str() : "");
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGINT and SIGTERM end the loop (a camera's track is then written); a second one ends the
+  // tool at once.
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   try {
     return run(parse_arguments(argc, argv));
   } catch (const usage_error& e) {

@@ -1,6 +1,7 @@
 /// @file
-/// Loopback UDP for netsketch-live: a receiving socket bound to 127.0.0.1 (the tracker's packets)
-/// and a sending one (VMC, the replayed track). Loopback only: a port is all a user gives.
+/// Loopback UDP for the tools: a receiving socket bound to 127.0.0.1 (netsketch-live: the
+/// tracker's packets) and a sending one (VMC, a replayed track, netsketch-track --osf).
+/// Loopback only: a port is all a user gives.
 #pragma once
 
 #include <arpa/inet.h>
@@ -10,12 +11,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <system_error>
 #include <string>
 
-namespace live {
+namespace tools {
 
 /// An IPv4 UDP socket; closed with the object.
 class UdpSocket {
@@ -78,4 +81,21 @@ class UdpSocket {
   int fd_;
 };
 
-}  // namespace live
+/// A loopback destination, "127.0.0.1:PORT" or "localhost:PORT", read whole: its port (1 to
+/// 65535). Anything else (another host, no port, trailing characters) throws
+/// std::invalid_argument naming `option`: nothing the tools send leaves the machine.
+inline int loopback_port(const std::string& option, const std::string& text) {
+  const auto colon = text.rfind(':');
+  const std::string host = colon == std::string::npos ? "" : text.substr(0, colon);
+  int port = 0;
+  const char* first = text.data() + (colon == std::string::npos ? text.size() : colon + 1);
+  const char* last = text.data() + text.size();
+  const auto r = std::from_chars(first, last, port);
+  if ((host != "127.0.0.1" && host != "localhost") || first == last || r.ec != std::errc() || r.ptr != last ||
+      port < 1 || port > 65535)
+    throw std::invalid_argument(option + ": expected 127.0.0.1:PORT or localhost:PORT (loopback only, PORT 1 to "
+                                "65535), got '" + text + "'");
+  return port;
+}
+
+}  // namespace tools
