@@ -12,7 +12,8 @@ headless (driven over its DevTools pipe: no library beyond Python's own). Checks
     following the performer's mouth (correlation >= 0.9);
   - the run stops by itself (--idle-exit) with every file complete, garbage datagrams counted,
     every packet animated although one page stopped reading its stream;
-  - an OpenFace CSV replays, its unsure rows lost;
+  - an OpenFace CSV replays, its unsure rows lost; a record that cannot be written fails naming
+    the file, leaving nothing complete-looking;
   - refusals: a non-loopback --vmc, a port in use, a replay waiting for a page it does not serve;
   - only its own page is served (another Host or Origin: 403).
 Usage: check_live.py EXE DATA OUT
@@ -294,12 +295,30 @@ def openface_replay():
           f"recorded (exit {r.returncode}) {r.stderr.strip()[:200]}")
 
 
+def write_error():
+    """A record that cannot be written (ulimit -f as a full disk would) ends the run with exit 1
+    naming the file and the reason, and leaves no DONE and no .partial file."""
+    record = os.path.join(OUT, "record_write_error")
+    command = [EXE, "--sketch", os.path.join(DATA, "london/sketch/001.tem"), "--landmarks",
+               os.path.join(DATA, "london/neutral/001.pts"), "--k", "20", "--lambda", "0.1", "--replay",
+               os.path.join(DATA, "tracks/pyfeat_man.lm68.txt"), "--fps", "100", "--replay-delay", "0.2",
+               "--osf-port", str(free_port(socket.SOCK_DGRAM)), "--http-port", "0", "--record", record,
+               "--idle-exit", "1"]
+    r = subprocess.run(["bash", "-c", 'ulimit -f 100; exec "$0" "$@"', *command], capture_output=True, text=True,
+                       timeout=120)
+    left = sorted(os.listdir(record)) if os.path.isdir(record) else []
+    check(r.returncode == 1 and ".csv: writing failed (File too large)" in r.stderr and
+          not any(f == "DONE" or f.endswith(".partial") for f in left),
+          f"a record beyond the file size limit: exit {r.returncode}, {r.stderr.strip()[:120]}, left {left}")
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     if not any(os.path.exists(b) for b in ("/usr/lib/chromium/chromium", "/usr/bin/chromium")):
         print("SKIPPED: Debian's chromium is not installed (scripts/install-deps.sh installs it)")
         return
     refusals()
+    write_error()
     openface_replay()
     record = os.path.join(OUT, "record")
     vmc = VmcReceiver(); vmc.start()

@@ -657,6 +657,9 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
   std::signal(SIGPIPE, SIG_IGN);  // a browser that closed its page is a failed write, not a death
+  // A record beyond the file size limit (ulimit -f, as a full disk) is then a failed write that
+  // names the file and ends the run with nothing complete-looking left, not a kill mid-file.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     const Request r = parse(argc, argv);
     Live live(r);
