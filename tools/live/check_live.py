@@ -15,7 +15,7 @@ headless (driven over its DevTools pipe: no library beyond Python's own). Checks
   - an OpenFace CSV replays, its unsure rows lost; a record that cannot be written fails naming
     the file, leaving nothing complete-looking;
   - refusals: a non-loopback --vmc, a port in use, a replay waiting for a page it does not serve;
-  - only its own page is served (another Host or Origin: 403).
+  - only its own page is served (another Host, Origin or site: 403).
 Usage: check_live.py EXE DATA OUT
 """
 import base64, json, math, os, socket, struct, subprocess, sys, tempfile, threading, time, urllib.error, urllib.request, zlib
@@ -264,6 +264,17 @@ def refusals():
         r = subprocess.run([EXE, *rig, "--osf-port", str(busy.getsockname()[1]), "--http-port", "0"],
                            capture_output=True, text=True, timeout=60)
     check(r.returncode == 1 and "--osf-port" in r.stderr, "an --osf-port in use is refused: " + r.stderr.strip()[:120])
+    # A port in use must not cost the previous run's record: it is refused before the record is touched.
+    kept = os.path.join(OUT, "record_kept")
+    os.makedirs(kept, exist_ok=True)
+    open(os.path.join(kept, "DONE"), "w").write("an earlier run\n")
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        r = subprocess.run([EXE, *rig, "--http-port", str(busy.getsockname()[1]), "--record", kept,
+                            "--osf-port", str(free_port(socket.SOCK_DGRAM))], capture_output=True, text=True, timeout=60)
+    check(r.returncode == 1 and "--http-port" in r.stderr and os.path.exists(os.path.join(kept, "DONE")),
+          "an --http-port in use is refused, the previous record left as it was: " + r.stderr.strip()[:100])
 
 
 def openface_replay():
@@ -346,14 +357,16 @@ def run_live(tool, log_name, record, osf_port, http_port, vmc):
     base = f"http://127.0.0.1:{http_port}"
     rig = json.load(urllib.request.urlopen(base + "/rig.json", timeout=10))
     # Only its own page is served: another Host, or a POST from another page's Origin, is refused.
-    for headers, what in (({"Host": f"rebound.invalid:{http_port}"}, "another Host"),
-                          ({"Origin": "http://page.invalid"}, "another page's Origin")):
+    for path, headers, what in (("/calibrate", {"Host": f"rebound.invalid:{http_port}"}, "another Host"),
+                                ("/calibrate", {"Origin": "http://page.invalid"}, "another page's Origin"),
+                                ("/events", {"Sec-Fetch-Site": "cross-site"}, "another site's <img>")):
         try:
-            urllib.request.urlopen(urllib.request.Request(base + "/calibrate", data=b"", headers=headers), timeout=10)
-            code = 204
+            urllib.request.urlopen(urllib.request.Request(base + path, data=b"" if path == "/calibrate" else None,
+                                                          headers=headers), timeout=10)
+            code = 200
         except urllib.error.HTTPError as e:
             code = e.code
-        check(code == 403, f"a POST /calibrate with {what} is refused: HTTP {code}")
+        check(code == 403, f"{path} with {what} is refused: HTTP {code}")
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:  # not OpenSeeFace packets: counted, ignored
         for garbage in (b"hello", b"\0" * 1784, b"\xff" * 1786):
             s.sendto(garbage, ("127.0.0.1", osf_port))

@@ -239,7 +239,9 @@ class PageServer {
     const auto threads = std::size_t(max_streams + other_requests);
     server_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
     server_.set_payload_max_length(4096);  // /report's body; refused before it is read whole
-    server_.set_keep_alive_timeout(1);     // an idle browser connection frees its thread soon
+    // One request per connection: a client that keeps its connection open (after a 503, say)
+    // must not hold a thread (httplib 0.11 ignores a handler's "Connection: close").
+    server_.set_keep_alive_max_count(1);
     server_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (from_own_page(req)) return httplib::Server::HandlerResponse::Unhandled;
       res.status = 403;
@@ -266,6 +268,10 @@ class PageServer {
     if (!server_.bind_to_port("127.0.0.1", port))
       throw std::runtime_error("--http-port " + std::to_string(port) + ": cannot listen on 127.0.0.1:" +
                                std::to_string(port) + " (in use?)");
+  }
+
+  /// Serves from now on (bound already, so every error came before anything was written).
+  void start() {
     thread_ = std::thread([this] {
       server_.listen_after_bind();
       listen_returned_ = true;
@@ -279,9 +285,10 @@ class PageServer {
     slot_.close();
     // httplib's stop() does nothing before its thread has started listening: wait for that
     // (or for the thread to have returned), else join() would wait forever.
+    if (!thread_.joinable()) return;  // never started
     while (!server_.is_running() && !listen_returned_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server_.stop();
-    if (thread_.joinable()) thread_.join();
+    thread_.join();
   }
   /// The page's last report (JSON as it sent it), and whether "rest pose now" was pressed since
   /// the last call.
@@ -300,7 +307,11 @@ class PageServer {
     const std::string port = ":" + std::to_string(port_);
     if (host != "127.0.0.1" + port && host != "localhost" + port) return false;
     const std::string origin = req.get_header_value("Origin");
-    return origin.empty() || origin == "http://127.0.0.1" + port || origin == "http://localhost" + port;
+    if (!origin.empty() && origin != "http://127.0.0.1" + port && origin != "http://localhost" + port) return false;
+    // A browser sends no Origin on another site's <img src=".../events">, but says where the
+    // request comes from: only our own page, or the user typing the address, are served.
+    const std::string site = req.get_header_value("Sec-Fetch-Site");
+    return site.empty() || site == "same-origin" || site == "none";
   }
 
   void stream(httplib::Response& res) {
@@ -392,7 +403,7 @@ class Live {
 
   int run() {
     // Everything that can fail comes before the page server starts (whose threads a failure
-    // would otherwise have to stop), and nothing is written before the tool is ready.
+    // would otherwise have to stop), and the record directory is touched last.
     tools::UdpSocket socket;
     socket.bind_loopback(r_.osf_port, "--osf-port");
     std::optional<tools::UdpSocket> vmc;
@@ -402,10 +413,11 @@ class Live {
       replay = std::make_unique<live::Replay>(replay_track(r_.replay), r_.fps, r_.replay_on_page ? 0 : r_.replay_delay,
                                               r_.osf_port);
     live::FrameSlot slot(frame_.sketch.size());
-    std::optional<live::Records> records;
-    if (!r_.record.empty()) records.emplace(r_.record, points_);
-    std::optional<PageServer> page;
+    std::optional<PageServer> page;  // bound here, serving only once the record is ready
     if (r_.http_port != 0) page.emplace(r_.http_port, r_.max_streams, rig_json(strokes_, neutral_sketch_), slot);
+    std::optional<live::Records> records;  // last: a previous run's record is cleared only now
+    if (!r_.record.empty()) records.emplace(r_.record, points_);
+    if (page) page->start();
     if (replay && !r_.replay_on_page) replay->start();
     std::printf("netsketch-live: ready: OpenSeeFace packets on 127.0.0.1:%d", r_.osf_port);
     if (page) std::printf(", the page on http://127.0.0.1:%d/", r_.http_port);
@@ -434,7 +446,10 @@ class Live {
       // A flood: every datagram waiting is read, the newest face animated (an older one would
       // only be shown late), the others counted.
       const netsketch::OpenSeeFaceFace* chosen = nullptr;
-      for (long n = size; n >= 0; n = socket.receive_now(buffer.data(), buffer.size())) {
+      // At most max_drain datagrams a pass: a flood faster than decoding must not starve the
+      // timers or a signal; the rest waits for the next pass.
+      long drained = 0;
+      for (long n = size; n >= 0 && drained < max_drain; n = socket.receive_now(buffer.data(), buffer.size()), ++drained) {
         ++datagrams_;
         const auto d = n <= long(buffer.size()) ? netsketch::decode_openseeface(buffer.data(), std::size_t(n), faces, 8)
                                                 : netsketch::OpenSeeFaceDatagram{netsketch::Status::size_mismatch};
@@ -479,6 +494,7 @@ class Live {
   enum class State { calibrating, live, lost };
   static constexpr double lost_after = 0.1;  // s without a face: the face is lost
   static constexpr std::chrono::milliseconds lost_tick{20};  // the lost face's frames, 50 a second
+  static constexpr long max_drain = 1000;                     // datagrams read in one pass
 
   // Where a frame goes.
   struct Outputs {

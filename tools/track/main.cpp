@@ -5,13 +5,15 @@
 // ../shared/data/tracks/*.lm68.txt, which this reproduces exactly with the default settings
 // (face_tracker.cpp says how; tools/track/check_track.cmake checks it). Errors exit with 1.
 // Live: --camera N reads a webcam instead, and --osf 127.0.0.1:PORT sends each face as an
-// OpenSeeFace packet as it is tracked (what netsketch-live reads), at the video's own pace.
+// OpenSeeFace packet as it is tracked (what netsketch-live reads), a video at its own frame rate
+// (--pace). --out is written as FILE.partial and renamed when complete.
 //
 //   netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT)... [--predictor PATH]
 //                   [--every N] [--max-frames N] [--upsample N]
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
 
+#include "../atomic_file.hpp"
 #include "../udp.hpp"
 #include "face_tracker.hpp"
 
@@ -29,6 +31,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -42,8 +45,8 @@
 namespace {
 
 const char* const usage =
-    "netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT)... [--predictor PATH]\n"
-    "                [--every N] [--max-frames N] [--upsample N]\n"
+    "netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT [--pace video|none])...\n"
+    "                [--predictor PATH] [--every N] [--max-frames N] [--upsample N]\n"
     "  VIDEO            any video OpenCV can read (FFmpeg backend)\n"
     "  --camera N       a camera instead (OpenCV's V4L2 device /dev/videoN), until SIGINT or\n"
     "                   --max-frames\n"
@@ -52,8 +55,10 @@ const char* const usage =
     "                   at the end, also after SIGINT with a camera (a video interrupted writes\n"
     "                   nothing)\n"
     "  --osf HOST:PORT  send each face as an OpenSeeFace packet to 127.0.0.1:PORT as it is\n"
-    "                   tracked (netsketch-live --osf-port PORT reads it); a video is then read\n"
-    "                   at its own frame rate, as a camera would deliver it\n"
+    "                   tracked (netsketch-live --osf-port PORT reads it)\n"
+    "  --pace video|none  with --osf and a VIDEO: video (the default) sends at the video's own\n"
+    "                   frame rate, skipping a frame the tracker has no time for, as a live\n"
+    "                   tracker would; none tracks every frame as fast as it can\n"
     "  --predictor PATH dlib's 68-point shape predictor (default " NETSKETCH_DLIB_PREDICTOR
     ",\n"
     "                   installed by the Debian package libdlib-data)\n"
@@ -72,6 +77,7 @@ struct Settings {
   std::filesystem::path video;
   std::optional<int> camera;  // --camera N
   int osf_port = 0;           // --osf 127.0.0.1:PORT
+  bool pace = true;           // --pace video|none
   std::filesystem::path out;
   std::filesystem::path predictor = NETSKETCH_DLIB_PREDICTOR;
   long every = 1;
@@ -117,7 +123,7 @@ Settings parse_arguments(int argc, char** argv) {
       continue;
     }
     if (arg != "--out" && arg != "--predictor" && arg != "--every" && arg != "--max-frames" &&
-        arg != "--upsample" && arg != "--camera" && arg != "--osf")
+        arg != "--upsample" && arg != "--camera" && arg != "--osf" && arg != "--pace")
       throw usage_error("unknown option " + arg);
     for (const auto& o : seen)
       if (o == arg) throw usage_error(arg + ": given twice, expected once");
@@ -132,6 +138,9 @@ Settings parse_arguments(int argc, char** argv) {
       const long n = parse_count(arg, value, 0);
       if (n > 99) throw usage_error("--camera: expected a device number in [0, 99], got '" + value + "'");
       s.camera = int(n);
+    } else if (arg == "--pace") {
+      if (value != "video" && value != "none") throw usage_error("--pace: expected video or none, got '" + value + "'");
+      s.pace = value == "video";
     } else if (arg == "--osf") {
       try {
         s.osf_port = tools::loopback_port("--osf", value);
@@ -155,6 +164,9 @@ Settings parse_arguments(int argc, char** argv) {
     throw usage_error(have_video ? "a VIDEO and --camera: give one or the other"
                                  : "missing the VIDEO argument (or --camera N)");
   if (!have_out && s.osf_port == 0) throw usage_error("--out FILE or --osf 127.0.0.1:PORT: required (or both)");
+  for (const auto& o : seen)
+    if (o == "--pace" && (s.osf_port == 0 || s.camera))
+      throw usage_error("--pace: only for a VIDEO sent with --osf (a camera has its own pace)");
   return s;
 }
 
@@ -191,7 +203,9 @@ int run(const Settings& s) {
   else video.open(s.video.string(), cv::CAP_FFMPEG);
   // A camera's newest frame, not its oldest buffered one: tracking (about 10 frames/s at
   // --upsample 1, 28 at 0) is slower than most cameras, and a queue would only add latency.
-  if (s.camera && video.isOpened()) video.set(cv::CAP_PROP_BUFFERSIZE, 1);
+  if (s.camera && video.isOpened() && !video.set(cv::CAP_PROP_BUFFERSIZE, 1))
+    std::fprintf(stderr, "netsketch-track: camera %d: its driver keeps its own frame queue (CAP_PROP_BUFFERSIZE "
+                         "refused): expect a few frames of latency\n", *s.camera);
   if (!video.isOpened())
     throw std::runtime_error(s.camera ? "--camera " + std::to_string(*s.camera) + ": cannot open /dev/video" +
                                             std::to_string(*s.camera) + " (no such camera, or it is in use)"
@@ -203,29 +217,34 @@ int run(const Settings& s) {
   const int width = static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH));
   const int height = static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT));
 
-  // Opened now, written at the end: a bad --out fails before minutes of tracking.
-  std::optional<std::ofstream> out;
-  if (!s.out.empty()) {
-    out.emplace(s.out);
-    if (!*out) throw std::runtime_error(s.out.string() + ": cannot open the file for writing");
-  }
+  // Opened now as FILE.partial, renamed when complete: a bad --out fails before minutes of
+  // tracking, and a run that fails or is interrupted leaves no track that looks complete (a
+  // track already there stays as it was).
+  std::optional<tools::AtomicFile> out;
+  if (!s.out.empty()) out.emplace(s.out);
   std::optional<tools::UdpSocket> osf;
   if (s.osf_port) osf.emplace();
 
   track::FaceTracker tracker(s.predictor, s.upsample);
 
-  std::fprintf(stderr, "netsketch-track: %s: %dx%d, %.3g fps, %s frames; upsample %u%s%s\n", source.c_str(), width,
+  std::fprintf(stderr, "netsketch-track: %s: %dx%d, %.6g fps, %s frames; upsample %u%s%s\n", source.c_str(), width,
                height, fps, reported > 0 ? std::to_string(reported).c_str() : "an unknown number of", s.upsample,
                s.every > 1 ? (", one frame in " + std::to_string(s.every)).c_str() : "",
                s.osf_port ? (", OpenSeeFace packets to 127.0.0.1:" + std::to_string(s.osf_port)).c_str() : "");
-  // A video sent live is read at its own frame rate (a camera delivers at its own).
-  const bool paced = s.osf_port && !s.camera && fps > 0;
+  // A video sent live is paced (--pace video, the default with --osf): frame i is due at i / fps,
+  // and one that comes due while the tracker is still busy with an earlier one is skipped
+  // (decoded, not tracked), as a live tracker drops frames, so the packets never fall behind the
+  // video. --pace none tracks every frame as fast as it can.
+  const bool paced = s.osf_port && !s.camera && fps > 0 && s.pace;
+  const double frame_rate = fps > 0 ? fps : 30;
+  const auto at = [](double seconds) {
+    return std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
+  };
   netsketch::OpenSeeFaceFace packet_face;
   packet_face.success = true;
   packet_face.has_features = true;
   packet_face.right_eye_open = packet_face.left_eye_open = 1;  // not measured here
   packet_face.confidence.fill(1);
-  packet_face.width = float(width), packet_face.height = float(height);
   unsigned char packet[netsketch::openseeface_face_bytes];
   long sent = 0;
 
@@ -233,7 +252,8 @@ int run(const Settings& s) {
   std::vector<double> xy;
   cv::Mat frame;
   track::Landmarks landmarks{};
-  long read = 0, tracked = 0, several = 0;
+  long read = 0, tracked = 0, with_face = 0, several = 0, late = 0;
+  std::int64_t last_number = -1;
   const auto seconds_since = [](clock::time_point t) {
     return std::chrono::duration<double>(clock::now() - t).count();
   };
@@ -243,45 +263,53 @@ int run(const Settings& s) {
   const auto track_start = clock::now();
   while (read < s.max_frames && !interrupted) {
     const long index = read;
-    if (paced)
-      std::this_thread::sleep_until(track_start + std::chrono::duration_cast<clock::duration>(
-                                                      std::chrono::duration<double>(double(index) / fps)));
-    const bool wanted = index % s.every == 0;
+    bool wanted = index % s.every == 0;
+    if (paced) {
+      const auto due = track_start + at(double(index) / fps);
+      if (clock::now() < due) std::this_thread::sleep_until(due);
+      else if (wanted && clock::now() - due > at(1 / fps)) wanted = false, ++late;
+    }
     // A skipped frame is demuxed and decoded (the next one needs it) but not converted to BGR.
     if (!(wanted ? video.read(frame) && !frame.empty() : video.grab())) break;
+    const double read_at = seconds_since(track_start);
     ++read;
-    if (wanted) {
-      ++tracked;
-      if (frame.type() != CV_8UC3)
-        throw std::runtime_error(s.video.string() + ": frame " + std::to_string(index) +
-                                 " is not 8-bit BGR (OpenCV type " + std::to_string(frame.type()) +
-                                 ")");
-      const std::size_t faces = tracker.track(frame, landmarks);
-      if (faces > 0) {
-        if (faces > 1) ++several;
-        frames.push_back(index);
+    if (!wanted) continue;
+    ++tracked;
+    if (frame.type() != CV_8UC3)
+      throw std::runtime_error(source + ": frame " + std::to_string(index) + " is not 8-bit BGR (OpenCV type " +
+                               std::to_string(frame.type()) + ")");
+    const std::size_t faces = tracker.track(frame, landmarks);
+    if (faces > 0) {
+      ++with_face;
+      if (faces > 1) ++several;
+      // A camera's frames are numbered by the time they were read (x its frame rate), so the
+      // track it writes replays at the pace it was taken, gaps where frames were not tracked.
+      const std::int64_t number =
+          s.camera ? std::max<std::int64_t>(last_number + 1, std::llround(read_at * frame_rate)) : index;
+      last_number = number;
+      if (out) {
+        frames.push_back(number);
         for (const long v : landmarks) xy.push_back(static_cast<double>(v));
-        if (osf) {
-          const Eigen::Map<const Eigen::Matrix<double, 2, 68>> face(xy.data() + xy.size() - 136);
-          packet_face.time = s.camera ? seconds_since(track_start) : double(index) / (fps > 0 ? fps : 25);
-          if (netsketch::ibug68_to_openseeface(face, packet_face) == netsketch::Status::ok &&
-              osf->send_to(packet, netsketch::encode_openseeface(packet_face, packet, sizeof packet), s.osf_port))
-            ++sent;
-        }
+      }
+      if (osf) {
+        Eigen::Matrix<double, 2, 68> face;
+        for (int i = 0; i < 68; ++i) face(0, i) = double(landmarks[std::size_t(2 * i)]), face(1, i) = double(landmarks[std::size_t(2 * i + 1)]);
+        packet_face.time = s.camera ? read_at : double(index) / frame_rate;  // when the frame was taken
+        packet_face.width = float(frame.cols), packet_face.height = float(frame.rows);
+        if (netsketch::ibug68_to_openseeface(face, packet_face) == netsketch::Status::ok &&
+            osf->send_to(packet, netsketch::encode_openseeface(packet_face, packet, sizeof packet), s.osf_port))
+          ++sent;
       }
     }
     if (read % progress_every == 0)
       std::fprintf(stderr,
-                   "netsketch-track: frame %ld%s%s, %zu with a face, %.1f tracked frames/s\n", read,
+                   "netsketch-track: frame %ld%s%s, %ld with a face, %.1f tracked frames/s\n", read,
                    expected > 0 ? " of " : "", expected > 0 ? std::to_string(expected).c_str() : "",
-                   frames.size(), per_second(tracked, seconds_since(track_start)));
+                   with_face, per_second(tracked, seconds_since(track_start)));
   }
-  if (interrupted && !s.camera) {
-    // A video has an end: a track cut short by SIGINT is not the video's, so none is written.
-    if (out) {
-      out->close();
-      std::filesystem::remove(s.out, ec);
-    }
+  if (interrupted && (!s.camera || read == 0)) {
+    // A video has an end: a track cut short by SIGINT is not the video's, so none is written
+    // (FILE.partial goes with `out`).
     std::fprintf(stderr, "netsketch-track: interrupted after %ld frames%s\n", read,
                  out ? "; no track written" : "");
     return 130;
@@ -295,9 +323,10 @@ int run(const Settings& s) {
                                                               count);
   const netsketch::Track<double> result(std::move(frames), std::move(coordinates));
   if (out) {
-    netsketch::write_track(*out, result);
-    out->close();
-    if (!*out) throw std::runtime_error(s.out.string() + ": writing failed");
+    std::ostringstream text;
+    netsketch::write_track(text, result);
+    out->write(text.str());
+    out->commit();
   }
 
   const double t = seconds_since(start);
@@ -306,13 +335,15 @@ int run(const Settings& s) {
       stderr,
       "netsketch-track: read %ld frames, tracked %ld, a face in %ld (%.0f%%)%s; "
       "%.2f s (%.1f tracked frames/s)%s%s\n",
-      read, tracked, static_cast<long>(result.size()),
-      tracked > 0 ? 100.0 * static_cast<double>(result.size()) / static_cast<double>(tracked) : 0.0,
+      read, tracked, with_face, tracked > 0 ? 100.0 * static_cast<double>(with_face) / static_cast<double>(tracked) : 0.0,
       several > 0
           ? (", several faces in " + std::to_string(several) + " (kept the largest)").c_str()
           : "",
       t, per_second(tracked, t_track), out ? ("; wrote " + s.out.string()).c_str() : "",
-      osf ? ("; sent " + std::to_string(sent) + " OpenSeeFace packets").c_str() : "");
+      osf ? ("; sent " + std::to_string(sent) + " OpenSeeFace packets" +
+             (late ? ", " + std::to_string(late) + " frames skipped to keep the video's pace" : std::string()))
+                .c_str()
+          : "");
   return 0;
 }
 

@@ -156,8 +156,8 @@ Track<Scalar> read_openface_csv(std::istream& in, const std::string& name, const
       fail("column 'success': expected 0 or 1, got " + detail::shown(fields[std::size_t(success_col)]));
     if (!(confidence >= 0 && confidence <= 1))
       fail("column 'confidence': expected a number from 0 to 1, got " + detail::shown(fields[std::size_t(confidence_col)]));
-    // Every row's landmarks are checked, kept or not: a malformed file is refused whatever the
-    // threshold.
+    // Every row of the face read is checked in full, kept or not: a malformed file is refused
+    // whatever the threshold (other faces' rows are skipped above, once their face_id is read).
     for (std::size_t k = 0; k < 136; ++k) {
       const long col = xy[k];
       const double v = number(col, "a landmark coordinate, pixels");
