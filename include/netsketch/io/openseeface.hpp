@@ -80,24 +80,66 @@ namespace detail {
 inline std::uint32_t read_le32(const unsigned char* p) noexcept {
   return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
 }
-inline float read_le_float(const unsigned char*& p) noexcept {
-  const std::uint32_t bits = read_le32(p);
-  float v;
-  std::memcpy(&v, &bits, sizeof v);
-  p += 4;
-  return v;
+inline void write_le32(unsigned char*& p, std::uint32_t v) noexcept {
+  for (int i = 0; i < 4; ++i) *p++ = static_cast<unsigned char>((v >> (8 * i)) & 0xffu);
 }
-inline double read_le_double(const unsigned char*& p) noexcept {
-  const std::uint64_t bits = std::uint64_t(read_le32(p)) | std::uint64_t(read_le32(p + 4)) << 32;
-  double v;
-  std::memcpy(&v, &bits, sizeof v);
-  p += 8;
-  return v;
+
+/// The face's fields in the order facetracker.py packs them, little-endian, no padding: the one
+/// list the decoder and the encoder both follow (`field` is called on each, the features only
+/// when `has_features`).
+template <typename Face, typename Field>
+void openseeface_fields(Face& f, Field&& field) noexcept {
+  field(f.time), field(f.id), field(f.width), field(f.height), field(f.right_eye_open), field(f.left_eye_open);
+  field(f.success), field(f.fit_error);
+  field(f.quaternion), field(f.euler), field(f.translation), field(f.confidence), field(f.points), field(f.points_3d);
+  if (f.has_features) field(f.features);
 }
-template <std::size_t N>
-void read_le_floats(const unsigned char*& p, std::array<float, N>& out) noexcept {
-  for (float& v : out) v = read_le_float(p);
-}
+
+/// Reads each field from `p` on: f64, i32, f32 as their bits, a u8 as a flag.
+struct OpenSeeFaceFieldReader {
+  const unsigned char* p;
+  void operator()(double& v) noexcept {
+    const std::uint64_t bits = std::uint64_t(read_le32(p)) | std::uint64_t(read_le32(p + 4)) << 32;
+    std::memcpy(&v, &bits, sizeof v);
+    p += 8;
+  }
+  void operator()(std::int32_t& v) noexcept {
+    v = static_cast<std::int32_t>(read_le32(p));
+    p += 4;
+  }
+  void operator()(float& v) noexcept {
+    const std::uint32_t bits = read_le32(p);
+    std::memcpy(&v, &bits, sizeof v);
+    p += 4;
+  }
+  void operator()(bool& v) noexcept { v = *p++ != 0; }
+  template <std::size_t N>
+  void operator()(std::array<float, N>& values) noexcept {
+    for (float& v : values) (*this)(v);
+  }
+};
+
+/// Writes each field at `p` on, as OpenSeeFaceFieldReader reads it (a flag as 1 or 0).
+struct OpenSeeFaceFieldWriter {
+  unsigned char* p;
+  void operator()(const double& v) noexcept {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    write_le32(p, std::uint32_t(bits & 0xffffffffu));
+    write_le32(p, std::uint32_t(bits >> 32));
+  }
+  void operator()(const std::int32_t& v) noexcept { write_le32(p, static_cast<std::uint32_t>(v)); }
+  void operator()(const float& v) noexcept {
+    std::uint32_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    write_le32(p, bits);
+  }
+  void operator()(const bool& v) noexcept { *p++ = v ? 1 : 0; }
+  template <std::size_t N>
+  void operator()(const std::array<float, N>& values) noexcept {
+    for (const float& v : values) (*this)(v);
+  }
+};
 
 }  // namespace detail
 
@@ -119,44 +161,13 @@ inline OpenSeeFaceDatagram decode_openseeface(const unsigned char* data, std::si
   d.faces = size / d.face_bytes;
   d.decoded = faces == nullptr ? 0 : (d.faces < capacity ? d.faces : capacity);
   for (std::size_t i = 0; i < d.decoded; ++i) {
-    const unsigned char* p = data + i * d.face_bytes;
     OpenSeeFaceFace& f = faces[i];
-    f.time = detail::read_le_double(p);
-    f.id = static_cast<std::int32_t>(detail::read_le32(p));
-    p += 4;
-    f.width = detail::read_le_float(p);
-    f.height = detail::read_le_float(p);
-    f.right_eye_open = detail::read_le_float(p);
-    f.left_eye_open = detail::read_le_float(p);
-    f.success = *p++ != 0;
-    f.fit_error = detail::read_le_float(p);
-    detail::read_le_floats(p, f.quaternion);
-    detail::read_le_floats(p, f.euler);
-    detail::read_le_floats(p, f.translation);
-    detail::read_le_floats(p, f.confidence);
-    detail::read_le_floats(p, f.points);
-    detail::read_le_floats(p, f.points_3d);
     f.has_features = d.face_bytes == openseeface_face_bytes;
-    if (f.has_features) detail::read_le_floats(p, f.features);
-    else f.features.fill(0);
+    if (!f.has_features) f.features.fill(0);
+    detail::openseeface_fields(f, detail::OpenSeeFaceFieldReader{data + i * d.face_bytes});
   }
   return d;
 }
-
-namespace detail {
-inline void write_le32(unsigned char*& p, std::uint32_t v) noexcept {
-  for (int i = 0; i < 4; ++i) *p++ = static_cast<unsigned char>((v >> (8 * i)) & 0xffu);
-}
-inline void write_le_float(unsigned char*& p, float v) noexcept {
-  std::uint32_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  write_le32(p, bits);
-}
-template <std::size_t N>
-void write_le_floats(unsigned char*& p, const std::array<float, N>& values) noexcept {
-  for (float v : values) write_le_float(p, v);
-}
-}  // namespace detail
 
 /// One face as OpenSeeFace sends it, the inverse of decode_openseeface: 1785 bytes into `out`
 /// (1729, without the features, when `face.has_features` is false). Returns the bytes written,
@@ -166,23 +177,9 @@ void write_le_floats(unsigned char*& p, const std::array<float, N>& values) noex
 inline std::size_t encode_openseeface(const OpenSeeFaceFace& f, unsigned char* out, std::size_t capacity) noexcept {
   const std::size_t size = f.has_features ? openseeface_face_bytes : openseeface_face_bytes_without_features;
   if (out == nullptr || capacity < size) return 0;
-  unsigned char* p = out;
-  std::uint64_t time_bits;
-  std::memcpy(&time_bits, &f.time, sizeof time_bits);
-  detail::write_le32(p, std::uint32_t(time_bits & 0xffffffffu));
-  detail::write_le32(p, std::uint32_t(time_bits >> 32));
-  detail::write_le32(p, static_cast<std::uint32_t>(f.id));
-  for (float v : {f.width, f.height, f.right_eye_open, f.left_eye_open}) detail::write_le_float(p, v);
-  *p++ = f.success ? 1 : 0;
-  detail::write_le_float(p, f.fit_error);
-  detail::write_le_floats(p, f.quaternion);
-  detail::write_le_floats(p, f.euler);
-  detail::write_le_floats(p, f.translation);
-  detail::write_le_floats(p, f.confidence);
-  detail::write_le_floats(p, f.points);
-  detail::write_le_floats(p, f.points_3d);
-  if (f.has_features) detail::write_le_floats(p, f.features);
-  return static_cast<std::size_t>(p - out);
+  detail::OpenSeeFaceFieldWriter writer{out};
+  detail::openseeface_fields(f, writer);
+  return static_cast<std::size_t>(writer.p - out);
 }
 
 /// OpenSeeFace's 66-point face onto iBUG 68: point i of iBUG 68 is OpenSeeFace's
