@@ -480,6 +480,12 @@ class Live {
         lost_since_ = seconds(now);
       if (lost_since_ && seconds(now) - *lost_since_ <= ease_end() && now - last_lost_emit_ >= lost_tick)
         emit_lost(now, out);
+      // "Rest pose now" without a face has nothing to take: said, and dropped (not applied to
+      // whatever face comes back later).
+      if (lost_since_ && page && page->take_calibrate_request()) {
+        std::printf("netsketch-live: rest pose now: no face at the moment, ignored\n");
+        std::fflush(stdout);
+      }
     }
     if (replay) replay->stop();
     const std::string report = page ? page->report() : "";
