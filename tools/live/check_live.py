@@ -4,7 +4,7 @@
 netsketch-live replays a shipped track to itself as OpenSeeFace packets, sends VMC to a receiver
 written here from the OSC 1.0 specification, and serves its page, which Debian's Chromium opens
 headless (driven over its DevTools pipe: no library beyond Python's own). Checks:
-  - the page draws the rig's frame: a screenshot's dark pixels lie on the strokes of the frame
+  - the page draws the rig's frame (also as a transparent OBS overlay without its panel): a screenshot's dark pixels lie on the strokes of the frame
     the record says was shown (sketch.csv), and the strokes on dark pixels; a later screenshot
     differs; the page reports its packet-to-page latency;
   - the VMC receiver got, bundle for bundle, the ARKit values parameters.csv records;
@@ -141,19 +141,21 @@ class Browser:
                     raise RuntimeError(f"{method}: {reply['error']}")
                 return reply["result"]
 
-    def open(self, url):
+    def open(self, url, transparent=False):
         target = self.call("Target.createTarget", url="about:blank")["targetId"]
         session = self.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
         self.call("Emulation.setDeviceMetricsOverride", session, width=900, height=600, deviceScaleFactor=1, mobile=False)
+        if transparent:  # as OBS composites a browser source: no white behind the page
+            self.call("Emulation.setDefaultBackgroundColorOverride", session, color={"r": 0, "g": 0, "b": 0, "a": 0})
         self.call("Page.navigate", session, url=url)
         return session
 
     def evaluate(self, session, expression):
         return self.call("Runtime.evaluate", session, expression=expression, returnByValue=True)["result"].get("value")
 
-    def screenshot(self, session):
+    def screenshot(self, session, width=480):
         data = self.call("Page.captureScreenshot", session, format="png",
-                         clip={"x": 0, "y": 0, "width": 480, "height": 480, "scale": 1})["data"]
+                         clip={"x": 0, "y": 0, "width": width, "height": 480, "scale": 1})["data"]
         return base64.b64decode(data)
 
     def close(self):
@@ -169,6 +171,11 @@ class Browser:
 
 # --- PNG (8-bit RGB or RGBA, not interlaced: what Chromium writes), from its specification ----
 def png_gray(data):
+    return png_pixels(data)[0]
+
+
+def png_pixels(data):
+    """Rows of gray levels and rows of alpha (255 where the PNG has none)."""
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     i, idat, width = 8, b"", 0
     while i < len(data):
@@ -182,7 +189,7 @@ def png_gray(data):
             idat += body
         i += 12 + length
     raw, stride = zlib.decompress(idat), width * channels
-    rows, previous = [], bytearray(stride)
+    rows, alpha, previous = [], [], bytearray(stride)
     for y in range(height):
         f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
         for x in range(stride):
@@ -196,8 +203,9 @@ def png_gray(data):
                 pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
                 line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
         rows.append([sum(line[x * channels:x * channels + 3]) // 3 for x in range(width)])
+        alpha.append([line[x * channels + 3] if channels == 4 else 255 for x in range(width)])
         previous = line
-    return rows
+    return rows, alpha
 
 
 def stroke_samples(strokes, points, view):
@@ -222,11 +230,11 @@ def stroke_samples(strokes, points, view):
     return out
 
 
-def match(gray, samples, radius):
-    """The share of samples with a dark pixel within `radius`, and of dark pixels with a sample
-    within radius + 1."""
+def match(gray, samples, radius, inked=lambda v: v < 128):
+    """The share of samples with an inked pixel (dark, by default) within `radius`, and of inked
+    pixels with a sample within radius + 1."""
     h, w = len(gray), len(gray[0])
-    dark = {(x, y) for y in range(h) for x in range(w) if gray[y][x] < 128}
+    dark = {(x, y) for y in range(h) for x in range(w) if inked(gray[y][x])}
     near = lambda x, y, r: any((x + dx, y + dy) in dark for dx in range(-r, r + 1) for dy in range(-r, r + 1))
     inside = [(x, y) for x, y in samples if 0 <= x < w and 0 <= y < h]
     on_dark = sum(near(round(x), round(y), radius) for x, y in inside) / max(1, len(inside))
@@ -375,6 +383,7 @@ def run_live(tool, log_name, record, osf_port, http_port, vmc):
     stalled = None
     try:
         tabs = {n: browser.open(f"{base}/?frames={n}") for n in (30, 200)}
+        overlay = browser.open(f"{base}/?frames=40&background=transparent&panel=0&stroke=%23c00", transparent=True)
         # A page that stops reading: its stream fills the socket buffers and its thread waits;
         # the frame loop must not (every packet still becomes a frame, checked below).
         stalled = socket.create_connection(("127.0.0.1", http_port))
@@ -390,6 +399,14 @@ def run_live(tool, log_name, record, osf_port, http_port, vmc):
             shown[n] = dict(frame=browser.evaluate(tab, "lastFrame"), view=browser.evaluate(tab, "view"),
                             latency=browser.evaluate(tab, "summary()"), png=browser.screenshot(tab))
             open(os.path.join(OUT, f"page_{n}.png"), "wb").write(shown[n]["png"])
+        while browser.evaluate(overlay, "document.title") != "netsketch-live: stopped":
+            if time.time() > deadline:
+                sys.exit("the overlay page did not stop in time")
+            time.sleep(0.1)
+        time.sleep(0.3)
+        shown["overlay"] = dict(frame=browser.evaluate(overlay, "lastFrame"), view=browser.evaluate(overlay, "view"),
+                                png=browser.screenshot(overlay, width=900))
+        open(os.path.join(OUT, "page_overlay.png"), "wb").write(shown["overlay"]["png"])
     finally:
         browser.close()
     tool.wait(timeout=120)
@@ -412,6 +429,16 @@ def run_live(tool, log_name, record, osf_port, http_port, vmc):
     # The page shows the rig's frames.
     _, sketch_rows = read_csv(os.path.join(record, "sketch.csv"))
     sketch = {int(r[0]): [float(v) for v in r[1:]] for r in sketch_rows}
+    overlay = shown.pop("overlay")
+    _, alpha = png_pixels(overlay["png"])
+    clear = sum(a == 0 for row in alpha for a in row) / (len(alpha) * len(alpha[0]))
+    panel = sum(a > 0 for row in alpha for a in row[480:])
+    on_ink, explained, inked = match([row[:480] for row in alpha], stroke_samples(rig["strokes"], sketch[overlay["frame"]],
+                                     overlay["view"]), 2, inked=lambda a: a > 128)
+    check(clear > 0.8 and panel == 0 and on_ink >= 0.9 and explained >= 0.9,
+          f"the OBS overlay (?background=transparent&panel=0): {clear:.2f} of the page clear, {panel} pixels where "
+          f"the panel was, frame {overlay['frame']}'s strokes on its {inked} opaque pixels {on_ink:.3f}, those on "
+          f"the strokes {explained:.3f}")
     for n, s in shown.items():
         gray = png_gray(s["png"])
         on_dark, explained, dark = match(gray, stroke_samples(rig["strokes"], sketch[s["frame"]], s["view"]), 2)

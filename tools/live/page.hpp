@@ -5,8 +5,10 @@
 /// wall-clock receive time). An OBS browser source shows it as is.
 ///
 /// Query: ?frames=N stops after drawing N frames and reports (what the tests use to hold a
-/// frame still for a screenshot); the page reports its latencies to /report every 2 seconds
-/// and when it stops, and the tool prints and records the last report.
+/// frame still for a screenshot); ?background=transparent draws the strokes alone on a clear
+/// page and ?panel=0 hides the side panel, for an OBS browser source over a scene;
+/// ?stroke=COLOUR (CSS, e.g. %23ffffff) colours the strokes. The page reports its latencies to
+/// /report every 2 seconds and when it stops, and the tool prints and records the last report.
 #pragma once
 
 namespace live {
@@ -35,6 +37,10 @@ inline const char* const page_html = R"html(<!DOCTYPE html>
 "use strict";
 const query = new URLSearchParams(location.search);
 const stopAfter = Number(query.get("frames") || 0);
+const transparent = query.get("background") === "transparent";
+const strokeColour = query.get("stroke") || "#000";
+if (transparent) document.documentElement.style.background = document.body.style.background = "transparent";
+if (query.get("panel") === "0") document.getElementById("side").style.display = "none";
 const canvas = document.getElementById("sketch"), ctx = canvas.getContext("2d");
 let rig = null, view = null, drawn = 0, lastFrame = -1, stopped = false;
 const pageLatency = [], serverLatency = [];  // the last 300 frames', ms and us
@@ -51,9 +57,9 @@ function fitView(points) {  // the neutral sketch's box fitted into the canvas, 
 }
 
 function draw(points) {
-  ctx.fillStyle = "#fff";
-  ctx.fillRect(0, 0, canvas.width, canvas.height);
-  ctx.strokeStyle = "#000"; ctx.lineCap = "round"; ctx.lineJoin = "round";
+  if (transparent) ctx.clearRect(0, 0, canvas.width, canvas.height);
+  else { ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, canvas.width, canvas.height); }
+  ctx.strokeStyle = strokeColour; ctx.lineCap = "round"; ctx.lineJoin = "round";
   const X = i => view.x + view.scale * points[2 * i], Y = i => view.y + view.scale * points[2 * i + 1];
   for (const s of rig.strokes) {
     if (s.count < 2) continue;
