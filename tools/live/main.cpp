@@ -10,6 +10,7 @@
 #include "page.hpp"
 #include "records.hpp"
 #include "replay.hpp"
+#include "../stop_signal.hpp"
 #include "../udp.hpp"
 
 #include <netsketch.h>
@@ -61,8 +62,6 @@ const char* const usage =
     "  (default DATA/london and 40 ICT identities) with level 2's --k and --lambda (default: both\n"
     "  cross-validated, seconds more).";
 
-std::atomic<bool> stop_requested{false};
-extern "C" void on_signal(int) { stop_requested = true; }
 
 struct Request {
   std::string rig_file, sketch, landmarks;
@@ -435,7 +434,7 @@ class Live {
     last_packet_ = start_ + std::chrono::duration_cast<Clock::duration>(
                                 std::chrono::duration<double>(replay && !r_.replay_on_page ? r_.replay_delay : 0));
     const Outputs out{slot, records, vmc, vmc_buffer};
-    while (!stop_requested) {
+    while (!tools::stop_requested()) {
       if (replay && r_.replay_on_page && !replay_started_ && page && page->page_connected()) {
         replay->start();
         replay_started_ = true;
@@ -670,14 +669,7 @@ class Live {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // A first SIGINT or SIGTERM stops the loop and completes every file; a second one (the
-  // handler resets itself) ends the tool at once, as the user asked twice.
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  tools::install_stop_signals();  // a first SIGINT/SIGTERM completes every file, a second ends at once
   std::signal(SIGPIPE, SIG_IGN);  // a browser that closed its page is a failed write, not a death
   // A record beyond the file size limit (ulimit -f, as a full disk) is then a failed write that
   // names the file and ends the run with nothing complete-looking left, not a kill mid-file.
@@ -685,7 +677,7 @@ int main(int argc, char** argv) {
   try {
     const Request r = parse(argc, argv);
     Live live(r);
-    if (stop_requested) {  // during the rig's set-up: nothing was animated, nothing is written
+    if (tools::stop_requested()) {  // during the rig's set-up: nothing was animated, nothing is written
       std::fprintf(stderr, "netsketch-live: interrupted while preparing the rig; nothing written\n");
       return 130;
     }

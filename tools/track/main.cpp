@@ -14,6 +14,7 @@
 #include <netsketch/io/track.hpp>
 
 #include "../atomic_file.hpp"
+#include "../stop_signal.hpp"
 #include "../udp.hpp"
 #include "face_tracker.hpp"
 
@@ -21,9 +22,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <optional>
 #include <thread>
 #include <cstdio>
@@ -69,9 +68,6 @@ const char* const usage =
     "                   and finds only faces larger than about 80 x 80 pixels)";
 
 constexpr long progress_every = 50;  // frames read between two progress lines
-
-std::atomic<bool> interrupted{false};
-extern "C" void on_interrupt(int) { interrupted = true; }
 
 struct Settings {
   std::filesystem::path video;
@@ -261,7 +257,7 @@ int run(const Settings& s) {
     return seconds > 0 ? static_cast<double>(n) / seconds : 0.0;
   };
   const auto track_start = clock::now();
-  while (read < s.max_frames && !interrupted) {
+  while (read < s.max_frames && !tools::stop_requested()) {
     const long index = read;
     bool wanted = index % s.every == 0;
     if (paced) {
@@ -307,7 +303,7 @@ int run(const Settings& s) {
                    expected > 0 ? " of " : "", expected > 0 ? std::to_string(expected).c_str() : "",
                    with_face, per_second(tracked, seconds_since(track_start)));
   }
-  if (interrupted && (!s.camera || read == 0)) {
+  if (tools::stop_requested() && (!s.camera || read == 0)) {
     // A video has an end: a track cut short by SIGINT is not the video's, so none is written
     // (FILE.partial goes with `out`).
     std::fprintf(stderr, "netsketch-track: interrupted after %ld frames%s\n", read,
@@ -352,12 +348,7 @@ int run(const Settings& s) {
 int main(int argc, char** argv) {
   // SIGINT and SIGTERM end the loop (a camera's track is then written); a second one ends the
   // tool at once.
-  struct sigaction action {};
-  action.sa_handler = on_interrupt;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  tools::install_stop_signals();
   try {
     return run(parse_arguments(argc, argv));
   } catch (const usage_error& e) {
