@@ -51,6 +51,7 @@ function fitView(points) {  // the neutral sketch's box fitted into the canvas, 
     x0 = Math.min(x0, points[i]); x1 = Math.max(x1, points[i]);
     y0 = Math.min(y0, points[i + 1]); y1 = Math.max(y1, points[i + 1]);
   }
+  y1 += 0.12 * (y1 - y0);  // room below the neutral chin: an open jaw drops it
   const m = 20, s = Math.min((canvas.width - 2 * m) / (x1 - x0), (canvas.height - 2 * m) / (y1 - y0));
   return { scale: s, x: m + (canvas.width - 2 * m - s * (x1 - x0)) / 2 - s * x0,
            y: m + (canvas.height - 2 * m - s * (y1 - y0)) / 2 - s * y0 };
