@@ -126,7 +126,8 @@ if(NETSKETCH_UNITY_TESTS)
   # QP, the curves and the data readers, "geometry" the shape models, splines, alignment and the
   # sketch, SVG and track readers.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
-                        core/layout.cpp core/one_euro_filter.cpp)
+                        core/layout.cpp core/one_euro_filter.cpp core/head_pose.cpp
+                        pipeline/source_alignment.cpp)
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)

@@ -46,6 +46,7 @@ netsketch::TransferSettings baked_unusual_settings() {
   s.sketch_regularization = 11;
   s.max_neutral_crossing = 0.07;
   s.close_crossed_pairs = false;
+  s.head_pose = netsketch::HeadPoseFit::similarity;  // not the default, so a field left unread shows
   return s;
 }
 
@@ -150,6 +151,7 @@ TEST_CASE("rig file: every field read back bit for bit") {
   CHECK(s.sketch_regularization == e.sketch_regularization);
   CHECK(s.max_neutral_crossing == e.max_neutral_crossing);
   CHECK(s.close_crossed_pairs == e.close_crossed_pairs);
+  CHECK(s.head_pose == e.head_pose);
   CHECK(back.sketch.width == 640);
   CHECK(back.sketch.height == 480.5);
   CHECK(back.sketch.landmarks == rig.sketch.landmarks);
@@ -224,6 +226,8 @@ TEST_CASE("rig file: settings the rig's build would refuse are refused when read
   refused_for([](netsketch::BakedRig& r) { r.settings.head_motion.min_scale = 2; }, "settings.head_motion");
   refused_for([](netsketch::BakedRig& r) { r.settings.selection.trials = 0; }, "settings.selection.trials");
   refused_for([](netsketch::BakedRig& r) { r.settings.sketch_regularization = -1; }, "sketch_regularization");
+  refused_for([](netsketch::BakedRig& r) { r.settings.head_pose = static_cast<netsketch::HeadPoseFit>(2); },
+              "settings.head_pose: expected 0 (similarity) or 1 (rotation_3d), got 2");
   refused_for([](netsketch::BakedRig& r) { r.sketch.landmarks.col(45) = r.sketch.landmarks.col(36); },
               "the outer eye corners coincide");
 }
@@ -232,10 +236,15 @@ TEST_CASE("rig file: another version, byte order, appended bytes or a foreign fi
   const std::string file = netsketch::encode_rig(baked_small_rig());
   std::string message;
   std::string newer = file;
-  newer[12] = 2;
+  newer[12] = static_cast<char>(netsketch::rig_file_version + 1);
   CHECK(baked_decode(newer, message) == netsketch::Status::invalid_parameter);
-  CHECK(message.find("format version 2") != std::string::npos);
+  CHECK(message.find("format version " + std::to_string(netsketch::rig_file_version + 1)) != std::string::npos);
   CHECK(message.find("newer") != std::string::npos);
+  std::string older = file;  // version 1 had no settings.head_pose
+  older[12] = 1;
+  CHECK(baked_decode(older, message) == netsketch::Status::invalid_parameter);
+  CHECK(message.find("format version 1") != std::string::npos);
+  CHECK(message.find("rebake") != std::string::npos);
   std::string big = file;
   for (int i = 0; i < 4; ++i) big[std::size_t(8 + i)] = file[std::size_t(11 - i)];
   CHECK(baked_decode(big, message) == netsketch::Status::invalid_parameter);

@@ -6,6 +6,7 @@
 // and, measured on a real performance against the paper's transfer, that the sketch follows.
 #include "pipeline/pipeline_data.hpp"
 #include "test_errors.hpp"
+#include "../../tools/animate/measures.hpp"
 
 #include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
@@ -128,7 +129,9 @@ TEST_CASE("pipeline/component_refinement_level: at rest the target is its own ne
   // Without the rest pairs (the paper's ComponentLevel has none) the same frame is a blend of
   // full expressions: the check above would fail.
   PaperL12 paper;
-  paper.prepare(in, follow_settings(0));
+  netsketch::TransferSettings paper_settings = follow_settings(0);
+  paper_settings.head_pose = netsketch::HeadPoseFit::similarity;
+  paper.prepare(in, paper_settings);
   auto paper_out = paper.make_output();
   REQUIRE(paper.step(in.source_neutral, paper_out) == Status::ok);
   CHECK((paper_out.landmarks - in.target_neutral).cwiseAbs().maxCoeff() > 1e-3);
@@ -362,7 +365,10 @@ TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer
   REQUIRE(neutral >= 0);
   auto in = netsketch_test::pipeline_inputs();
   in.source_neutral = frames[std::size_t(neutral)];
-  const netsketch::SourceAlignment<double> source(in.source_neutral);
+  // The performer's measures after the 2D similarity (the issue's yardstick, as netsketch-animate
+  // reads it), and the paper's expression choice with the paper's alignment.
+  const netsketch::SourceAlignment<double> source(in.source_neutral, netsketch::ibug68(),
+                                                  netsketch::HeadPoseFit::similarity);
   in.expression_labels.clear();
   in.source_expressions.clear();
   for (const auto& c : netsketch::choose_expression_frames(source, frames, in.database->examples(),
@@ -374,7 +380,9 @@ TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer
   FollowL12 follow;
   follow.prepare(in, follow_settings(netsketch::TransferSettings{}.unexplained_motion));
   PaperL12 paper;
-  paper.prepare(in, follow_settings(0));
+  netsketch::TransferSettings paper_settings = follow_settings(0);
+  paper_settings.head_pose = netsketch::HeadPoseFit::similarity;
+  paper.prepare(in, paper_settings);
   auto fo = follow.make_output();
   auto po = paper.make_output();
   std::vector<double> src_open, src_brow, fol_open, fol_brow, pap_open, pap_brow;
@@ -449,4 +457,46 @@ TEST_CASE("pipeline/rest_pose: bad settings and an unusable sample name the prob
   CHECK(netsketch_test::message_of([&] { netsketch::RestPose<double>(lost, plausibility); },
                                    Status::degenerate_input)
             .find("rest pose: no plausible, measurable iBUG 68 frame") != std::string::npos);
+}
+
+TEST_CASE("pipeline/follow: the 3D head pose keeps more of the target's identity on every shipped track") {
+  // Measured against the same transfer with the 2D similarity: the target's rigid points
+  // (animate::identity_distance, issue 11's measure) stay nearer its own neutral face when the
+  // performer's head turns are taken out in 3D, and the mouth still follows.
+  for (const std::string name : netsketch_test::shipped_tracks) {
+    CAPTURE(name);
+    const std::vector<Face> frames = netsketch_test::track_frames(name);
+    auto in = netsketch_test::pipeline_inputs("009");
+    in.source_neutral = frames[0];
+    in.expression_labels.clear();
+    in.source_expressions.clear();
+    double distance[2] = {0, 0}, open_r[2] = {0, 0};
+    for (int fit = 0; fit < 2; ++fit) {
+      netsketch::TransferSettings settings = follow_settings(netsketch::TransferSettings{}.unexplained_motion);
+      settings.head_pose = fit == 0 ? netsketch::HeadPoseFit::similarity : netsketch::HeadPoseFit::rotation_3d;
+      FollowL12 follow;
+      follow.prepare(in, settings);
+      auto out = follow.make_output();
+      const netsketch::SourceAlignment<double> yardstick(frames[0], netsketch::ibug68(),
+                                                         netsketch::HeadPoseFit::similarity);
+      std::vector<double> source_open, target_open;
+      long count = 0;
+      for (std::size_t f = 0; f < frames.size(); f += 4) {
+        REQUIRE(follow.step(frames[f], out) == Status::ok);
+        distance[fit] += animate::identity_distance(out.landmarks, in.target_neutral);
+        ++count;
+        Face aligned(2, 68);
+        netsketch::Similarity<double, 2> head;
+        REQUIRE(yardstick.align(frames[f], aligned, head) == Status::ok);
+        source_open.push_back(netsketch::measure_face(aligned).mouth_opening);
+        target_open.push_back(netsketch::measure_face(out.landmarks).mouth_opening);
+      }
+      distance[fit] /= double(count);
+      open_r[fit] = follow_correlation(source_open, target_open);
+    }
+    MESSAGE(name << " -> London 009: identity distance similarity " << distance[0] << ", rotation_3d "
+                 << distance[1] << "; mouth opening r " << open_r[0] << " / " << open_r[1]);
+    CHECK(distance[1] < 0.92 * distance[0]);
+    CHECK(open_r[1] > 0.95);
+  }
 }

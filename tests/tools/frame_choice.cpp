@@ -34,7 +34,9 @@ void check_chunked_choice(const std::vector<Face>& frames, const std::vector<std
   const netsketch::FramePlausibility<double> plausibility(frames);
   const Eigen::Index whole_neutral = netsketch::choose_neutral_frame(frames, examples, plausibility);
   REQUIRE(whole_neutral >= 0);
-  const netsketch::SourceAlignment<double> source(frames[std::size_t(whole_neutral)]);
+  // The paper's method chooses them, with its 2D alignment.
+  const netsketch::SourceAlignment<double> source(frames[std::size_t(whole_neutral)], netsketch::ibug68(),
+                                                  netsketch::HeadPoseFit::similarity);
   const auto whole =
       netsketch::choose_expression_frames(source, frames, examples, labels, plausibility);
   for (std::size_t chunk : chunks) {
@@ -47,7 +49,7 @@ void check_chunked_choice(const std::vector<Face>& frames, const std::vector<std
     CHECK(n.face == frames[std::size_t(whole_neutral)]);
 
     animate::ExpressionChoice expressions(frames[std::size_t(whole_neutral)], examples, labels,
-                                          plausibility, chunk);
+                                          plausibility, netsketch::HeadPoseFit::similarity, chunk);
     for (std::size_t f = 0; f < frames.size(); ++f) expressions.add(long(f), 1000 + long(f), frames[f]);
     const std::vector<animate::ChosenFrame> chunked = expressions.choose();
     REQUIRE(chunked.size() == whole.size());

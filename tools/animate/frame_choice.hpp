@@ -97,8 +97,9 @@ class ExpressionChoice {
   ExpressionChoice(const Face& neutral, const netsketch::ExampleSet<double>& examples,
                    std::vector<std::string> labels,
                    const netsketch::FramePlausibility<double>& plausibility,
+                   netsketch::HeadPoseFit head_pose = netsketch::HeadPoseFit::similarity,
                    std::size_t chunk_frames = choice_chunk_frames)
-      : source_(neutral), examples_(examples), plausibility_(plausibility), labels_(std::move(labels)),
+      : source_(neutral, netsketch::ibug68(), head_pose), examples_(examples), plausibility_(plausibility), labels_(std::move(labels)),
         chunk_frames_(chunk_frames), candidates_(labels_.size()) {}
 
   void add(long line, long number, Face face) {

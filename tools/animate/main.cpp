@@ -295,16 +295,21 @@ struct Measures {
   std::optional<Face> first;  // the track's first frame (Blanz's reference)
   animate::Timeline timeline;  // measures.svg
 
-  Measures(const netsketch::SourceAlignment<double>& source, const Face& target_neutral)
-      : timeline(netsketch::measure_face(source.neutral_canonical()), netsketch::measure_face(target_neutral)) {}
+  /// The performer's measures are read after the 2D similarity whatever the transfer's head pose
+  /// (--head-pose): the measures are ratios on the tracked frame, so a method that
+  /// frontalises the source cannot move the yardstick it is judged by.
+  netsketch::SourceAlignment<double> yardstick;
 
-  /// One frame; a frame the source alignment rejects is left out.
-  void add(const netsketch::SourceAlignment<double>& source_alignment, long number, const Face& frame,
-           const Face& target, const Face& target_neutral) {
+  Measures(const netsketch::SourceAlignment<double>& source, const Face& target_neutral)
+      : timeline(netsketch::measure_face(source.neutral_canonical()), netsketch::measure_face(target_neutral)),
+        yardstick(source.neutral(), netsketch::ibug68(), netsketch::HeadPoseFit::similarity) {}
+
+  /// One frame; a frame the yardstick's alignment rejects is left out.
+  void add(long number, const Face& frame, const Face& target, const Face& target_neutral) {
     if (!first) first = frame;
     Face aligned(2, frame.cols());
     netsketch::Similarity<double, 2> head;
-    if (source_alignment.align(frame, aligned, head) != netsketch::Status::ok) return;
+    if (yardstick.align(frame, aligned, head) != netsketch::Status::ok) return;
     const netsketch::FaceMeasures source = netsketch::measure_face(aligned);
     const netsketch::FaceMeasures animated = netsketch::measure_face(target);
     mouth.add(source.mouth_opening, animated.mouth_opening);
@@ -450,7 +455,7 @@ Outcome animate_all(const Job& job, const Request& r, Report& report) {
     if (plain && plain->step(frame, plain_out) == netsketch::Status::ok && s == netsketch::Status::ok)
       smoothing.add(out.landmarks, plain_out.landmarks);
     writer.frame(line, number, frame, out.landmarks, out.sketch_points);
-    measures.add(transfer.transfer().calibration().alignment, number, frame, out.landmarks, job.inputs.target_neutral);
+    measures.add(number, frame, out.landmarks, job.inputs.target_neutral);
     if (warp && s == netsketch::Status::ok) {
       outcome.folded_frames += warp->folded_points(transfer.transfer().frame().face) > 0;
       outcome.largest_lag = std::max(outcome.largest_lag, warp->lag(transfer.transfer().frame().face));
@@ -828,8 +833,9 @@ void scan_track(Performance& p, const Request& r, const netsketch::ExampleSet<do
 
 /// Pass 2: every label of the database gets the frame that best matches its mean expression
 /// change (choose_expression_frames, in bounded memory).
-void choose_expression_frames(Performance& p, const netsketch::ExampleSet<double>& examples) {
-  animate::ExpressionChoice choice(p.neutral.face, examples, examples.labels(), *p.plausibility);
+void choose_expression_frames(Performance& p, const netsketch::ExampleSet<double>& examples,
+                              netsketch::HeadPoseFit head_pose) {
+  animate::ExpressionChoice choice(p.neutral.face, examples, examples.labels(), *p.plausibility, head_pose);
   netsketch::TrackReader<double> track(p.path);
   for (long line = 0; line < p.frame_count && track.next(); ++line) {
     stop_if_asked();
@@ -852,7 +858,7 @@ Performance read_performance(const fs::path& path, const Request& r,
   Performance p;
   p.path = path;
   scan_track(p, r, examples);
-  if (r.rig.method == "paper" && r.known.empty()) choose_expression_frames(p, examples);
+  if (r.rig.method == "paper" && r.known.empty()) choose_expression_frames(p, examples, r.rig.settings.head_pose);
   p.choice.push_back(formatted("neutral frame %ld%s", p.neutral.number, p.neutral_why.c_str()));
   for (const SourceFrame& k : p.known)
     p.choice.push_back(formatted("  %-10s frame %ld%s", k.label.c_str(), k.number,

@@ -36,7 +36,7 @@ struct RigOptions {
 inline const std::vector<std::string>& rig_option_names() {
   static const std::vector<std::string> names{
       "--database", "--data", "--method", "--levels", "--deformation", "--k", "--lambda",
-      "--unexplained-motion", "--gain", "--reapply-head-motion", "--sketch-smoothing"};
+      "--unexplained-motion", "--gain", "--head-pose", "--reapply-head-motion", "--sketch-smoothing"};
   return names;
 }
 
@@ -100,7 +100,7 @@ inline Database load_database(const std::vector<std::string>& specs) {
   return db;
 }
 
-/// --method, --levels, --deformation, --k, --lambda, --unexplained-motion, --gain,
+/// --method, --levels, --deformation, --k, --lambda, --unexplained-motion, --gain, --head-pose,
 /// --reapply-head-motion, --sketch-smoothing, --database (default: DATA/london and 40 ICT
 /// identities, DATA from --data), each checked against the others.
 inline RigOptions parse_rig_options(examples::Options& options) {
@@ -110,6 +110,10 @@ inline RigOptions parse_rig_options(examples::Options& options) {
   r.levels = options.get_choice("--levels", "1,2,3", {"1", "1,2", "1,3", "1,2,3"});
   r.deformation = options.get_choice("--deformation", "offset", {"offset", "tps"});
   const std::string k = options.get("--k", "auto"), lambda = options.get("--lambda", "auto");
+  // The paper's hierarchy keeps the paper's 2D alignment unless told otherwise.
+  const std::string head_pose =
+      options.get_choice("--head-pose", r.method == "paper" ? "similarity" : "rotation_3d", {"rotation_3d", "similarity"});
+  r.settings.head_pose = head_pose == "similarity" ? netsketch::HeadPoseFit::similarity : netsketch::HeadPoseFit::rotation_3d;
   r.settings.reapply_head_motion = options.get_flag("--reapply-head-motion", false);
   r.settings.sketch_regularization = options.get_double(
       "--sketch-smoothing", r.settings.sketch_regularization, 0, eval::ranges::max_lambda);

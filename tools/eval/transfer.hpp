@@ -114,6 +114,7 @@ struct TransferOptions {
   netsketch::TransferSettings pipeline = [] {
     netsketch::TransferSettings s;
     s.close_crossed_pairs = false;
+    s.head_pose = netsketch::HeadPoseFit::similarity;  // the paper's own alignment
     return s;
   }();
 };

@@ -5,6 +5,8 @@
 #include <array>
 #include <cstddef>
 #include <netsketch/config.hpp>
+#include <netsketch/core/finite.hpp>
+#include <netsketch/core/mean_face.hpp>
 #include <netsketch/detail/report.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -67,6 +69,14 @@ struct Layout {
   /// which folds a sketch's strokes between them once the mouth opens (TransferContext takes
   /// such a neutral face as closed there).
   std::vector<std::array<int, 2>> closing_pairs;
+  /// A mean face in 3D, one vertex per point, in image axes (x to the image's right, y down, z
+  /// away from the camera; any unit): the depth a 2D tracker's points lack, which a 3D head pose
+  /// (HeadPoseFit::rotation_3d) needs to take a head turned out of the image plane out of the
+  /// expression. Empty: the layout has none, and only the 2D similarity can align its frames.
+  std::vector<std::array<double, 3>> mean_face;
+  /// The points a 3D head pose is fitted to (with mean_face): points an expression hardly moves,
+  /// at different depths, so that a turn shows in how they shift against each other.
+  std::vector<int> pose_points;
 };
 
 namespace detail {
@@ -109,6 +119,36 @@ Status check_index_list(const Prefix& prefix, const char* list_name, const std::
     return Status::invalid_parameter;
   }
   return Status::ok;
+}
+
+/// mean_face and pose_points: none, or one finite vertex per point and at least 4 pose points
+/// (a 3D pose has 6 unknowns, each point gives 2 equations).
+template <typename Prefix, typename Report>
+Status check_mean_face(const Layout& layout, const Prefix& prefix, Report& report) {
+  const std::size_t n = static_cast<std::size_t>(layout.point_count);
+  if (layout.mean_face.empty() && layout.pose_points.empty()) return Status::ok;
+  if (layout.mean_face.size() != n) {
+    report(Status::invalid_parameter, [&] {
+      return prefix() + "mean_face: expected 0 or " + std::to_string(n) + " vertices, got " +
+             std::to_string(layout.mean_face.size());
+    });
+    return Status::invalid_parameter;
+  }
+  for (std::size_t j = 0; j < n; ++j)
+    for (double c : layout.mean_face[j])
+      if (!is_finite(c)) {
+        report(Status::invalid_parameter,
+               [&] { return prefix() + "mean_face: vertex " + std::to_string(j) + " is not finite"; });
+        return Status::invalid_parameter;
+      }
+  if (layout.pose_points.size() < 4) {
+    report(Status::invalid_parameter, [&] {
+      return prefix() + "pose_points: expected at least 4 with a mean_face, got " +
+             std::to_string(layout.pose_points.size());
+    });
+    return Status::invalid_parameter;
+  }
+  return check_index_list(prefix, "pose_points", layout.pose_points, layout.point_count, report);
 }
 
 /// The one implementation behind validate_layout and check_layout.
@@ -265,7 +305,7 @@ Status check_layout_impl(const Layout& layout, Report report) {
       return Status::invalid_parameter;
     }
   }
-  return Status::ok;
+  return check_mean_face(layout, prefix, report);
 }
 
 }  // namespace detail
@@ -273,7 +313,8 @@ Status check_layout_impl(const Layout& layout, Report report) {
 /// Validator: `ok`, or `invalid_parameter` when an index is out of [0, point_count), repeated
 /// within a component or a curve, an interior point repeats an end point, a curve's end points
 /// coincide, an arc has no interior points, a single parabola has a lower arc, a name is empty or
-/// defined twice, or the eye corners coincide. Points shared between components are allowed
+/// defined twice, the eye corners coincide, or mean_face is neither empty nor one finite vertex
+/// per point with at least 4 valid pose_points. Points shared between components are allowed
 /// (other schemes need that). Never allocates, never throws.
 inline Status validate_layout(const Layout& layout) noexcept {
   return detail::check_layout_impl(layout, detail::IgnoreIssue{});
@@ -311,7 +352,8 @@ inline const StructureCurve* find_curve(const Layout& layout, std::string_view n
 /// (31, 35; 32-34), jaw (0, 16; 1-15); double parabolas right_eye (36, 39; upper 37, 38; lower
 /// 41, 40), left_eye (42, 45; upper 43, 44; lower 47, 46), outer_mouth (48, 54; upper 49-53;
 /// lower 59, 58, 57, 56, 55), inner_mouth (60, 64; upper 61-63; lower 67, 66, 65).
-/// Eye corners for alignment: 36, 45. Allocates (it builds the vectors); throws only
+/// Eye corners for alignment: 36, 45. mean_face: ICT-FaceKit's generic neutral
+/// (core/mean_face.hpp); pose_points 27-30, 36, 39, 42, 45, 0, 1, 15, 16. Allocates (it builds the vectors); throws only
 /// std::bad_alloc.
 inline Layout ibug68() {
   using detail::index_range;
@@ -344,6 +386,14 @@ inline Layout ibug68() {
   l.eye_corners = {{36, 45}};
   // Inner lips 61-63 over 67-65; upper lids 37, 38 over 41, 40 and 43, 44 over 47, 46.
   l.closing_pairs = {{{61, 67}}, {{62, 66}}, {{63, 65}}, {{37, 41}}, {{38, 40}}, {{43, 47}}, {{44, 46}}};
+  // ICT-FaceKit's generic neutral, turned into image axes (its y is up, its z towards the camera).
+  for (const auto& v : ibug68_ict_neutral()) l.mean_face.push_back({{v[0], -v[1], -v[2]}});
+  // The nose bridge and the eye corners (the 2D alignment's stable points) and the contour at the
+  // ears (0, 1, 15, 16): the ears lie about 5 cm behind the outer eye corners, so a turn moves them
+  // against the eyes by far more than the bridge alone shows, and no expression moves them. The
+  // nose base is left out: a smile lifts it, and a fit to it took the smile for a nod
+  // (docs/results.md section 6, "Head pose").
+  l.pose_points = {27, 28, 29, 30, 36, 39, 42, 45, 0, 1, 15, 16};
   return l;
 }
 

@@ -58,7 +58,8 @@ struct BakedRig {
 };
 
 /// The rig file's format version this library writes and reads.
-inline constexpr std::uint32_t rig_file_version = 1;
+/// Version 2 added settings.head_pose (version 1 rigs were aligned by the 2D similarity).
+inline constexpr std::uint32_t rig_file_version = 2;
 /// The first 8 bytes of every rig file (a non-ASCII byte first, as PNG does, so that no text
 /// file starts so).
 inline constexpr unsigned char rig_file_magic[8] = {0x89, 'N', 'S', 'K', 'R', 'I', 'G', '\n'};
@@ -153,6 +154,17 @@ inline void write_settings(ByteWriter& w, const TransferSettings& s) {
   w.f64(s.sketch_regularization);
   w.f64(s.max_neutral_crossing);
   w.u8(s.close_crossed_pairs);
+  w.u8(static_cast<std::uint8_t>(s.head_pose));
+}
+
+inline bool read_head_pose(ByteReader& r, HeadPoseFit& out) {
+  const std::size_t at = r.offset();
+  std::uint8_t v = 0;
+  if (!r.u8(v, "settings.head_pose")) return false;
+  if (v > static_cast<std::uint8_t>(HeadPoseFit::rotation_3d))
+    return r.fail_at(at, "settings.head_pose: expected 0 (similarity) or 1 (rotation_3d), got " + std::to_string(v));
+  out = static_cast<HeadPoseFit>(v);
+  return true;
 }
 
 inline bool read_settings(ByteReader& r, TransferSettings& s) {
@@ -206,7 +218,7 @@ inline bool read_settings(ByteReader& r, TransferSettings& s) {
          read_finite(r, s.head_motion.max_shift, "settings.head_motion.max_shift") &&
          read_finite(r, s.sketch_regularization, "settings.sketch_regularization") &&
          read_finite(r, s.max_neutral_crossing, "settings.max_neutral_crossing") &&
-         r.flag(s.close_crossed_pairs, "settings.close_crossed_pairs");
+         r.flag(s.close_crossed_pairs, "settings.close_crossed_pairs") && read_head_pose(r, s.head_pose);
 }
 
 // What the rig's build would refuse in a settings block that reads well: the same rules as the

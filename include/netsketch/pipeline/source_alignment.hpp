@@ -1,10 +1,12 @@
 /// @file
 /// SourceAlignment: a tracked frame into the canonical frame of the source's neutral face, with
-/// the head motion (a similarity on the stable points) taken out.
+/// the head motion (a 3D pose of the layout's mean face, or a similarity on the stable points)
+/// taken out.
 #pragma once
 
 #include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
+#include <netsketch/core/head_pose.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -19,10 +21,16 @@
 namespace netsketch {
 inline namespace NETSKETCH_ABI {
 
-/// Head motion is not expression: every frame is first moved by the similarity that best fits
-/// its stable points (nose bridge and eye corners for iBUG 68) onto the source neutral frame's,
-/// then by the neutral's canonical transform. What is left is the expression, in the frame the
-/// example database uses (ExpressionAlignment::stable_points), so database and performance agree.
+/// Head motion is not expression. With HeadPoseFit::similarity every frame is moved by the
+/// similarity that best fits its stable points (nose bridge and eye corners for iBUG 68) onto the
+/// source neutral frame's, then by the neutral's canonical transform. With
+/// HeadPoseFit::rotation_3d (the default) the neutral frame is itself turned to face the camera
+/// (the layout's mean face fitted to it gives its pose) and given the mean face's depth; every
+/// frame's pose is fitted to that 3D face on the layout's pose_points, and the frame is turned
+/// back to face the camera: a head turned out of the image plane, at rest or later, then leaves
+/// the contour and the nose where they were. Either way what is left
+/// is the expression, in the frame the example database uses (ExpressionAlignment::stable_points),
+/// so database and performance agree.
 template <typename Scalar_>
 class SourceAlignment {
  public:
@@ -30,31 +38,48 @@ class SourceAlignment {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
 
   /// Offline, from the source's neutral frame in pixels. Throws netsketch::invalid_argument for
-  /// a wrong count, a non-finite point, coincident eye corners or a bad stable point.
+  /// a wrong count, a non-finite point, coincident eye corners, a bad stable point, or
+  /// HeadPoseFit::rotation_3d with a layout that has no mean_face.
   template <typename D>
   SourceAlignment(const Eigen::MatrixBase<D>& neutral_pixels, const Layout& layout = ibug68(),
+                  HeadPoseFit fit = HeadPoseFit::rotation_3d,
                   const std::vector<int>& stable_points = ibug68_stable_points(),
                   const CanonicalFrame& frame = {})
-      : neutral_(neutral_pixels.template cast<Scalar>()), frame_(frame) {
+      : neutral_(neutral_pixels.template cast<Scalar>()), frame_(frame), fit_(fit) {
     check_shape("source neutral", neutral_pixels, layout.point_count);
     canonical_ = canonical_transform(neutral_, layout, frame);
-    weights_ = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(layout.point_count);
-    for (int p : stable_points) {
-      if (p < 0 || p >= layout.point_count)
-        detail::raise_invalid_argument("stable_points: point " + std::to_string(p) + " outside [0, " +
-                                           std::to_string(layout.point_count) + ")",
-                                       Status::invalid_parameter);
-      weights_(p) = Scalar(1);
-    }
+    weights_ = point_weights(layout, "stable_points", stable_points);
     neutral_canonical_.resize(2, neutral_.cols());
     (void)canonical_.apply(neutral_, neutral_canonical_);
+    if (fit_ == HeadPoseFit::rotation_3d) {
+      check_layout(layout);
+      if (layout.mean_face.empty())
+        detail::raise_invalid_argument("head pose 'rotation_3d': layout '" + layout.name +
+                                           "' has no mean_face (use HeadPoseFit::similarity)",
+                                       Status::invalid_parameter);
+      pose_weights_ = point_weights(layout, "pose_points", layout.pose_points);
+      mean_face_.resize(3, layout.point_count);
+      for (int j = 0; j < layout.point_count; ++j)
+        for (int c = 0; c < 3; ++c) mean_face_(c, j) = static_cast<Scalar>(layout.mean_face[std::size_t(j)][std::size_t(c)]);
+      model_.resize(3, layout.point_count);
+      scratch_.resize(2, layout.point_count);
+      Scalar depth_scale = 0;
+      scratch_ = neutral_canonical_;
+      if (const Status st = face_the_camera(scratch_, layout, depth_scale); st != Status::ok)
+        detail::raise_invalid_argument(
+            std::string("source neutral: cannot be turned to face the camera by the layout's mean face (") +
+                to_string(st) + ": turned beyond about 70 degrees, or its pose points coincide)",
+            st);
+      commit_model(scratch_, depth_scale);
+    }
   }
 
   /// Live: the source's neutral frame replaced (a new rest pose, e.g. the performer marked one,
   /// or RestPose chose one from the first seconds): every later align() measures from it, as if
   /// constructed with it. `layout` is the one given to the constructor. Returns size_mismatch,
-  /// non_finite_input or degenerate_input (coincident eye corners); unchanged on error.
-  /// Never allocates, never throws.
+  /// non_finite_input or degenerate_input (coincident eye corners; with rotation_3d also a rest
+  /// pose that cannot be turned to face the camera); unchanged on error. Never allocates, never
+  /// throws.
   template <typename D>
   [[nodiscard]] Status recalibrate(const Eigen::MatrixBase<D>& neutral_pixels, const Layout& layout) noexcept {
     if (neutral_pixels.rows() != 2 || neutral_pixels.cols() != points() || layout.point_count != points())
@@ -63,21 +88,39 @@ class SourceAlignment {
     Similarity<Scalar, 2> canonical;
     const Status s = canonical_transform(neutral_pixels.template cast<Scalar>(), layout, frame_, canonical);
     if (s != Status::ok) return s;
+    Scalar depth_scale = 0;
+    if (fit_ == HeadPoseFit::rotation_3d) {
+      // Judged in the scratch buffer (sized at construction) before anything changes.
+      if (const Status st = canonical.apply(neutral_pixels.template cast<Scalar>(), scratch_); st != Status::ok) return st;
+      if (const Status st = face_the_camera(scratch_, layout, depth_scale); st != Status::ok) return st;
+    }
     neutral_ = neutral_pixels.template cast<Scalar>();
     canonical_ = canonical;
+    if (fit_ == HeadPoseFit::rotation_3d) {
+      commit_model(scratch_, depth_scale);
+      return Status::ok;
+    }
     return canonical_.apply(neutral_, neutral_canonical_);
   }
 
   Eigen::Index points() const noexcept { return neutral_.cols(); }
+  /// The source's neutral frame, in pixels, as given (or as last recalibrated).
+  const Face& neutral() const noexcept { return neutral_; }
+  HeadPoseFit head_pose_fit() const noexcept { return fit_; }
+  /// rotation_3d: the neutral, canonical and turned to face the camera (neutral_canonical()),
+  /// with the mean face's depth (3 x n); empty otherwise.
+  const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& neutral_model() const noexcept { return model_; }
   const Face& neutral_canonical() const noexcept { return neutral_canonical_; }
   /// Source neutral pixels -> canonical.
   const Similarity<Scalar, 2>& canonical() const noexcept { return canonical_; }
 
   /// Per frame: `out` = the frame (pixels, 2 x n) in the neutral's canonical frame with its head
-  /// motion removed; `head` = that head motion expressed in the canonical frame (canonical
-  /// neutral-aligned face -> where the frame's head put it), so a caller can re-apply it.
-  /// Returns size_mismatch, non_finite_input or degenerate_input; outputs unchanged on error.
-  /// Never allocates, never throws.
+  /// motion removed; `head` = the image-plane part of that head motion (the similarity on the
+  /// stable points) expressed in the canonical frame (canonical neutral-aligned face -> where the
+  /// frame's head put it), so a caller can re-apply it (a 2D sketch cannot turn). Returns
+  /// size_mismatch, non_finite_input or degenerate_input (with rotation_3d also a head turned
+  /// beyond min_head_facing, or points no pose explains: max_head_pose_residual); outputs
+  /// unchanged on error. Never allocates, never throws.
   template <typename DF, typename DO>
   [[nodiscard]] Status align(const Eigen::MatrixBase<DF>& frame_pixels,
                              const Eigen::MatrixBase<DO>& out_, Similarity<Scalar, 2>& head) const
@@ -90,11 +133,21 @@ class SourceAlignment {
     Similarity<Scalar, 2> to_neutral;
     const Status s = similarity_procrustes(frame_pixels, neutral_, weights_, to_neutral);
     if (s != Status::ok) return s;
-    // canonical o to_neutral: pixels of this frame -> canonical, head motion removed.
-    const Similarity<Scalar, 2> total = canonical_ * to_neutral;
-    for (Eigen::Index j = 0; j < points(); ++j) {
-      const Eigen::Matrix<Scalar, 2, 1> p = frame_pixels.col(j).template cast<Scalar>();
-      out.col(j) = total.scale() * (total.rotation() * p) + total.translation();
+    if (fit_ == HeadPoseFit::rotation_3d) {
+      // The pose maps the canonical 3D neutral straight to this frame's pixels, so turning the
+      // frame back to face the camera lands it in canonical units.
+      HeadPose<Scalar> pose;
+      if (const Status st = fit_head_pose(model_, frame_pixels, pose_weights_, pose); st != Status::ok) return st;
+      const Scalar eye_distance = static_cast<Scalar>((frame_.left_eye_target - frame_.right_eye_target).norm());
+      if (!(pose.residual <= static_cast<Scalar>(max_head_pose_residual) * eye_distance)) return Status::degenerate_input;
+      if (const Status st = face_camera(model_, frame_pixels, pose, out); st != Status::ok) return st;
+    } else {
+      // canonical o to_neutral: pixels of this frame -> canonical, head motion removed.
+      const Similarity<Scalar, 2> total = canonical_ * to_neutral;
+      for (Eigen::Index j = 0; j < points(); ++j) {
+        const Eigen::Matrix<Scalar, 2, 1> p = frame_pixels.col(j).template cast<Scalar>();
+        out.col(j) = total.scale() * (total.rotation() * p) + total.translation();
+      }
     }
     // The head motion in canonical coordinates: C o to_neutral^-1 o C^-1.
     head = canonical_ * to_neutral.inverse() * canonical_.inverse();
@@ -102,10 +155,51 @@ class SourceAlignment {
   }
 
  private:
+  using Weights = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  static Weights point_weights(const Layout& layout, const char* name, const std::vector<int>& points) {
+    Weights w = Weights::Zero(layout.point_count);
+    for (int p : points) {
+      if (p < 0 || p >= layout.point_count)
+        detail::raise_invalid_argument(std::string(name) + ": point " + std::to_string(p) + " outside [0, " +
+                                           std::to_string(layout.point_count) + ")",
+                                       Status::invalid_parameter);
+      w(p) = Scalar(1);
+    }
+    return w;
+  }
+
+  /// `face`: the rest frame in canonical coordinates, in; the same face seen from the front, out,
+  /// put back on the canonical frame (its eye corners on the frame's targets). The mean face's
+  /// pose fitted to the rest frame says how it was turned; the performer's own shape is kept
+  /// (what the mean face does not explain, turned to the front with it). `depth_scale`: canonical
+  /// units per mean-face unit. Never allocates, never throws.
+  Status face_the_camera(Face& face, const Layout& layout, Scalar& depth_scale) const noexcept {
+    HeadPose<Scalar> rest;
+    if (const Status s = fit_head_pose(mean_face_, face, pose_weights_, rest); s != Status::ok) return s;
+    if (const Status s = face_camera(mean_face_, face, rest, face); s != Status::ok) return s;
+    Similarity<Scalar, 2> to_canonical;
+    if (const Status s = canonical_transform(face, layout, frame_, to_canonical); s != Status::ok) return s;
+    if (const Status s = to_canonical.apply(face, face); s != Status::ok) return s;
+    depth_scale = to_canonical.scale();
+    return Status::ok;
+  }
+
+  /// The frontal rest frame becomes the neutral every frame is measured from, and the 3D model
+  /// every pose is fitted to (its depth the mean face's). Never allocates, never throws.
+  void commit_model(const Face& frontal, Scalar depth_scale) noexcept {
+    neutral_canonical_ = frontal;
+    model_.template topRows<2>() = frontal;
+    model_.row(2) = depth_scale * mean_face_.row(2);
+  }
+
   Face neutral_, neutral_canonical_;
   CanonicalFrame frame_;
+  HeadPoseFit fit_;
   Similarity<Scalar, 2> canonical_;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weights_;
+  Weights weights_, pose_weights_;
+  Eigen::Matrix<Scalar, 3, Eigen::Dynamic> mean_face_, model_;
+  Face scratch_;  // recalibrate's work (rotation_3d), sized once
 };
 
 }  // namespace NETSKETCH_ABI

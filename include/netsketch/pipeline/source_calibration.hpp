@@ -31,7 +31,7 @@ struct SourceCalibration {
   /// the frame.
   SourceCalibration(const TransferContext<Scalar>& ctx, const Face& neutral,
                     const std::vector<Face>& expressions)
-      : alignment(neutral, ctx.layout) {
+      : alignment(neutral, ctx.layout, ctx.settings.head_pose) {
     // None at all is a calibration for a transfer that reads no known frame (DisplacementLevel);
     // StructureLevel refuses it when a performer is created.
     if (!expressions.empty() && expressions.size() + 1 != ctx.labels.size())

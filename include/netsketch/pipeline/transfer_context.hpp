@@ -7,6 +7,7 @@
 #include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/core/head_pose.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/parabola.hpp>
@@ -124,6 +125,11 @@ struct TransferSettings {
     s.folds = 10;
     return s;
   }();
+  /// How a tracked frame's head motion is taken out (SourceAlignment). rotation_3d: a 3D pose of
+  /// the layout's mean face, so a head turned out of the image plane is not read as expression
+  /// (the contour and the nose stay the target's; docs/results.md section 6, "Head pose").
+  /// similarity: the paper's 2D alignment (netsketch-animate's --method paper keeps it).
+  HeadPoseFit head_pose = HeadPoseFit::rotation_3d;
   bool reapply_head_motion = false;    ///< put the performer's head motion back on the target
   HeadMotionBounds head_motion;        ///< with reapply_head_motion: beyond them a frame is lost
   /// Level 3: eta of the sketch warp's thin-plate spline (Eq. 10, canonical units). 0 interpolates
