@@ -88,24 +88,26 @@ TEST_CASE("pipeline/source_alignment: a head turned in 3D comes back to its rest
   }
 }
 
-TEST_CASE("pipeline/source_alignment: a rest pose that is itself turned is measured from the front") {
-  // The London face turned by 20 degrees as the performer's rest frame: its frontal neutral is
-  // nearly the one the frontal photo gives (the mean face's pose fit is not exact on a face
-  // that is not the mean), where the similarity keeps the turn.
-  const SourceAlignment<double> frontal(netsketch_test::london("neutral", "001"));
-  const Face turned_rest = posed(pixel_pose(20, -8), frontal.neutral_model());
-  const SourceAlignment<double> from_turned(turned_rest);
-  const SourceAlignment<double> flat(turned_rest, netsketch::ibug68(), HeadPoseFit::similarity);
-  const double error = (from_turned.neutral_canonical() - frontal.neutral_canonical()).cwiseAbs().maxCoeff();
-  const double flat_error = (flat.neutral_canonical() - frontal.neutral_canonical()).cwiseAbs().maxCoeff();
-  MESSAGE("rest frame turned by 20 degrees: largest error of its frontal neutral " << error
-          << " canonical units (similarity: " << flat_error << ")");
-  CHECK(error < 0.02 * flat_error);
-  // And a later frontal frame of the same face is then read as the rest pose, not as a turn.
+TEST_CASE("pipeline/source_alignment: the rest pose is the reference as seen, a turn from it is taken out") {
+  // A rest frame turned by 20 degrees (the London face posed): frames of the same face turned
+  // further, or back to the front, come back to that rest frame, canonical, exactly; the rest
+  // frame itself is not turned to the front (docs/design.md, "Head pose").
+  const SourceAlignment<double> london(netsketch_test::london("neutral", "001"));
+  const Face turned_rest = posed(pixel_pose(20, -8), london.neutral_model());
+  const SourceAlignment<double> alignment(turned_rest);
+  Face rest_canonical(2, 68);
+  REQUIRE(alignment.canonical().apply(turned_rest, rest_canonical) == Status::ok);
+  CHECK((alignment.neutral_canonical() - rest_canonical).cwiseAbs().maxCoeff() == 0);
   Face aligned(2, 68);
   netsketch::Similarity<double, 2> head;
-  REQUIRE(from_turned.align(posed(pixel_pose(0, 0), frontal.neutral_model()), aligned, head) == Status::ok);
-  CHECK((aligned - from_turned.neutral_canonical()).cwiseAbs().maxCoeff() < 0.25 * flat_error);
+  for (const auto& angles : {std::array<double, 2>{20, -8}, std::array<double, 2>{35, -8}, std::array<double, 2>{20, 10}}) {
+    CAPTURE(angles[0]);
+    CAPTURE(angles[1]);
+    // The rest frame's 3D model (its own view, the mean face's depth) turned again and placed.
+    const Face frame = posed(pixel_pose(angles[0] - 20, angles[1] + 8), alignment.neutral_model());
+    REQUIRE(alignment.align(frame, aligned, head) == Status::ok);
+    CHECK((aligned - alignment.neutral_canonical()).cwiseAbs().maxCoeff() < 1e-8);
+  }
 }
 
 TEST_CASE("pipeline/source_alignment: recalibrate() is construction, and bad input is refused") {

@@ -24,11 +24,12 @@ inline namespace NETSKETCH_ABI {
 /// Head motion is not expression. With HeadPoseFit::similarity every frame is moved by the
 /// similarity that best fits its stable points (nose bridge and eye corners for iBUG 68) onto the
 /// source neutral frame's, then by the neutral's canonical transform. With
-/// HeadPoseFit::rotation_3d (the default) the neutral frame is itself turned to face the camera
-/// (the layout's mean face fitted to it gives its pose) and given the mean face's depth; every
-/// frame's pose is fitted to that 3D face on the layout's pose_points, and the frame is turned
-/// back to face the camera: a head turned out of the image plane, at rest or later, then leaves
-/// the contour and the nose where they were. Either way what is left
+/// HeadPoseFit::rotation_3d (the default) the neutral, canonical, is given the depth of the
+/// layout's mean face (scaled to it), every frame's pose is fitted to that 3D face on the
+/// layout's pose_points, and the frame is turned back to the rest pose's view: a head turned out
+/// of the image plane then leaves the contour and the nose where they were. The rest pose itself
+/// is taken as facing the camera (docs/design.md, "Head pose", says why it is not turned to the
+/// front too). Either way what is left
 /// is the expression, in the frame the example database uses (ExpressionAlignment::stable_points),
 /// so database and performance agree.
 template <typename Scalar_>
@@ -65,10 +66,9 @@ class SourceAlignment {
       scratch_.resize(2, layout.point_count);
       Scalar depth_scale = 0;
       scratch_ = neutral_canonical_;
-      if (const Status st = face_the_camera(scratch_, layout, depth_scale); st != Status::ok)
+      if (const Status st = depth_scale_of(scratch_, depth_scale); st != Status::ok)
         detail::raise_invalid_argument(
-            std::string("source neutral: cannot be turned to face the camera by the layout's mean face (") +
-                to_string(st) + ": turned beyond about 70 degrees, or its pose points coincide)",
+            std::string("source neutral: the layout's mean face does not fit its pose points (") + to_string(st) + ")",
             st);
       commit_model(scratch_, depth_scale);
     }
@@ -77,9 +77,8 @@ class SourceAlignment {
   /// Live: the source's neutral frame replaced (a new rest pose, e.g. the performer marked one,
   /// or RestPose chose one from the first seconds): every later align() measures from it, as if
   /// constructed with it. `layout` is the one given to the constructor. Returns size_mismatch,
-  /// non_finite_input or degenerate_input (coincident eye corners; with rotation_3d also a rest
-  /// pose that cannot be turned to face the camera); unchanged on error. Never allocates, never
-  /// throws.
+  /// non_finite_input or degenerate_input (coincident eye corners or, with rotation_3d, pose
+  /// points); unchanged on error. Never allocates, never throws.
   template <typename D>
   [[nodiscard]] Status recalibrate(const Eigen::MatrixBase<D>& neutral_pixels, const Layout& layout) noexcept {
     if (neutral_pixels.rows() != 2 || neutral_pixels.cols() != points() || layout.point_count != points())
@@ -92,7 +91,7 @@ class SourceAlignment {
     if (fit_ == HeadPoseFit::rotation_3d) {
       // Judged in the scratch buffer (sized at construction) before anything changes.
       if (const Status st = canonical.apply(neutral_pixels.template cast<Scalar>(), scratch_); st != Status::ok) return st;
-      if (const Status st = face_the_camera(scratch_, layout, depth_scale); st != Status::ok) return st;
+      if (const Status st = depth_scale_of(scratch_, depth_scale); st != Status::ok) return st;
     }
     neutral_ = neutral_pixels.template cast<Scalar>();
     canonical_ = canonical;
@@ -107,8 +106,8 @@ class SourceAlignment {
   /// The source's neutral frame, in pixels, as given (or as last recalibrated).
   const Face& neutral() const noexcept { return neutral_; }
   HeadPoseFit head_pose_fit() const noexcept { return fit_; }
-  /// rotation_3d: the neutral, canonical and turned to face the camera (neutral_canonical()),
-  /// with the mean face's depth (3 x n); empty otherwise.
+  /// rotation_3d: the neutral, canonical (neutral_canonical()), with the mean face's depth
+  /// (3 x n); empty otherwise.
   const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& neutral_model() const noexcept { return model_; }
   const Face& neutral_canonical() const noexcept { return neutral_canonical_; }
   /// Source neutral pixels -> canonical.
@@ -169,27 +168,23 @@ class SourceAlignment {
     return w;
   }
 
-  /// `face`: the rest frame in canonical coordinates, in; the same face seen from the front, out,
-  /// put back on the canonical frame (its eye corners on the frame's targets). The mean face's
-  /// pose fitted to the rest frame says how it was turned; the performer's own shape is kept
-  /// (what the mean face does not explain, turned to the front with it). `depth_scale`: canonical
-  /// units per mean-face unit. Never allocates, never throws.
-  Status face_the_camera(Face& face, const Layout& layout, Scalar& depth_scale) const noexcept {
-    HeadPose<Scalar> rest;
-    if (const Status s = fit_head_pose(mean_face_, face, pose_weights_, rest); s != Status::ok) return s;
-    if (const Status s = face_camera(mean_face_, face, rest, face); s != Status::ok) return s;
-    Similarity<Scalar, 2> to_canonical;
-    if (const Status s = canonical_transform(face, layout, frame_, to_canonical); s != Status::ok) return s;
-    if (const Status s = to_canonical.apply(face, face); s != Status::ok) return s;
-    depth_scale = to_canonical.scale();
+  /// The mean face's depth in the units of `rest` (the rest frame, canonical): the scale of the
+  /// similarity that fits the mean face's x, y onto it on the pose points (only the depth is
+  /// borrowed; the performer's own x, y are kept). Never allocates, never throws.
+  Status depth_scale_of(const Face& rest, Scalar& depth_scale) const noexcept {
+    Similarity<Scalar, 2> mean_to_rest;
+    if (const Status s = similarity_procrustes(mean_face_.template topRows<2>(), rest, pose_weights_, mean_to_rest);
+        s != Status::ok)
+      return s;
+    depth_scale = mean_to_rest.scale();
     return Status::ok;
   }
 
-  /// The frontal rest frame becomes the neutral every frame is measured from, and the 3D model
-  /// every pose is fitted to (its depth the mean face's). Never allocates, never throws.
-  void commit_model(const Face& frontal, Scalar depth_scale) noexcept {
-    neutral_canonical_ = frontal;
-    model_.template topRows<2>() = frontal;
+  /// The rest frame (canonical) becomes the neutral every frame is measured from, and the 3D
+  /// model every pose is fitted to (its depth the mean face's). Never allocates, never throws.
+  void commit_model(const Face& rest, Scalar depth_scale) noexcept {
+    neutral_canonical_ = rest;
+    model_.template topRows<2>() = rest;
     model_.row(2) = depth_scale * mean_face_.row(2);
   }
 
