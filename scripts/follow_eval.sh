@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Does the sketch follow the performer? Issue 11's comparison, every shipped track x the first
 # N London sketches (default 10), once per method: the following transfer (netsketch-animate's
-# default), the paper's (--method paper), and the following one unsmoothed (--smoothing 0);
+# default), the paper's (--method paper), the following one unsmoothed (--smoothing 0) and with
+# the paper's 2D head alignment (--head-pose similarity, "similarity");
 # Blanz's displacement transfer is in every row (its identity distance; its correlations and
 # amplitudes are 1 by construction: it is the performer's displacement).
 #   scripts/follow_eval.sh [OUT] [N]      OUT default build/follow_eval
@@ -30,11 +31,12 @@ for id in "${ids[@]}"; do
 done
 mkdir -p "$out"
 status=0
-for method in follow paper unsmoothed; do
+for method in follow paper unsmoothed similarity; do
   extra=()
   case "$method" in
     paper) extra=(--method paper) ;;
     unsmoothed) extra=(--smoothing 0) ;;
+    similarity) extra=(--head-pose similarity) ;;
   esac
   echo "follow_eval: $method: ${#args[@]} arguments, ${extra[*]:-defaults}"
   "$animate" --data "$data" "${args[@]}" "${extra[@]}" --frame-svgs none --out "$out/$method" \
@@ -88,7 +90,8 @@ awk -F, -v OFS=, '
       else row = row ",,,,,"
       print row
     }
-  }' "$out"/follow/batch.csv "$out"/paper/batch.csv "$out"/unsmoothed/batch.csv > "$out/summary.csv"
+  }' "$out"/follow/batch.csv "$out"/paper/batch.csv "$out"/unsmoothed/batch.csv "$out"/similarity/batch.csv \
+  > "$out/summary.csv"
 
 # The markdown table: each cell the worst over the sketches (the mean in brackets); for the
 # amplitudes the one farthest from 1.

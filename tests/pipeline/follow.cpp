@@ -420,7 +420,6 @@ TEST_CASE("pipeline/component_refinement_level: the sketch follows the performer
 }
 
 TEST_CASE("pipeline/rest_pose: the chosen frame has closed lips and resting brows, on every shipped track") {
-  double total[2] = {0, 0};
   for (const std::string name : netsketch_test::shipped_tracks) {
     CAPTURE(name);
     const std::vector<Face> frames = netsketch_test::track_frames(name);

@@ -53,7 +53,22 @@ double mouth_opening(const Face& f) {
 
 TEST_CASE("pipeline/source_alignment: head motion is removed, expression kept") {
   const auto& track = pexels();
-  const netsketch::SourceAlignment<double> source(track.shape(0));
+  // A motion in the image plane is taken out exactly by either head pose.
+  for (const netsketch::HeadPoseFit fit : {netsketch::HeadPoseFit::rotation_3d, netsketch::HeadPoseFit::similarity}) {
+    const netsketch::SourceAlignment<double> source(track.shape(0), netsketch::ibug68(), fit);
+    Face a(2, 68), b(2, 68);
+    netsketch::Similarity<double, 2> head;
+    REQUIRE(source.align(track.shape(0), a, head) == Status::ok);
+    CHECK((a - source.neutral_canonical()).cwiseAbs().maxCoeff() < 1e-9);
+    REQUIRE(source.align(track.shape(300), a, head) == Status::ok);
+    REQUIRE(source.align(moved(track.shape(300), 1.3, 0.4, {20, -7}), b, head) == Status::ok);
+    CHECK((a - b).cwiseAbs().maxCoeff() < 1e-8);
+  }
+  // The similarity's head motion, re-applied, puts its aligned face where the moved frame's head
+  // is (rotation_3d's aligned face is also turned to the rest pose's view, which `head`, a 2D
+  // similarity, cannot undo).
+  const netsketch::SourceAlignment<double> source(track.shape(0), netsketch::ibug68(),
+                                                  netsketch::HeadPoseFit::similarity);
   Face a(2, 68), b(2, 68);
   netsketch::Similarity<double, 2> head_a, head_b;
   REQUIRE(source.align(track.shape(0), a, head_a) == Status::ok);
