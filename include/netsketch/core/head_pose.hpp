@@ -160,7 +160,10 @@ template <typename Scalar, typename DM, typename DO, typename DW>
     p.rotation = p.rotation * detail::rotation_exp<Scalar>(step.template head<3>());
     p.scale += step(3);
     p.translation += step.template tail<2>();
-    const Scalar tiny = Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+    // Converged when the last step turns by less than 1e-7 rad and scales by less than 1e-7: a
+    // point 100 px from the centre then moves by 1e-5 px (real frames take 4-5 steps, an exact
+    // pose one more to reach the rounding).
+    const Scalar tiny = Scalar(1e-7);
     if (step.template head<3>().norm() < tiny && std::abs(step(3)) < tiny * p.scale) break;
   }
   if (!(p.scale > 0) || !all_finite(p.rotation) || !all_finite(p.translation)) return Status::degenerate_input;
