@@ -125,6 +125,26 @@ TEST_CASE("pts: write then read is exact") {
   }
 }
 
+TEST_CASE("pts: a coordinate the reader would refuse is not written") {
+  Eigen::Matrix2Xd s = netsketch::read_pts(netsketch_test::require_data("london/neutral/001.pts"));
+  s(1, 12) = 2e6;
+  const TempFile f("beyond_limit.pts");
+  CHECK_THROWS_WITH_AS(netsketch::write_pts(f.path(), s),
+                       ("write_pts " + f.path().string() +
+                        ": point 12's y = 2e+06 is outside [-1e+06, 1e+06] px (netsketch::max_coordinate): "
+                        "the readers would refuse the file").c_str(),
+                       netsketch::invalid_argument);
+  CHECK_FALSE(fs::exists(f.path()));
+  std::stringstream text;
+  s(1, 12) = -1e6;  // the limit itself is written, and reads back
+  netsketch::write_pts(text, s);
+  CHECK(netsketch::read_pts(text, "memory") == s);
+  s(0, 3) = -1.5e6;
+  std::stringstream refused;
+  CHECK_THROWS_AS(netsketch::write_pts(refused, s), netsketch::invalid_argument);
+  CHECK(refused.str().empty());
+}
+
 TEST_CASE("pts: tolerated variations: CRLF, trailing spaces, blank lines after the brace") {
   std::istringstream in("version: 1\r\nn_points: 2\r\n{\r\n1.5 2 \r\n\t3 4e1\r\n}\r\n\r\n  \n");
   const Eigen::Matrix2Xd s = netsketch::read_pts(in, "crlf");

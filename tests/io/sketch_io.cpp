@@ -939,6 +939,19 @@ TEST_CASE("io/sketch_io: bytes that are not UTF-8 or not XML are refused with li
   CHECK(ok.strokes[0].name == "sourcil \xC3\xA9 \xF0\x9D\x84\x9E");
 }
 
+TEST_CASE("io/sketch_io: a stroke point the reader would refuse is not written") {
+  Sketch<> s;
+  s.width = s.height = 100;
+  Stroke<> a, b;
+  a.points = pts({1, 1, 2, 2});
+  b.points = pts({1, 1, 5e6, 2});
+  s.strokes = {a, b};
+  CHECK_THROWS_WITH_AS(netsketch::sketch_svg(s),
+                       "sketch_svg: stroke 1: point 1's x = 5e+06 is outside [-1e+06, 1e+06] px "
+                       "(netsketch::max_coordinate): the readers would refuse the file",
+                       netsketch::invalid_argument);
+}
+
 TEST_CASE("io/sketch_io: the writer's output is XML whatever the stroke names") {
   Sketch<> s;
   s.width = s.height = 100;

@@ -209,6 +209,17 @@ TEST_CASE("io/tem: write then read is exact") {
   }
 }
 
+TEST_CASE("io/tem: a coordinate the reader would refuse is not written") {
+  Template<> t = netsketch::read_tem(netsketch_test::require_data("london/sketch/042.tem"));
+  t.points(0, 100) = -4e7;
+  std::ostringstream out;
+  CHECK_THROWS_WITH_AS(netsketch::write_tem(out, t),
+                       "write_tem: point 100's x = -4e+07 is outside [-1e+06, 1e+06] px "
+                       "(netsketch::max_coordinate): the readers would refuse the file",
+                       netsketch::invalid_argument);
+  CHECK(out.str().empty());
+}
+
 TEST_CASE("io/tem: tolerated variations: CRLF, spaces or tabs, trailing blanks, zero lines") {
   std::istringstream in("2 \r\n1.5\t2\r\n  3   4e1 \r\n1\r\n0\r\n1\r\n1\r\n\r\n \t\n");
   const Template<> t = netsketch::read_tem(in, "crlf");

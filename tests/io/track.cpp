@@ -162,6 +162,19 @@ TEST_CASE("track: write then read is exact") {
   }
 }
 
+TEST_CASE("track: a coordinate the reader would refuse is not written, its frame named") {
+  Track<>::Coordinates c = Track<>::Coordinates::Constant(2 * 5, 3, 10.0);
+  c(7, 2) = 3e6;  // frame 40's point 3, y
+  const Track<> t({0, 20, 40}, c);
+  const TempFile f("beyond_limit.lm68.txt");
+  CHECK_THROWS_WITH_AS(netsketch::write_track(f.path(), t),
+                       (f.path().string() +
+                        ": write_track: frame 40: point 3's y = 3e+06 is outside [-1e+06, 1e+06] px "
+                        "(netsketch::max_coordinate): the readers would refuse the file").c_str(),
+                       netsketch::invalid_argument);
+  CHECK_FALSE(std::filesystem::exists(f.path()));
+}
+
 TEST_CASE("track: the Track constructor checks its invariants") {
   using C = Track<>::Coordinates;
   CHECK_THROWS_WITH_AS(Track<>({0, 1}, C::Zero(136, 3)),

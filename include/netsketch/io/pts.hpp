@@ -153,12 +153,14 @@ Shape<Scalar, N> read_pts(const std::filesystem::path& file) {
 }
 
 /// Writes `shape` (2 x N) as .pts text, each coordinate in the shortest form that reads back
-/// exactly. Throws netsketch::invalid_argument for a non-finite coordinate (nothing is written
-/// then) and std::runtime_error when the stream fails. Allocates the text.
+/// exactly. Throws netsketch::invalid_argument for a non-finite coordinate or one beyond
+/// max_coordinate, which read_pts would refuse (nothing is written then), and
+/// std::runtime_error when the stream fails. Allocates the text.
 template <typename D>
 void write_pts(std::ostream& out, const Eigen::MatrixBase<D>& shape) {
   static_assert(D::RowsAtCompileTime == 2, "write_pts: the shape must be 2 x N");
   check_shape("shape", shape);
+  detail::check_writable_points("write_pts", shape);
   std::string text = "version: 1\nn_points: " + std::to_string(shape.cols()) + "\n{\n";
   for (Eigen::Index j = 0; j < shape.cols(); ++j) {
     detail::append_number(text, shape(0, j));
@@ -176,6 +178,7 @@ void write_pts(std::ostream& out, const Eigen::MatrixBase<D>& shape) {
 template <typename D>
 void write_pts(const std::filesystem::path& file, const Eigen::MatrixBase<D>& shape) {
   check_shape("shape", shape);  // before the file is touched
+  detail::check_writable_points("write_pts " + file.string(), shape);
   std::ofstream out(file);
   if (!out) detail::raise_io_error(file.string() + ": cannot open the file for writing");
   write_pts(out, shape);

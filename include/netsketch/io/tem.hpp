@@ -246,11 +246,12 @@ Template<Scalar> read_tem(const std::filesystem::path& file) {
 /// Writes `t` as .tem text the way Psychomorph does (coordinates tab-separated, always with a
 /// decimal point, in the shortest form that reads back exactly), so read_tem gives `t` back and a
 /// real file comes out byte for byte. Throws netsketch::invalid_argument when check_template
-/// refuses `t` (nothing is written then) and std::runtime_error when the stream fails. Allocates
+/// refuses `t` or a coordinate is beyond max_coordinate (nothing is written then) and std::runtime_error when the stream fails. Allocates
 /// the text.
 template <typename Scalar>
 void write_tem(std::ostream& out, const Template<Scalar>& t) {
   check_template(t);
+  detail::check_writable_points("write_tem", t.points);
   std::string text = std::to_string(t.points.cols()) + "\n";
   for (Eigen::Index j = 0; j < t.points.cols(); ++j) {
     detail::append_tem_number(text, t.points(0, j));
@@ -277,6 +278,7 @@ void write_tem(std::ostream& out, const Template<Scalar>& t) {
 template <typename Scalar>
 void write_tem(const std::filesystem::path& file, const Template<Scalar>& t) {
   check_template(t);  // before the file is touched
+  detail::check_writable_points("write_tem " + file.string(), t.points);
   std::ofstream out(file);
   if (!out) detail::raise_io_error(file.string() + ": cannot open the file for writing");
   write_tem(out, t);

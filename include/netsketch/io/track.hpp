@@ -275,10 +275,21 @@ Track<Scalar> read_track(const std::filesystem::path& file, Eigen::Index landmar
   return read_track<Scalar>(in, file.string(), landmark_count);
 }
 
+/// Raises netsketch::invalid_argument when a coordinate of `track` is beyond max_coordinate,
+/// naming the frame ("write_track: frame 12, point 3's y = ...").
+template <typename Scalar>
+void check_writable_track(const Track<Scalar>& track, const std::string& where = "") {
+  for (Eigen::Index i = 0; i < track.size(); ++i)
+    detail::check_writable_points(where + "write_track: frame " + std::to_string(track.frame(i)), track.shape(i));
+}
+
 /// Writes `track` in the same format, each coordinate in the shortest form that reads back
-/// exactly. Throws std::runtime_error when the stream fails. Allocates a line buffer.
+/// exactly. Throws netsketch::invalid_argument naming the frame when a coordinate is beyond
+/// max_coordinate, which read_track would refuse (nothing is written then), and
+/// std::runtime_error when the stream fails. Allocates a line buffer.
 template <typename Scalar>
 void write_track(std::ostream& out, const Track<Scalar>& track) {
+  check_writable_track(track);
   std::string text;
   for (Eigen::Index i = 0; i < track.size(); ++i) {
     text.clear();
@@ -298,6 +309,7 @@ void write_track(std::ostream& out, const Track<Scalar>& track) {
 /// cannot be opened or written.
 template <typename Scalar>
 void write_track(const std::filesystem::path& file, const Track<Scalar>& track) {
+  check_writable_track(track, file.string() + ": ");  // before the file is touched
   std::ofstream out(file);
   if (!out) detail::raise_io_error(file.string() + ": cannot open the file for writing");
   write_track(out, track);
