@@ -112,6 +112,22 @@ void BM_LiveStep(benchmark::State& state) {
   time_steps(state, data, out, [&](const auto& frame, auto& o) { return live.step(frame, time += 0.04, o); });
 }
 
+// The live step with each head pose (state.range(0): 0 the 2D similarity, 1 the 3D pose, the
+// default), side by side in one run: what the 3D pose fit costs per frame.
+template <typename Transfer>
+void BM_LiveStepHeadPose(benchmark::State& state) {
+  using S = typename Transfer::Scalar;
+  const Data<S>& data = Data<S>::get();
+  netsketch::TransferSettings settings = bench_settings();
+  settings.head_pose = state.range(0) == 0 ? netsketch::HeadPoseFit::similarity : netsketch::HeadPoseFit::rotation_3d;
+  netsketch::LiveTransfer<Transfer> live;
+  live.prepare(data.inputs, settings);
+  auto out = live.make_output();
+  double time = 0;
+  time_steps(state, data, out, [&](const auto& frame, auto& o) { return live.step(frame, time += 0.04, o); });
+  state.SetLabel(netsketch::to_string(settings.head_pose));
+}
+
 // Live calibration: the rest pose replaced (HierarchicalTransfer::recalibrate), cycling through
 // the Pexels frames as the new rest pose. One call per frame at most, when the performer asks.
 template <typename Transfer>
@@ -334,6 +350,8 @@ BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L3<double>>)->Unit(
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<L1<double>, L2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Step, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_LiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_LiveStepHeadPose, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)
+    ->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 #if NETSKETCH_BENCH_HAVE_C_API
 BENCHMARK_TEMPLATE(BM_CApiTwinLiveStep, HierarchicalTransfer<Follow1<double>, Follow2<double>, L3<double>>)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CApiStep)->Unit(benchmark::kMicrosecond);

@@ -84,6 +84,22 @@ TEST_CASE("core/head_pose: a turned, nodded, tilted mean face gives back its pos
   }
 }
 
+TEST_CASE("core/head_pose: the fit recovers a pose from the frontal start up to nearly a profile") {
+  // Each step turns by at most 0.3 rad and is taken only when it lowers the cost: without that a
+  // turn of 70 degrees overshot into a negative scale, and 80 settled on a wrong pose.
+  const Model model = mean_model();
+  for (double yaw : {60.0, 66.0, 70.0, 74.0, 80.0, 86.0})
+    for (double pitch : {0.0, 20.0}) {
+      CAPTURE(yaw);
+      CAPTURE(pitch);
+      const HeadPose<double> truth = known_pose(yaw, pitch, 0);
+      HeadPose<double> fitted;
+      REQUIRE(netsketch::fit_head_pose(model, project(truth, model), pose_weights(), fitted) == Status::ok);
+      CHECK((fitted.rotation - truth.rotation).norm() < 1e-9);
+      CHECK(fitted.residual < 1e-9);
+    }
+}
+
 TEST_CASE("core/head_pose: an expression in the face's plane is recovered from the front, foreshortening undone") {
   const Model model = mean_model();
   // The mouth opens and widens, one brow rises (no pose point moves).
@@ -154,17 +170,6 @@ TEST_CASE("core/head_pose: refused inputs, outputs unchanged") {
   Eigen::Matrix2Xd out = Eigen::Matrix2Xd::Constant(2, 68, -1.0);
   CHECK(netsketch::face_camera(model, project(profile, model), profile, out) == Status::degenerate_input);
   CHECK((out.array() == -1.0).all());
-  // Beyond about 75 degrees the fit from the frontal start can settle on a wrong pose: its
-  // residual then shows it (SourceAlignment refuses above max_head_pose_residual).
-  HeadPose<double> wrong;
-  const Eigen::Matrix2Xd edge_on = project(known_pose(80, 0, 0), model);
-  if (netsketch::fit_head_pose(model, edge_on, w, wrong) == Status::ok) {
-    const double eye_distance = (model.col(45) - model.col(36)).norm();
-    CHECK(wrong.residual > 10 * netsketch::max_head_pose_residual * eye_distance);
-  }
-  HeadPose<double> right;
-  REQUIRE(netsketch::fit_head_pose(model, project(known_pose(60, 0, 0), model), w, right) == Status::ok);
-  CHECK(right.residual < 1e-9);
   const HeadPose<double> turned = known_pose(65, 0, 0);
   CHECK(netsketch::face_camera(model, project(turned, model), turned, out) == Status::ok);
   CHECK(netsketch::face_camera(model, frame, turned, out.leftCols(60)) == Status::size_mismatch);

@@ -950,6 +950,9 @@ TEST_CASE("io/sketch_io: a stroke point the reader would refuse is not written")
                        "sketch_svg: stroke 1: point 1's x = 5e+06 is outside [-1e+06, 1e+06] px "
                        "(netsketch::max_coordinate): the readers would refuse the file",
                        netsketch::invalid_argument);
+  s.strokes = {a};
+  s.width = 2e6;
+  CHECK_THROWS_AS(netsketch::sketch_svg(s), netsketch::invalid_argument);
 }
 
 TEST_CASE("io/sketch_io: the writer's output is XML whatever the stroke names") {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -41,18 +42,24 @@ Face posed(const netsketch::HeadPose<double>& p, const Eigen::Matrix<double, 3, 
   return out;
 }
 
-// RMS over frames and points of how far the points in `which` are from the rest pose, aligned.
-double rigid_motion(const SourceAlignment<double>& alignment, const std::vector<Face>& frames,
-                    const std::vector<int>& which) {
-  double sum = 0;
+// RMS over frames and points of how far the points in `which` are from the rest pose, aligned,
+// under each alignment, over the frames both accept.
+std::array<double, 2> rigid_motion(const std::array<const SourceAlignment<double>*, 2>& alignments,
+                                   const std::vector<Face>& frames, const std::vector<int>& which) {
+  std::array<double, 2> sum{{0, 0}};
   long count = 0;
-  Face aligned(2, 68);
+  Face a(2, 68), b(2, 68);
   netsketch::Similarity<double, 2> head;
   for (const Face& f : frames) {
-    if (alignment.align(f, aligned, head) != Status::ok) continue;
-    for (int j : which) sum += (aligned.col(j) - alignment.neutral_canonical().col(j)).squaredNorm(), ++count;
+    if (alignments[0]->align(f, a, head) != Status::ok || alignments[1]->align(f, b, head) != Status::ok) continue;
+    for (int j : which) {
+      sum[0] += (a.col(j) - alignments[0]->neutral_canonical().col(j)).squaredNorm();
+      sum[1] += (b.col(j) - alignments[1]->neutral_canonical().col(j)).squaredNorm();
+      ++count;
+    }
   }
-  return std::sqrt(sum / double(count));
+  REQUIRE(count > 0);
+  return {{std::sqrt(sum[0] / double(count)), std::sqrt(sum[1] / double(count))}};
 }
 
 }  // namespace
@@ -124,11 +131,16 @@ TEST_CASE("pipeline/source_alignment: recalibrate() is construction, and bad inp
     CHECK(a == b);
     CHECK(ha.is_approx(hb, 0));
   }
-  // A rest pose whose pose points coincide is refused before anything changes.
+  // A rest pose whose pose points coincide is refused before anything changes. (The eye corners
+  // are pose points, so the canonical frame's own check refuses it first; with them apart the
+  // mean face always fits, so depth_scale_of's refusal is a guard, not a path a frame reaches.)
   Face collapsed = frames[300];
   for (int j : netsketch::ibug68().pose_points) collapsed.col(j) = frames[300].col(30);
-  CHECK(live.recalibrate(collapsed, netsketch::ibug68()) != Status::ok);
+  CHECK(live.recalibrate(collapsed, netsketch::ibug68()) == Status::degenerate_input);
   CHECK(live.neutral_model() == fresh.neutral_model());
+  CHECK(live.neutral() == fresh.neutral());
+  CHECK(live.neutral_canonical() == fresh.neutral_canonical());
+  CHECK(live.canonical().is_approx(fresh.canonical(), 0));
 
   // A face turned beyond min_head_facing is a lost frame, the output unchanged.
   const SourceAlignment<double> london(netsketch_test::london("neutral", "001"));
@@ -160,11 +172,12 @@ TEST_CASE("pipeline/source_alignment: on the shipped tracks the contour and nose
     const std::vector<Face> frames = netsketch_test::track_frames(name);
     const SourceAlignment<double> turned(frames[0]);
     const SourceAlignment<double> flat(frames[0], netsketch::ibug68(), HeadPoseFit::similarity);
-    const double m3 = rigid_motion(turned, frames, rigid), m2 = rigid_motion(flat, frames, rigid);
+    const std::array<double, 2> m = rigid_motion({{&turned, &flat}}, frames, rigid);
+    const double m3 = m[0], m2 = m[1];
     MESSAGE(name << ": contour and nose RMS motion from frame 0, canonical units: rotation_3d " << m3
                  << ", similarity " << m2);
     CHECK(m3 < 0.95 * m2);  // py-feat's head hardly turns: less, but not by much
     sum3 += m3 * m3, sum2 += m2 * m2;
   }
-  CHECK(sum3 < 0.6 * sum2);  // over all three, most of what the similarity leaves is the turn
+  CHECK(sum3 < 0.6 * sum2);  // over all the tracks, most of what the similarity leaves is the turn
 }

@@ -36,7 +36,11 @@ enum class HeadPoseFit : std::uint8_t {
 
 /// "similarity" or "rotation_3d" (the tools' option values).
 inline const char* to_string(HeadPoseFit fit) noexcept {
-  return fit == HeadPoseFit::similarity ? "similarity" : "rotation_3d";
+  switch (fit) {
+    case HeadPoseFit::similarity: return "similarity";
+    case HeadPoseFit::rotation_3d: return "rotation_3d";
+  }
+  return "unknown head pose";
 }
 
 /// A scaled orthographic camera: a model point x (3D, image axes: x right, y down, z away from
@@ -62,20 +66,19 @@ struct HeadPose {
   }
   /// How squarely the face looks at the camera: the cosine of the angle between the model's z
   /// axis and the view axis, 1 frontal, 0 in profile, negative turned away (or a mirrored
-  /// frame). It is also the determinant of the rotation's upper-left 2 x 2 block, which is how
-  /// much face_camera magnifies a residual.
+  /// frame). It is also the determinant of the rotation's upper-left 2 x 2 block: face_camera
+  /// stretches a residual by up to 1 / facing() in the direction the face is turned.
   Scalar facing() const noexcept { return rotation(2, 2); }
 };
 
 /// Below this facing() face_camera refuses a frame (about 70 degrees from frontal): the point
-/// displacements it would read are magnified more than 3 times, tracker noise included.
+/// displacements it would read are magnified up to 1 / 0.34, about 3 times, tracker noise
+/// included (and a tracker's points on a face turned that far are mostly guesses).
 inline constexpr double min_head_facing = 0.34;
 
 /// Above this fitted residual (HeadPose::residual over the face's eye distance) no pose explains a
-/// frame's points: a face turned further than the fit recovers from its frontal start (beyond
-/// about 75 degrees it can settle on a wrong pose), or a failed track. SourceAlignment then
-/// takes the frame as lost. About 4 times the worst frame of the shipped tracks
-/// (docs/results.md section 6, "Head pose").
+/// frame's points (a failed track, another face): SourceAlignment then takes the frame as lost.
+/// About 4 times the worst frame of the shipped tracks (docs/design.md, "Head pose").
 inline constexpr double max_head_pose_residual = 0.15;
 
 namespace detail {
@@ -94,11 +97,14 @@ Eigen::Matrix<Scalar, 3, 3> rotation_exp(const Eigen::Matrix<Scalar, 3, 1>& w) n
 
 }  // namespace detail
 
-/// Fits `pose` to `observed` (2 x N, pixels) from `model` (3 x N) by least squares over the
-/// points with a positive weight: minimises sum_j w_j |pose.project(model_j) - observed_j|^2 by
-/// Gauss-Newton (Levenberg-damped), from the 2D similarity of the model's x, y onto the points.
-/// The points must not all lie in one plane of the model for the rotation out of the image plane
-/// to be determined (the damping then keeps it at the similarity's). Returns size_mismatch,
+/// Fits `pose` to `observed` (2 x N, pixels; 2 rows at compile time) from `model` (3 x N) by
+/// least squares over the points with a positive weight: minimises sum_j w_j
+/// |pose.project(model_j) - observed_j|^2 by Levenberg-Marquardt (at most 30 steps, each turning
+/// by at most 0.3 rad), from the 2D similarity of the model's x, y onto the points. A pose of the
+/// model itself is recovered exactly up to at least 86 degrees from frontal (tested). The points
+/// must not all lie in one plane of the model for the rotation out of the image plane to be
+/// determined (the damping then keeps it at the similarity's). The best pose found is returned,
+/// with its residual (HeadPose::residual) saying how well it explains the points. Returns size_mismatch,
 /// non_finite_input, invalid_parameter (a negative weight), degenerate_input (fewer than 4
 /// weighted points, coincident points, no finite fit); `pose` unchanged on error. Never
 /// allocates (fixed-size 6 x 6 work), never throws.
@@ -132,7 +138,20 @@ template <typename Scalar, typename DM, typename DO, typename DW>
   p.translation = start.translation();
 
   // Parameters: a rotation w applied on the model side (R exp([w]x)), the scale, the translation.
-  constexpr int max_iterations = 12;
+  // Levenberg-Marquardt: a step is taken only when it lowers the cost, else the damping grows;
+  // a turn of more than max_turn per step is shortened (from the frontal start a large turn
+  // otherwise overshoots into a wrong pose, or a negative scale).
+  const auto cost_of = [&](const HeadPose<Scalar>& q) {
+    Scalar c = 0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Scalar w = static_cast<Scalar>(weights(j));
+      if (w > 0) c += w * (observed.col(j).template cast<Scalar>() - q.project(model.col(j).template cast<Scalar>())).squaredNorm();
+    }
+    return c;
+  };
+  constexpr int max_iterations = 30;
+  const Scalar max_turn = Scalar(0.3);  // radians per step
+  Scalar cost = cost_of(p), damping = Scalar(1e-6);
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     Matrix6 normal = Matrix6::Zero();
     Vector6 gradient = Vector6::Zero();
@@ -151,22 +170,42 @@ template <typename Scalar, typename DM, typename DO, typename DW>
       normal.noalias() += w * jacobian.transpose() * jacobian;
       gradient.noalias() += w * jacobian.transpose() * residual;
     }
-    // A little damping: a rotation the points do not determine (all in one model plane) stays.
-    normal.diagonal().array() += Scalar(1e-9) * normal.trace() + std::numeric_limits<Scalar>::min();
-    const Eigen::LDLT<Matrix6> solver(normal);
-    if (solver.info() != Eigen::Success) return Status::degenerate_input;
-    const Vector6 step = solver.solve(gradient);
-    if (!all_finite(step)) return Status::degenerate_input;
-    p.rotation = p.rotation * detail::rotation_exp<Scalar>(step.template head<3>());
-    p.scale += step(3);
-    p.translation += step.template tail<2>();
-    // Converged when the last step turns by less than 1e-7 rad and scales by less than 1e-7: a
-    // point 100 px from the centre then moves by 1e-5 px (real frames take 4-5 steps, an exact
-    // pose one more to reach the rounding).
+    // The damping scales with each parameter's own curvature (Marquardt), plus a floor so that a
+    // rotation the points do not determine (all in one model plane) stays where it is.
+    const Vector6 curvature = normal.diagonal().array() + Scalar(1e-12) * normal.trace() + std::numeric_limits<Scalar>::min();
+    bool improved = false;
+    Vector6 step = Vector6::Zero();
+    while (!improved && damping < Scalar(1e12)) {
+      Matrix6 damped = normal;
+      damped.diagonal() += damping * curvature;
+      const Eigen::LDLT<Matrix6> solver(damped);
+      if (solver.info() != Eigen::Success) return Status::degenerate_input;
+      step = solver.solve(gradient);
+      if (!all_finite(step)) return Status::degenerate_input;
+      const Scalar turn = step.template head<3>().norm();
+      if (turn > max_turn) step *= max_turn / turn;
+      HeadPose<Scalar> trial = p;
+      trial.rotation = p.rotation * detail::rotation_exp<Scalar>(step.template head<3>());
+      trial.scale = p.scale + step(3);
+      trial.translation = p.translation + step.template tail<2>();
+      const Scalar trial_cost = cost_of(trial);
+      if (trial.scale > 0 && is_finite(trial_cost) && trial_cost <= cost) {
+        p = trial, cost = trial_cost, improved = true;
+        damping = std::max(damping / Scalar(10), Scalar(1e-9));
+      } else {
+        damping *= Scalar(10);
+      }
+    }
+    // Converged when no step lowers the cost any more, or the last one turned by less than 1e-7
+    // rad and scaled by less than 1e-7: a point 100 px from the centre then moves by 1e-5 px
+    // (real frames take 4-5 steps).
     const Scalar tiny = Scalar(1e-7);
-    if (step.template head<3>().norm() < tiny && std::abs(step(3)) < tiny * p.scale) break;
+    if (!improved || (step.template head<3>().norm() < tiny && std::abs(step(3)) < tiny * p.scale)) break;
   }
-  if (!(p.scale > 0) || !all_finite(p.rotation) || !all_finite(p.translation)) return Status::degenerate_input;
+  // The best pose found is returned; its residual says how well it explains the points (a fit
+  // that stopped short of a face turned too far shows there).
+  if (!(p.scale > 0) || !is_finite(p.scale) || !all_finite(p.rotation) || !all_finite(p.translation))
+    return Status::degenerate_input;
   Scalar squared = 0, total = 0;
   for (Eigen::Index j = 0; j < n; ++j) {
     const Scalar w = static_cast<Scalar>(weights(j));
@@ -175,6 +214,7 @@ template <typename Scalar, typename DM, typename DO, typename DW>
     total += w;
   }
   p.residual = std::sqrt(squared / total) / p.scale;
+  if (!is_finite(p.residual)) return Status::degenerate_input;
   pose = p;
   return Status::ok;
 }
@@ -197,7 +237,9 @@ template <typename Scalar, typename DM, typename DO, typename DOut>
   if (model.rows() != 3 || observed.rows() != 2 || observed.cols() != n || out.rows() != 2 || out.cols() != n)
     return Status::size_mismatch;
   if (!all_finite(observed)) return Status::non_finite_input;
-  if (!(static_cast<double>(pose.facing()) >= min_facing) || !(pose.scale > 0)) return Status::degenerate_input;
+  if (!all_finite(pose.rotation) || !all_finite(pose.translation) || !is_finite(pose.scale) || !(pose.scale > 0) ||
+      !(static_cast<double>(pose.facing()) >= min_facing))
+    return Status::degenerate_input;
   // The image of a displacement d in the model's x, y plane is A d.
   const Eigen::Matrix<Scalar, 2, 2> a = pose.scale * pose.rotation.template topLeftCorner<2, 2>();
   const Eigen::Matrix<Scalar, 2, 2> a_inverse = a.inverse();

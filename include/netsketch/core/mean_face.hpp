@@ -4,7 +4,7 @@
 ///
 /// The vertices are the `generic_neutral_mesh` row of data/ict/ict_lm68.txt, in the model's own
 /// axes and units (centimetres; x towards the subject's left, y up, z out of the face towards the
-/// camera). tests/core/mean_face.cpp checks them against that file.
+/// camera). tests/core/head_pose.cpp checks them against that file.
 ///
 /// From ICT-FaceKit (github.com/ICT-VGL/ICT-FaceKit), under the MIT License:
 ///

@@ -607,11 +607,18 @@ void append_svg_point_(std::string& out, const Eigen::Matrix<Scalar, 2, Eigen::D
 /// The SVG text of `sketch` (see write_sketch_svg). Throws netsketch::invalid_argument when
 /// check_sketch refuses the sketch, for an unknown canvas (width or height 0), for bad options
 /// and for a colour (a stroke's, the background, landmark_color) that is not UTF-8 XML text,
-/// and for a stroke point beyond max_coordinate (read_sketch_svg would refuse the file).
+/// and for a canvas side or a stroke point beyond max_coordinate (read_sketch_svg would refuse
+/// the file).
 /// Linear in the strokes. Allocates.
 template <typename Scalar>
 std::string sketch_svg(const Sketch<Scalar>& sketch, const SketchSvgOptions& options = {}) {
   check_sketch(sketch);
+  for (const double side : {static_cast<double>(sketch.width), static_cast<double>(sketch.height)})
+    if (!detail::within_coordinate_limit(side))
+      detail::raise_invalid_argument("sketch_svg: the canvas (" + std::to_string(sketch.width) + " x " +
+                                         std::to_string(sketch.height) + ") is " + detail::coordinate_limit_text() +
+                                         ": the readers would refuse the file",
+                                     Status::invalid_parameter);
   for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
     detail::check_writable_points("sketch_svg: stroke " + std::to_string(i), sketch.strokes[i].points);
   if (!(sketch.width > 0) || !(sketch.height > 0))

@@ -48,6 +48,10 @@ class SourceAlignment {
                   const CanonicalFrame& frame = {})
       : neutral_(neutral_pixels.template cast<Scalar>()), frame_(frame), fit_(fit) {
     check_shape("source neutral", neutral_pixels, layout.point_count);
+    if (fit != HeadPoseFit::similarity && fit != HeadPoseFit::rotation_3d)
+      detail::raise_invalid_argument("head pose: expected similarity or rotation_3d, got the value " +
+                                         std::to_string(static_cast<int>(fit)),
+                                     Status::invalid_parameter);
     canonical_ = canonical_transform(neutral_, layout, frame);
     weights_ = point_weights(layout, "stable_points", stable_points);
     neutral_canonical_.resize(2, neutral_.cols());
