@@ -29,9 +29,8 @@ inline namespace NETSKETCH_ABI {
 /// layout's pose_points, and the frame is turned back to the rest pose's view: a head turned out
 /// of the image plane then leaves the contour and the nose where they were. The rest pose itself
 /// is taken as facing the camera (docs/design.md, "Head pose", says why it is not turned to the
-/// front too). Either way what is left
-/// is the expression, in the frame the example database uses (ExpressionAlignment::stable_points),
-/// so database and performance agree.
+/// front too). Either way what is left is the expression, in the frame the example database uses
+/// (ExpressionAlignment::stable_points), so database and performance agree.
 template <typename Scalar_>
 class SourceAlignment {
  public:
