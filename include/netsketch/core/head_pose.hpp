@@ -121,9 +121,11 @@ template <typename Scalar, typename DM, typename DO, typename DW>
     return Status::size_mismatch;
   if (!all_finite(model) || !all_finite(observed) || !all_finite(weights)) return Status::non_finite_input;
   int used = 0;
+  Scalar total_weight = 0;
   for (Eigen::Index j = 0; j < n; ++j) {
     if (weights(j) < 0) return Status::invalid_parameter;
     used += weights(j) > 0 ? 1 : 0;
+    total_weight += static_cast<Scalar>(weights(j));
   }
   if (used < 4) return Status::degenerate_input;
 
@@ -206,14 +208,7 @@ template <typename Scalar, typename DM, typename DO, typename DW>
   // that stopped short of a face turned too far shows there).
   if (!(p.scale > 0) || !is_finite(p.scale) || !all_finite(p.rotation) || !all_finite(p.translation))
     return Status::degenerate_input;
-  Scalar squared = 0, total = 0;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Scalar w = static_cast<Scalar>(weights(j));
-    if (!(w > 0)) continue;
-    squared += w * (observed.col(j).template cast<Scalar>() - p.project(model.col(j).template cast<Scalar>())).squaredNorm();
-    total += w;
-  }
-  p.residual = std::sqrt(squared / total) / p.scale;
+  p.residual = std::sqrt(cost / total_weight) / p.scale;  // `cost` is the pose p's
   if (!is_finite(p.residual)) return Status::degenerate_input;
   pose = p;
   return Status::ok;

@@ -261,13 +261,17 @@ inline std::string coordinate_limit_text() {
 /// coordinate of `points` (2 x N: x, y per column) is not within_coordinate_limit, naming
 /// `what`, the point and the value ("write_pts: point 12's x = 2e+06 is outside [-1e+06, 1e+06]
 /// px (netsketch::max_coordinate): the readers would refuse the file"), so no file is written
-/// that netsketch cannot read back.
-template <typename Points>
-void check_writable_points(const std::string& what, const Points& points) {
+/// that netsketch cannot read back. `what` is a string, or a callable returning one (built only
+/// for the message).
+template <typename What, typename Points>
+void check_writable_points(const What& what, const Points& points) {
   for (decltype(points.cols()) j = 0; j < points.cols(); ++j)
     for (int r = 0; r < 2; ++r)
       if (!within_coordinate_limit(points(r, j))) {
-        std::string text = what + ": point " + std::to_string(j) + "'s " + (r == 0 ? "x" : "y") + " = ";
+        std::string text;
+        if constexpr (std::is_invocable_v<const What&>) text = what();
+        else text = what;
+        text += ": point " + std::to_string(j) + "'s " + (r == 0 ? "x" : "y") + " = ";
         append_number(text, points(r, j));
         raise_invalid_argument(text + " is " + coordinate_limit_text() + ": the readers would refuse the file",
                                Status::invalid_parameter);

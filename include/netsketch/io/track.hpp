@@ -280,7 +280,8 @@ Track<Scalar> read_track(const std::filesystem::path& file, Eigen::Index landmar
 template <typename Scalar>
 void check_writable_track(const Track<Scalar>& track, const std::string& where = "") {
   for (Eigen::Index i = 0; i < track.size(); ++i)
-    detail::check_writable_points(where + "write_track: frame " + std::to_string(track.frame(i)), track.shape(i));
+    detail::check_writable_points([&] { return where + "write_track: frame " + std::to_string(track.frame(i)); },
+                                  track.shape(i));
 }
 
 /// Writes `track` in the same format, each coordinate in the shortest form that reads back
