@@ -95,6 +95,23 @@ TEST_CASE("layout: ibug68 validates") {
   CHECK(l.eye_corners[1] == 45);
 }
 
+TEST_CASE("layout: ibug68's stable points are the nose bridge and eye corners, all pose points") {
+  // The 2D similarity and the 3D pose align on points an expression hardly moves; the pose adds
+  // the contour at the ears (0, 1, 15, 16) for depth.
+  const Layout l = netsketch::ibug68();
+  CHECK(l.stable_points == std::vector<int>{27, 28, 29, 30, 36, 39, 42, 45});
+  for (int p : l.stable_points)
+    CHECK(std::find(l.pose_points.begin(), l.pose_points.end(), p) != l.pose_points.end());
+  CHECK(l.pose_points.size() == l.stable_points.size() + 4);
+  // None of them is on the mouth or the brows, which expressions move most.
+  for (const char* moving : {"mouth", "right_brow", "left_brow"}) {
+    const auto* c = netsketch::find_component(l, moving);
+    REQUIRE(c != nullptr);
+    for (int p : l.stable_points)
+      CHECK(std::find(c->points.begin(), c->points.end(), p) == c->points.end());
+  }
+}
+
 TEST_CASE("layout: the seven ibug68 components, each index in exactly one") {
   const Layout l = netsketch::ibug68();
   REQUIRE(l.components.size() == 7);
@@ -300,6 +317,18 @@ TEST_CASE("layout: invalid layouts are rejected, naming the part and the index")
   SUBCASE("closing pair of a point with itself") {
     l.closing_pairs.push_back({{62, 62}});
     check_rejected(l, p + "closing_pairs: a pair of index 62 with itself");
+  }
+  SUBCASE("stable point out of range") {
+    l.stable_points.push_back(68);
+    check_rejected(l, p + "stable_points index 68 out of range [0, 68)");
+  }
+  SUBCASE("stable point repeated") {
+    l.stable_points.push_back(36);
+    check_rejected(l, p + "stable_points index 36 appears twice");
+  }
+  SUBCASE("one stable point fixes no similarity") {
+    l.stable_points = {30};
+    check_rejected(l, p + "stable_points: expected none or at least 2 points, got 1 (index 30)");
   }
   SUBCASE("a smaller scheme described as data validates") {
     // Not iBUG: a 5-point scheme (eye corners, nose tip, mouth corners), the kind a different

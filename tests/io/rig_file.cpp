@@ -269,6 +269,30 @@ TEST_CASE("rig file: a damage the checksum cannot see is still refused where it 
   CHECK(baked_decode(other, message) == netsketch::Status::degenerate_input);
   CHECK(message.find("method: expected follow or paper, got 'papes'") != std::string::npos);
   CHECK(message.find("at byte " + std::to_string(at - 4)) != std::string::npos);
+  // A database aligned by its neutrals' transforms, which the pipeline refuses: the flag just
+  // before the stable points' count and the points 27, 28, 29, 30 (little-endian, as above).
+  std::string neutral_aligned = file;
+  const std::int32_t bridge[4] = {27, 28, 29, 30};
+  std::string points(sizeof bridge, '\0');
+  std::memcpy(&points[0], bridge, sizeof bridge);
+  const std::size_t points_at = neutral_aligned.find(points);
+  REQUIRE(points_at != std::string::npos);
+  REQUIRE(points_at >= 5);
+  const std::size_t flag_at = points_at - 5;
+  REQUIRE(neutral_aligned[flag_at] == '\1');
+  neutral_aligned[flag_at] = '\0';
+  baked_rechecksum(neutral_aligned);
+  CHECK(baked_decode(neutral_aligned, message) == netsketch::Status::degenerate_input);
+  CHECK(message.find("database alignment: expected 1 (stable points") != std::string::npos);
+  CHECK(message.find("at byte " + std::to_string(flag_at)) != std::string::npos);
+  // Stable points other than the layout's (28 for 27), which the pipeline refuses too.
+  std::string other_points = file;
+  const std::int32_t moved = 28;
+  std::memcpy(&other_points[points_at], &moved, sizeof moved);
+  baked_rechecksum(other_points);
+  CHECK(baked_decode(other_points, message) == netsketch::Status::degenerate_input);
+  CHECK(message.find("database stable points: expected iBUG 68's 8") != std::string::npos);
+  CHECK(message.find("at byte " + std::to_string(points_at)) != std::string::npos);
   // A stroke's width of 0, which the sketch's own check refuses.
   netsketch::BakedRig thin = baked_small_rig();
   thin.sketch.strokes[1].width = 0;

@@ -108,7 +108,7 @@ TEST_CASE("model/example_database: stable-point alignment removes the head motio
     db.add(id, "smiling", london("neutral", id), london("smiling", id));
   }
   Eigen::VectorXd w = Eigen::VectorXd::Zero(68);
-  for (int p : netsketch::ibug68_stable_points()) w(p) = 1;
+  for (int p : netsketch::ibug68().stable_points) w(p) = 1;
   double before = 0, after = 0;
   for (Eigen::Index i = 0; i < 10; ++i) {
     // The neutral is untouched; the expression's stable points already fit the neutral's best:
@@ -162,13 +162,17 @@ TEST_CASE("model/example_database: stable points must be at least two distinct p
   ExampleDatabase<double> bridge(netsketch::ibug68(), {}, stable, {27, 28, 29, 30, 30});
   bridge.add("001", "smiling", london("neutral", "001"), london("smiling", "001"));
   CHECK(bridge.size() == 1);
-  // A layout without the default (iBUG 68) stable points is rejected when they are used...
+  // A layout without stable points cannot align pairs on them, nor on iBUG 68's indices...
   netsketch::Layout small;
   small.name = "small";
   small.point_count = 20;
   small.eye_corners = {0, 1};
   CHECK(message_of([&] { ExampleDatabase<double>(small, {}, stable); }, Status::invalid_parameter)
+            .find("stable_points: expected at least 2 distinct points, got 0") != std::string::npos);
+  CHECK(message_of([&] { ExampleDatabase<double>(small, {}, stable, {27, 28}); }, Status::invalid_parameter)
             .find("stable_points: point 27 outside [0, 20)") != std::string::npos);
-  // ...and ignored when they are not.
+  // ...and needs none when they are not used.
   CHECK(ExampleDatabase<double>(small).size() == 0);
+  // By default the layout's own are used.
+  CHECK(ExampleDatabase<double>(netsketch::ibug68(), {}, stable).stable_points() == netsketch::ibug68().stable_points);
 }

@@ -1,14 +1,13 @@
 // Tests for pipeline/hierarchical_transfer.hpp and its levels (structure, component, render),
-// source_alignment.hpp and expression_frames.hpp, on the real London + ICT database and the real
-// Pexels performance: closed forms (the neutral frame gives the target's neutral face, a known
+// with source_alignment.hpp's removal of head motion, on the real London + ICT database and the
+// real Pexels performance: closed forms (the neutral frame gives the target's neutral face, a known
 // expression frame gives exactly that expression's weights), invariance to head motion, the
-// target following the source, frames with a lost face or an implausible head motion, and bad
-// frames never chosen as exemplars.
+// target following the source, and frames with a lost face or an implausible head motion.
+// The choice of exemplar frames has its own file (expression_frames.cpp).
 #include "pipeline/bad_frames.hpp"
 #include "pipeline/pipeline_data.hpp"
 #include "test_errors.hpp"
 
-#include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 
 #include <doctest/doctest.h>
@@ -352,6 +351,23 @@ TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
   in.expression_labels.pop_back();
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::size_mismatch)
             .find("expression_labels") != std::string::npos);
+  // A database aligned by its neutrals' transforms only (ExampleDatabase's default, the paper's
+  // models') keeps the head motion between two photos, which the levels would take for expression.
+  netsketch::ExampleDatabase<double> neutral_aligned;
+  for (const char* id : {"001", "002", "003"})
+    neutral_aligned.add(id, "smiling", netsketch_test::london("neutral", id), netsketch_test::london("smiling", id));
+  in = pipeline_inputs();
+  in.database = &neutral_aligned;
+  CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::invalid_parameter)
+            .find("database: expected pairs aligned with ExpressionAlignment::stable_points") != std::string::npos);
+  // Nor pairs aligned on other points than the frames are.
+  netsketch::ExampleDatabase<double> other_points(netsketch::ibug68(), {}, netsketch::ExpressionAlignment::stable_points,
+                                                  {27, 30, 36, 45});
+  for (const char* id : {"001", "002", "003"})
+    other_points.add(id, "smiling", netsketch_test::london("neutral", id), netsketch_test::london("smiling", id));
+  in.database = &other_points;
+  CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::invalid_parameter)
+            .find("database: expected pairs aligned on the layout's stable points") != std::string::npos);
   in = pipeline_inputs();
   netsketch::TransferSettings negative = fast_settings();
   negative.sketch_regularization = -1;
@@ -360,100 +376,4 @@ TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
   in.database = nullptr;
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::degenerate_input)
             .find("database") != std::string::npos);
-}
-
-TEST_CASE("pipeline/expression_frames: each label gets the frame that shows its mean change") {
-  const auto& db = netsketch_test::pipeline_database();
-  const auto& track = pexels();
-  const netsketch::SourceAlignment<double> source(track.shape(0));
-  // Synthetic performance: the neutral frame plus each label's mean change at frame 3 + 2l.
-  const std::vector<std::string> labels{"surprise", "happiness", "anger"};
-  std::vector<Face> frames(10, Face(track.shape(0)));
-  for (std::size_t l = 0; l < labels.size(); ++l) {
-    const auto pairs = db.examples().with_label(labels[l]);
-    Face mean = Face::Zero(2, 68);
-    for (Eigen::Index i = 0; i < pairs.size(); ++i) mean += pairs.expression(i) - pairs.neutral(i);
-    mean /= double(pairs.size());
-    // Back to the frame's pixels: canonical change / the neutral's canonical scale.
-    frames[3 + 2 * l] = Face(track.shape(0)) + (source.canonical().rotation().transpose() * mean) /
-                                                   source.canonical().scale();
-  }
-  const auto chosen = netsketch::choose_expression_frames(source, frames, db.examples(), labels);
-  REQUIRE(chosen.size() == 3);
-  for (std::size_t l = 0; l < labels.size(); ++l) {
-    CHECK(chosen[l].label == labels[l]);
-    CHECK(chosen[l].frame == Eigen::Index(3 + 2 * l));
-    CHECK(chosen[l].score > 0.99);
-  }
-  CHECK(netsketch::choose_neutral_frame(frames, db.examples()) != 3);
-  CHECK_THROWS_AS(netsketch::choose_expression_frames(source, frames, db.examples(), {"joy"}),
-                  netsketch::invalid_argument);
-}
-
-namespace {
-
-// The database's mean change for `label`, in the pixels of `source`'s neutral frame.
-Face mean_change_pixels(const netsketch::SourceAlignment<double>& source, const std::string& label) {
-  const auto pairs = netsketch_test::pipeline_database().examples().with_label(label);
-  Face mean = Face::Zero(2, 68);
-  for (Eigen::Index i = 0; i < pairs.size(); ++i) mean += pairs.expression(i) - pairs.neutral(i);
-  mean /= double(pairs.size());
-  return (source.canonical().rotation().transpose() * mean) / source.canonical().scale();
-}
-
-// The frame every chooser would love: the database's mean neutral face, put where `neutral` is.
-Face ideal_neutral(const Face& neutral) {
-  const auto& examples = netsketch_test::pipeline_database().examples();
-  Face mean = Face::Zero(2, 68);
-  for (Eigen::Index i = 0; i < examples.size(); ++i) mean += examples.neutral(i);
-  mean /= double(examples.size());
-  netsketch::Similarity<double, 2> to_pixels;
-  REQUIRE(netsketch::similarity_procrustes(mean, neutral, to_pixels) == Status::ok);
-  Face out(2, 68);
-  REQUIRE(to_pixels.apply(mean, out) == Status::ok);
-  return out;
-}
-
-}  // namespace
-
-TEST_CASE("pipeline/expression_frames: collapsed, mirrored, teleported or garbage frames are never chosen") {
-  // Each bad frame is made from the frame that matches best (the mean neutral, or the neutral
-  // frame plus a label's mean change), so that without the plausibility check it would win: a
-  // teleported one always did, a collapsed or mirrored one on some tracks and labels.
-  using namespace netsketch_test;
-  const auto& examples = pipeline_database().examples();
-  const std::vector<std::string> labels = examples.labels();
-  for (const std::string name : shipped_tracks) {
-    CAPTURE(name);
-    const std::vector<Face> frames = track_frames(name);
-    const Eigen::Index neutral = netsketch::choose_neutral_frame(frames, examples);
-    REQUIRE(neutral >= 0);
-    const Face& neutral_frame = frames[static_cast<std::size_t>(neutral)];
-    const auto injected = [&](const Face& bad) {
-      std::vector<Face> with = frames;
-      with.push_back(bad);
-      return with;
-    };
-    const Eigen::Index bad_line = static_cast<Eigen::Index>(frames.size());
-    const Face ideal = ideal_neutral(neutral_frame);
-    for (const Face& bad : {collapsed_eyes(ideal), mirrored(ideal), teleported(ideal, 50)})
-      CHECK(netsketch::choose_neutral_frame(injected(bad), examples) == neutral);
-
-    const netsketch::SourceAlignment<double> source(neutral_frame);
-    const auto before = netsketch::choose_expression_frames(source, frames, examples, labels);
-    for (std::size_t l = 0; l < labels.size(); ++l) {
-      CAPTURE(labels[l]);
-      const Face change = mean_change_pixels(source, labels[l]);
-      const Face best = neutral_frame + change;
-      // All four in one track (one choice per label, not four: this test is among the suite's
-      // slowest under the sanitizers), after the real frames, as a tracker delivers them.
-      std::vector<Face> with = frames;
-      for (const Face& bad : {collapsed_eyes(best), mirrored(best), teleported(best, 50),
-                              Face(neutral_frame + 50 * change)})
-        with.push_back(bad);
-      const auto chosen = netsketch::choose_expression_frames(source, with, examples, labels);
-      CHECK(chosen[l].frame < bad_line);  // none of the injected frames
-      CHECK(chosen[l].frame == before[l].frame);
-    }
-  }
 }

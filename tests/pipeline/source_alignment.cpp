@@ -158,6 +158,12 @@ TEST_CASE("pipeline/source_alignment: recalibrate() is construction, and bad inp
   CHECK(message == "head pose 'rotation_3d': layout 'ibug68' has no mean_face (use HeadPoseFit::similarity)");
   const SourceAlignment<double> two_d(frames[0], plain, HeadPoseFit::similarity);
   CHECK(two_d.neutral_model().cols() == 0);
+
+  // Nor without stable points in 2D: the similarity is fitted on the layout's own.
+  plain.stable_points.clear();
+  CHECK(netsketch_test::message_of([&] { SourceAlignment<double> bad(frames[0], plain, HeadPoseFit::similarity); },
+                                   Status::invalid_parameter) ==
+        "layout 'ibug68': stable_points: expected at least 2 points to align frames on, got 0");
 }
 
 TEST_CASE("pipeline/source_alignment: on the shipped tracks the contour and nose move less under rotation_3d") {

@@ -6,7 +6,7 @@
 /// against the neutral gallery, and the MSE to the target's real expression.
 #pragma once
 
-#include "common.hpp"
+#include "common/model_options.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/model/active_shape_model.hpp>
@@ -92,7 +92,7 @@ inline std::vector<TransferCase> make_transfer_cases(const Set& all,
 /// the frame puts them and their stable points already fit.
 inline netsketch::ExampleDatabase<double> database_without(const netsketch::ExampleDatabase<double>& db,
                                                            const std::string& identity) {
-  netsketch::ExampleDatabase<double> out(db.layout(), db.frame(), db.alignment());
+  netsketch::ExampleDatabase<double> out(db.layout(), db.frame(), db.alignment(), db.stable_points());
   const Set& all = db.examples();
   for (Eigen::Index i = 0; i < all.size(); ++i)
     if (all.identity(i) != identity)

@@ -77,6 +77,9 @@ struct Layout {
   /// The points a 3D head pose is fitted to (with mean_face): points an expression hardly moves,
   /// at different depths, so that a turn shows in how they shift against each other.
   std::vector<int> pose_points;
+  /// The points an expression moves least, which the 2D similarity of a frame (or of a photo
+  /// pair, ExpressionAlignment::stable_points) is fitted on. Empty, or at least 2 distinct points.
+  std::vector<int> stable_points;
 };
 
 namespace detail {
@@ -305,6 +308,16 @@ Status check_layout_impl(const Layout& layout, Report report) {
       return Status::invalid_parameter;
     }
   }
+  if (const Status s = check_index_list(prefix, "stable_points", layout.stable_points, n, report); s != Status::ok)
+    return s;
+  if (layout.stable_points.size() == 1) {
+    // One point fixes no rotation or scale: every similarity fit on it would fail.
+    report(Status::invalid_parameter, [&] {
+      return prefix() + "stable_points: expected none or at least 2 points, got 1 (index " +
+             std::to_string(layout.stable_points[0]) + ")";
+    });
+    return Status::invalid_parameter;
+  }
   return check_mean_face(layout, prefix, report);
 }
 
@@ -313,8 +326,9 @@ Status check_layout_impl(const Layout& layout, Report report) {
 /// Validator: `ok`, or `invalid_parameter` when an index is out of [0, point_count), repeated
 /// within a component or a curve, an interior point repeats an end point, a curve's end points
 /// coincide, an arc has no interior points, a single parabola has a lower arc, a name is empty or
-/// defined twice, the eye corners coincide, or mean_face is neither empty nor one finite vertex
-/// per point with at least 4 valid pose_points. Points shared between components are allowed
+/// defined twice, the eye corners coincide, stable_points has one point or a bad or repeated
+/// index, or mean_face is neither empty nor one finite vertex per point with at least 4 valid
+/// pose_points. Points shared between components are allowed
 /// (other schemes need that). Never allocates, never throws.
 inline Status validate_layout(const Layout& layout) noexcept {
   return detail::check_layout_impl(layout, detail::IgnoreIssue{});
@@ -352,8 +366,9 @@ inline const StructureCurve* find_curve(const Layout& layout, std::string_view n
 /// (31, 35; 32-34), jaw (0, 16; 1-15); double parabolas right_eye (36, 39; upper 37, 38; lower
 /// 41, 40), left_eye (42, 45; upper 43, 44; lower 47, 46), outer_mouth (48, 54; upper 49-53;
 /// lower 59, 58, 57, 56, 55), inner_mouth (60, 64; upper 61-63; lower 67, 66, 65).
-/// Eye corners for alignment: 36, 45. mean_face: ICT-FaceKit's generic neutral
-/// (core/mean_face.hpp); pose_points 27-30, 36, 39, 42, 45, 0, 1, 15, 16. Allocates (it builds the vectors); throws only
+/// Eye corners for alignment: 36, 45. stable_points: the nose bridge 27-30 and the eye corners
+/// 36, 39, 42, 45. mean_face: ICT-FaceKit's generic neutral (core/mean_face.hpp); pose_points
+/// the stable points and 0, 1, 15, 16. Allocates (it builds the vectors); throws only
 /// std::bad_alloc.
 inline Layout ibug68() {
   using detail::index_range;
@@ -393,7 +408,9 @@ inline Layout ibug68() {
   // against the eyes by far more than the bridge alone shows, and no expression moves them. The
   // nose base is left out: a smile lifts it, and a fit to it took the smile for a nod
   // (docs/results.md section 6, "Head pose").
-  l.pose_points = {27, 28, 29, 30, 36, 39, 42, 45, 0, 1, 15, 16};
+  l.stable_points = {27, 28, 29, 30, 36, 39, 42, 45};
+  l.pose_points = l.stable_points;
+  l.pose_points.insert(l.pose_points.end(), {0, 1, 15, 16});
   return l;
 }
 

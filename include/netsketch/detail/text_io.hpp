@@ -12,6 +12,7 @@
 #include <istream>
 #include <limits>
 #include <netsketch/config.hpp>
+#include <netsketch/detail/number_text.hpp>
 #include <netsketch/errors.hpp>
 #include <ostream>
 #include <stdexcept>
@@ -223,13 +224,6 @@ inline std::string shown(std::string_view token) {
   return "'" + std::string(token) + "'";
 }
 
-/// Appends the shortest text that reads back as exactly `value` (std::to_chars), locale-free.
-template <typename T>
-void append_number(std::string& out, T value) {
-  char buf[64];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof(buf), value);
-  out.append(buf, r.ptr);
-}
 
 /// "(x, y)" in the shortest text of each number, for messages.
 inline std::string number_pair_text(double x, double y) {

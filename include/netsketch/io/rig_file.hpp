@@ -309,8 +309,12 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
                                                      "distinct eye targets");
   bool stable = false;
   std::size_t n = 0;
-  if (!r.flag(stable, "database alignment") || !r.count(n, "database stable points", rig_max_items, 4))
-    return false;
+  start = r.offset();
+  if (!r.flag(stable, "database alignment")) return false;
+  if (!stable)  // the pipeline's own rule (TransferContext), which would throw
+    return r.fail_at(start, "database alignment: expected 1 (stable points, as the pipeline aligns "
+                            "its frames), got 0 (the neutral's transform)");
+  if (!r.count(n, "database stable points", rig_max_items, 4)) return false;
   std::vector<int> stable_points(n);
   start = r.offset();
   for (int& p : stable_points) {
@@ -321,15 +325,13 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
                                            std::to_string(points) + "), got " + std::to_string(q));
     p = q;
   }
-  if (stable) {  // the database's own check (at least 2 distinct points), which would throw
-    std::vector<int> distinct = stable_points;
-    std::sort(distinct.begin(), distinct.end());
-    if (std::unique(distinct.begin(), distinct.end()) - distinct.begin() < 2)
-      return r.fail_at(start, "database stable points: expected at least 2 distinct points");
-  }
-  out = ExampleDatabase<double>(ibug68(), f,
-                                stable ? ExpressionAlignment::stable_points : ExpressionAlignment::neutral_transform,
-                                stable_points);
+  // The pipeline's own rule (TransferContext), which would throw: the frames are aligned on the
+  // layout's stable points, so the pairs must be too.
+  if (stable_points != ibug68().stable_points)
+    return r.fail_at(start, "database stable points: expected iBUG 68's " +
+                                std::to_string(ibug68().stable_points.size()) +
+                                " (nose bridge and eye corners, as the pipeline aligns its frames)");
+  out = ExampleDatabase<double>(ibug68(), f, ExpressionAlignment::stable_points, stable_points);
   start = r.offset();
   if (!r.count(n, "database pair count", rig_max_items, 2 * 4 + 2 * (4 + 16 * std::size_t(points)) + 7 * 8))
     return false;

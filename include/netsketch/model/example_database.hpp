@@ -38,10 +38,6 @@ enum class ExpressionAlignment {
   stable_points,
 };
 
-/// The points of iBUG 68 that move least with expression: nose bridge (27-30) and the four eye
-/// corners (36, 39, 42, 45).
-inline std::vector<int> ibug68_stable_points() { return {27, 28, 29, 30, 36, 39, 42, 45}; }
-
 /// The example pairs of the models, from faces in their photos' pixel frames.
 ///
 /// add() normalises each pair into the canonical 300 x 300 frame with its NEUTRAL face's
@@ -59,9 +55,13 @@ class ExampleDatabase {
   using Scalar = Scalar_;
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
 
+  /// With the layout's own stable points (Layout::stable_points).
   explicit ExampleDatabase(Layout layout = ibug68(), CanonicalFrame frame = {},
-                           ExpressionAlignment alignment = ExpressionAlignment::neutral_transform,
-                           std::vector<int> stable_points = ibug68_stable_points())
+                           ExpressionAlignment alignment = ExpressionAlignment::neutral_transform)
+      : ExampleDatabase(layout, std::move(frame), alignment, layout.stable_points) {}
+
+  ExampleDatabase(Layout layout, CanonicalFrame frame, ExpressionAlignment alignment,
+                  std::vector<int> stable_points)
       : layout_(std::move(layout)), frame_(std::move(frame)), alignment_(alignment),
         stable_(std::move(stable_points)) {
     check_layout(layout_);

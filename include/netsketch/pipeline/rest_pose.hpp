@@ -8,9 +8,9 @@
 #include <netsketch/config.hpp>
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
-#include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/frame_plausibility.hpp>
 
@@ -66,7 +66,7 @@ class RestPose {
     reference_ = plausibility.median_shape().template cast<double>();
     weights_.setZero(reference_.cols());
     if (reference_.cols() == 68)
-      for (int p : ibug68_stable_points()) weights_(p) = 1;
+      for (int p : ibug68().stable_points) weights_(p) = 1;
     std::vector<FaceMeasures> all;
     for (const Face& f : sample)
       if (const FaceMeasures m = measure(f); m.finite()) all.push_back(m);

@@ -9,7 +9,7 @@
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/detail/report.hpp>
-#include <netsketch/detail/text_io.hpp>
+#include <netsketch/detail/number_text.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
 #include <string>

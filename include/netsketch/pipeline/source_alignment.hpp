@@ -10,7 +10,6 @@
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
-#include <netsketch/model/example_database.hpp>
 #include <netsketch/status.hpp>
 
 #include <Eigen/Core>
@@ -42,9 +41,7 @@ class SourceAlignment {
   /// HeadPoseFit::rotation_3d with a layout that has no mean_face.
   template <typename D>
   SourceAlignment(const Eigen::MatrixBase<D>& neutral_pixels, const Layout& layout = ibug68(),
-                  HeadPoseFit fit = HeadPoseFit::rotation_3d,
-                  const std::vector<int>& stable_points = ibug68_stable_points(),
-                  const CanonicalFrame& frame = {})
+                  HeadPoseFit fit = HeadPoseFit::rotation_3d, const CanonicalFrame& frame = {})
       : neutral_(neutral_pixels.template cast<Scalar>()), frame_(frame), fit_(fit) {
     check_shape("source neutral", neutral_pixels, layout.point_count);
     if (fit != HeadPoseFit::similarity && fit != HeadPoseFit::rotation_3d)
@@ -52,11 +49,15 @@ class SourceAlignment {
                                          std::to_string(static_cast<int>(fit)),
                                      Status::invalid_parameter);
     canonical_ = canonical_transform(neutral_, layout, frame);
-    weights_ = point_weights(layout, "stable_points", stable_points);
+    check_layout(layout);  // its stable points among the rest: in range, distinct
+    if (layout.stable_points.size() < 2)
+      detail::raise_invalid_argument("layout '" + layout.name + "': stable_points: expected at least 2 points to align " +
+                                         "frames on, got " + std::to_string(layout.stable_points.size()),
+                                     Status::invalid_parameter);
+    weights_ = point_weights(layout, "stable_points", layout.stable_points);
     neutral_canonical_.resize(2, neutral_.cols());
     (void)canonical_.apply(neutral_, neutral_canonical_);
     if (fit_ == HeadPoseFit::rotation_3d) {
-      check_layout(layout);
       if (layout.mean_face.empty())
         detail::raise_invalid_argument("head pose 'rotation_3d': layout '" + layout.name +
                                            "' has no mean_face (use HeadPoseFit::similarity)",

@@ -269,6 +269,21 @@ struct TransferContext {
     if (!db || db->size() == 0)
       detail::raise_invalid_argument("database: expected example pairs, got none",
                                      Status::degenerate_input);
+    // Every tracked frame is aligned on the stable points (SourceAlignment); pairs aligned only
+    // by their neutral's transform keep the head motion between their two photos, which the
+    // levels would then take for expression and put on the target.
+    if (db->alignment() != ExpressionAlignment::stable_points)
+      detail::raise_invalid_argument(
+          "database: expected pairs aligned with ExpressionAlignment::stable_points, as the pipeline "
+          "aligns the tracked frames (read_example_database does so), got "
+          "ExpressionAlignment::neutral_transform",
+          Status::invalid_parameter);
+    if (db->stable_points() != db->layout().stable_points)
+      detail::raise_invalid_argument(
+          "database: expected pairs aligned on the layout's stable points, as the pipeline aligns "
+          "the tracked frames, got " + std::to_string(db->stable_points().size()) +
+              " other points (ExampleDatabase's stable_points argument)",
+          Status::invalid_parameter);
     return *db;
   }
   static void check_head_motion_bounds(const HeadMotionBounds& b) {
