@@ -1,6 +1,8 @@
 function(netsketch_example name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE netsketch::netsketch)
+  # The option parser and face drawing the tools share (tools/common/).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   target_compile_definitions(${name} PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
   netsketch_warnings(${name})
 endfunction()

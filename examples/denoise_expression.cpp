@@ -10,8 +10,8 @@
 //
 // --k N: 1 to the pairs of the database (the target left out); --lambda L in [0, 1e6] (both
 // auto: cross-validated); --seed 0 to 2^64-1.
-#include "face_drawing.hpp"
-#include "options.hpp"
+#include "common/face_drawing.hpp"
+#include "common/options.hpp"
 
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/io/example_pairs.hpp>

@@ -12,7 +12,7 @@
 //
 // --track: a track of DIR/tracks/ (default pexels_woman); --sketch: a London face (default 001);
 // --frames: how many frames are drawn, evenly over the track (1 to 50, default 4).
-#include "options.hpp"
+#include "common/options.hpp"
 
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/io/example_database_sources.hpp>

@@ -1,5 +1,10 @@
-# Command-line tools. netsketch-animate first: the longest compile starts first (Ninja starts
-# ready steps in the order they are defined; docs/ci.md).
+# Command-line tools. What they share (option parsing, atomic files, plots, drawings, UDP, the
+# database and rig options) is in common/, included as "common/NAME.hpp" by every tool here and in
+# live/ and track/, and by the examples.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+
+# netsketch-animate first: the longest compile starts first (Ninja starts ready steps in the
+# order they are defined; docs/ci.md).
 # netsketch-animate: the main job (a sketch animated by a tracked performance).
 add_executable(netsketch-animate animate/main.cpp)
 target_link_libraries(netsketch-animate PRIVATE netsketch::netsketch Threads::Threads)

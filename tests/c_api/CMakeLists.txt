@@ -5,14 +5,19 @@
 #                  netsketch-animate's landmarks.csv for the same inputs, to float rounding, on
 #                  the rig built from the files and on the one netsketch-bake writes
 enable_language(C)
-add_executable(netsketch_c_program c_program.c counting_malloc.c)
-target_link_libraries(netsketch_c_program PRIVATE netsketch::c)
-set_target_properties(netsketch_c_program PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(netsketch_c_program PRIVATE -Wall -Wextra -Wpedantic
-                                                     $<$<BOOL:${NETSKETCH_WERROR}>:-Werror>)
-  target_link_libraries(netsketch_c_program PRIVATE m)
-endif()
+# netsketch_c_test_program(NAME SOURCE...): a plain C99 program on the C library, with our
+# warnings and the shared helpers (track_text.h); tests/readme's C snippet uses it too.
+function(netsketch_c_test_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE netsketch::c)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/c_api)
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${NETSKETCH_WERROR}>:-Werror>)
+    target_link_libraries(${name} PRIVATE m)
+  endif()
+endfunction()
+netsketch_c_test_program(netsketch_c_program c_program.c counting_malloc.c)
 # A tree built under a sanitizer (scripts/test.sh --sanitize-all): its runtime owns malloc, so the
 # C program does not count allocations there (and says so); the no-malloc test covers them.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "-fsanitize")

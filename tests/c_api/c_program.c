@@ -14,6 +14,8 @@
  *   c_program DATA_DIR TRACK_FILE */
 #include <netsketch.h>
 
+#include "track_text.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,41 +34,6 @@ static void check(int ok, const char* what) {
     fprintf(stderr, "c_program: FAILED: %s\n", what);
     ++failures;
   }
-}
-
-/* The track: "frame x0 y0 ... x67 y67" per line (docs/data.md). Returns the frame count. */
-static long read_track(const char* path, float* frames) {
-  FILE* f = fopen(path, "r");
-  if (!f) {
-    fprintf(stderr, "c_program: %s: cannot open\n", path);
-    exit(2);
-  }
-  char line[8192];
-  long count = 0;
-  while (fgets(line, sizeof line, f) && count < MAX_FRAMES) {
-    char* p = line;
-    strtol(p, &p, 10); /* the frame number */
-    for (int i = 0; i < 2 * LANDMARKS; ++i) {
-      char* end = p;
-      frames[count * 2 * LANDMARKS + i] = (float)strtod(p, &end);
-      if (end == p) {
-        fprintf(stderr, "c_program: %s:%ld: expected 136 coordinates\n", path, count + 1);
-        exit(2);
-      }
-      p = end;
-    }
-    ++count;
-  }
-  fclose(f);
-  return count;
-}
-
-/* The mouth opening: the inner lips' gap (points 62 and 66) over the eye corners' distance (36,
- * 45), so it does not depend on the face's size in the image. */
-static double mouth_opening(const float* xy) {
-  const double gap = hypot(xy[2 * 66] - xy[2 * 62], xy[2 * 66 + 1] - xy[2 * 62 + 1]);
-  const double eyes = hypot(xy[2 * 45] - xy[2 * 36], xy[2 * 45 + 1] - xy[2 * 36 + 1]);
-  return gap / eyes;
 }
 
 static double correlation(const double* a, const double* b, long n) {
@@ -170,7 +137,7 @@ int main(int argc, char** argv) {
   }
   const char* data = argv[1];
   static float frames[MAX_FRAMES * 2 * LANDMARKS];
-  const long frame_count = read_track(argv[2], frames);
+  const long frame_count = read_track_text("c_program", argv[2], frames, MAX_FRAMES);
   /* Printed now: stdout's buffer is allocated at its first use, never inside a counted stretch. */
   printf("c_program: %s: %ld frames\n", argv[2], frame_count);
   char message[512], london[1024], ict[1024], sketch[1024], pts[1024], missing[1024];

@@ -2,13 +2,13 @@
 // neutral feature points) animated by a real performance track through the three levels of the
 // hierarchy (METHOD.md, section 5), written as SVG frames a person can look at. Several tracks
 // or sketches make a batch: every track x sketch is a job, and the jobs run on all cores.
-#include "../../examples/options.hpp"
-#include "../eval/common.hpp"
-#include "../plot.hpp"
+#include "common/options.hpp"
+#include "common/model_options.hpp"
+#include "common/plot.hpp"
 #include "frame_choice.hpp"
 #include "measures.hpp"
 #include "outputs.hpp"
-#include "rig_options.hpp"
+#include "common/rig_options.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/example_pairs.hpp>

@@ -4,9 +4,9 @@
 /// under a temporary name and renamed when complete, so that no file looks complete that is not.
 #pragma once
 
-#include "../../examples/face_drawing.hpp"
-#include "../atomic_file.hpp"
-#include "../sketch_drawing.hpp"
+#include "common/face_drawing.hpp"
+#include "common/atomic_file.hpp"
+#include "common/sketch_drawing.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/sketch_io.hpp>

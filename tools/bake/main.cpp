@@ -3,7 +3,7 @@
 // the database's files, level 2's cross-validation of K and lambda per component) is done here
 // once; netsketch-animate --rig, the C API's netsketch_rig_load and any engine then build the rig
 // from the file in milliseconds, with no database files.
-#include "../animate/rig_options.hpp"
+#include "common/rig_options.hpp"
 
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>

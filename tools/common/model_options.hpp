@@ -3,7 +3,7 @@
 /// sources, the targets, the deformation policies by name, and a parallel loop over targets.
 #pragma once
 
-#include "../../examples/options.hpp"
+#include "options.hpp"
 
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/deformation/parabola_offset.hpp>

@@ -4,8 +4,8 @@
 /// netsketch-animate does with the same ones.
 #pragma once
 
-#include "../../examples/options.hpp"
-#include "../eval/common.hpp"
+#include "options.hpp"
+#include "model_options.hpp"
 
 #include <netsketch/io/example_pairs.hpp>
 #include <netsketch/model/example_database.hpp>

@@ -3,8 +3,8 @@
 /// small database, in the spirit of the paper's 6.1.2: does the reconstruction keep it?
 #pragma once
 
-#include "../../examples/face_drawing.hpp"
-#include "common.hpp"
+#include "common/face_drawing.hpp"
+#include "common/model_options.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/svg.hpp>

@@ -3,8 +3,8 @@
 /// (the paper's Fig. 5), on targets that are never in their own database.
 #pragma once
 
-#include "../plot.hpp"
-#include "common.hpp"
+#include "common/plot.hpp"
+#include "common/model_options.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/model/active_shape_model.hpp>

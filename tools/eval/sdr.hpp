@@ -4,7 +4,7 @@
 /// Table 2 and Fig. 12).
 #pragma once
 
-#include "../plot.hpp"
+#include "common/plot.hpp"
 #include "transfer_figure.hpp"
 
 namespace eval {

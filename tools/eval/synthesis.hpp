@@ -3,9 +3,9 @@
 /// target from its neutral face alone, against the target's real expression (the paper's Fig. 9).
 #pragma once
 
-#include "../../examples/face_drawing.hpp"
-#include "../plot.hpp"
-#include "common.hpp"
+#include "common/face_drawing.hpp"
+#include "common/plot.hpp"
+#include "common/model_options.hpp"
 
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/svg.hpp>

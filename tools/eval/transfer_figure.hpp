@@ -4,14 +4,14 @@
 /// spline from the target's neutral feature points to the method's result.
 #pragma once
 
-#include "../sketch_drawing.hpp"
+#include "common/sketch_drawing.hpp"
 #include "transfer.hpp"
 
 #include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/svg.hpp>
 
-#include "../../examples/face_drawing.hpp"
+#include "common/face_drawing.hpp"
 
 namespace eval {
 

@@ -5,13 +5,13 @@
 //
 // Built on the C interface (netsketch.h, libnetsketch_c): what a plugin uses is what this runs,
 // and the animation is compiled once, in the library.
-#include "../../examples/options.hpp"
+#include "common/options.hpp"
 #include "frame_slot.hpp"
 #include "page.hpp"
 #include "records.hpp"
 #include "replay.hpp"
-#include "../stop_signal.hpp"
-#include "../udp.hpp"
+#include "common/stop_signal.hpp"
+#include "common/udp.hpp"
 
 #include <netsketch.h>
 #include <netsketch/io/openface_csv.hpp>

@@ -8,7 +8,7 @@
 /// and DONE are written, so a run that died never looks complete.
 #pragma once
 
-#include "../atomic_file.hpp"
+#include "common/atomic_file.hpp"
 #include "frame_slot.hpp"
 
 #include <netsketch/io/csv.hpp>

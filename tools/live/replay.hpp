@@ -4,7 +4,7 @@
 /// it (through the socket, the decoder and the iBUG 68 mapping).
 #pragma once
 
-#include "../udp.hpp"
+#include "common/udp.hpp"
 
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>

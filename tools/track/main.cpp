@@ -13,9 +13,9 @@
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
 
-#include "../atomic_file.hpp"
-#include "../stop_signal.hpp"
-#include "../udp.hpp"
+#include "common/atomic_file.hpp"
+#include "common/stop_signal.hpp"
+#include "common/udp.hpp"
 #include "face_tracker.hpp"
 
 #include <opencv2/core.hpp>
