@@ -93,8 +93,9 @@ report() {
   echo "test.sh: $(basename "$tree"): steps: $(tr '\n' ' ' < "$tree/step-times.txt")"
   if [ -f "$tree/.ninja_log" ]; then
     echo "test.sh: $(basename "$tree"): slowest build steps (wall seconds, with $jobs jobs; .ninja_log):"
-    awk -F'\t' 'NR > 1 { printf "%8.1f  %s\n", ($2 - $1) / 1000, $4 }' "$tree/.ninja_log" |
-      sort -rn | head -n 12
+    # The log keeps every build's entries: the last one per output is this build's.
+    awk -F'\t' 'NR > 1 { took[$4] = ($2 - $1) / 1000 } END { for (o in took) printf "%8.1f  %s\n", took[o], o }' \
+      "$tree/.ninja_log" | sort -rn | head -n 12
   fi
   local cost="$tree/Testing/Temporary/CTestCostData.txt"
   if [ -f "$cost" ]; then

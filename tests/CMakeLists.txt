@@ -66,11 +66,12 @@ endif()
 foreach(t ${netsketch_test_targets})
   target_compile_options(${t} PRIVATE -UNDEBUG $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O2>)
 endforeach()
-# The no-allocation cases at -O1: what allocates does not depend on the optimisation level (a
-# higher one may only elide a new/delete pair, never add one), so -O1 checks at least what -O2
-# would, for about a quarter less compile time on the suite's largest optimised unit (docs/ci.md).
+# The no-allocation cases at -O0: what allocates does not depend on the optimisation level (a
+# higher one may only elide a new/delete pair, never add one), so -O0 checks at least what -O2
+# would, for about 0.8 of -O1's compile time on build/'s largest unit; the cases then run in
+# about 4 s instead of 0.5 (docs/ci.md).
 if(TARGET netsketch_no_malloc)
-  target_compile_options(netsketch_no_malloc PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O1>)
+  target_compile_options(netsketch_no_malloc PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O0>)
 endif()
 
 # Precompiled headers: Eigen and doctest are parsed once per target, not once per file (about 3.5 s
@@ -127,8 +128,9 @@ if(NETSKETCH_UNITY_TESTS)
   # sketch, SVG and track readers.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp core/head_pose.cpp
-                        pipeline/source_alignment.cpp)
-  netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp)
+                        pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
+  netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
+                        core/knn.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
@@ -145,7 +147,7 @@ if(NETSKETCH_UNITY_TESTS)
                         tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp
-                        io/ict.cpp io/openseeface.cpp io/osc.cpp io/pts.cpp io/mediapipe.cpp)
+                        io/ict.cpp io/openseeface.cpp io/osc.cpp io/vmc.cpp io/pts.cpp io/mediapipe.cpp)
   netsketch_unity_group(io_sketch geometry io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp
                         io/track.cpp io/utf8.cpp io/openface_csv.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and
@@ -174,9 +176,21 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
     set_tests_properties(consumer_${mode} PROPERTIES LABELS packaging)
   endforeach()
 
-    # The repository's data/ against the reference copy it was taken from (skipped without it).
+  # The repository's data/ against the reference copy it was taken from (skipped without it).
   add_test(NAME data_matches_reference
     COMMAND ${CMAKE_COMMAND} -DDATA=${NETSKETCH_DATA_DIR} -DREFERENCE=${NETSKETCH_REFERENCE_DATA_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/data/check_reference.cmake)
   set_tests_properties(data_matches_reference PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+  # The layers include one way (core -> deformation -> model -> pipeline -> io): the real headers
+  # pass, and copies with a wrong-way include added on purpose fail, naming file and line.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME layering
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --self-test
+              ${PROJECT_SOURCE_DIR}/include)
+  else()
+    message(STATUS "netsketch: python3 not found: the layering test is left out (Debian: python3, "
+                   "which scripts/install-deps.sh installs)")
+  endif()
 endif()

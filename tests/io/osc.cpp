@@ -1,23 +1,16 @@
-// Tests for io/osc.hpp and io/vmc.hpp against the OSC 1.0 specification's own examples (its
+// Tests for io/osc.hpp against the OSC 1.0 specification's own examples (its
 // "Examples Supporting the OpenSoundControl 1.0 Spec", byte for byte), bundles laid out by hand
 // from the specification's grammar, and every refusal leaving the bytes written before intact.
+#include "io/osc_bytes.hpp"
+
 #include <doctest/doctest.h>
 
 #include <netsketch/io/osc.hpp>
-#include <netsketch/io/vmc.hpp>
 
 #include <cstdint>
 #include <limits>
 #include <string_view>
 #include <vector>
-
-namespace {
-
-std::vector<unsigned char> bytes_of(const netsketch::OscWriter& w) {
-  return std::vector<unsigned char>(w.data(), w.data() + w.size());
-}
-
-}  // namespace
 
 TEST_CASE("osc: the specification's OSC-string and message examples, byte for byte") {
   unsigned char buffer[128];
@@ -27,7 +20,7 @@ TEST_CASE("osc: the specification's OSC-string and message examples, byte for by
       0x2f, 0x6f, 0x73, 0x63, 0x69, 0x6c, 0x6c, 0x61, 0x74, 0x6f, 0x72, 0x2f, 0x34, 0x2f, 0x66, 0x72,
       0x65, 0x71, 0x75, 0x65, 0x6e, 0x63, 0x79, 0x00, 0x2c, 0x66, 0x00, 0x00, 0x43, 0xdc, 0x00, 0x00};
   CHECK(w.complete());
-  CHECK(bytes_of(w) == frequency);
+  CHECK(netsketch_test::osc_bytes(w) == frequency);
 
   w.clear();
   w.message("/foo", std::int32_t(1000), std::int32_t(-1), "hello", 1.234f, 5.678f);
@@ -35,7 +28,7 @@ TEST_CASE("osc: the specification's OSC-string and message examples, byte for by
       0x2f, 0x66, 0x6f, 0x6f, 0x00, 0x00, 0x00, 0x00, 0x2c, 0x69, 0x69, 0x73, 0x66, 0x66, 0x00, 0x00,
       0x00, 0x00, 0x03, 0xe8, 0xff, 0xff, 0xff, 0xff, 0x68, 0x65, 0x6c, 0x6c, 0x6f, 0x00, 0x00, 0x00,
       0x3f, 0x9d, 0xf3, 0xb6, 0x40, 0xb5, 0xb2, 0x2d};
-  CHECK(bytes_of(w) == foo);
+  CHECK(netsketch_test::osc_bytes(w) == foo);
 
   // "OSC" takes 4 bytes, "data" 8 (a NUL always follows).
   w.clear();
@@ -43,7 +36,7 @@ TEST_CASE("osc: the specification's OSC-string and message examples, byte for by
   CHECK(w.size() == 8 + 4);  // "/OSC" + NUL + 3 pad, "," + 3 pad
   w.clear();
   w.message("/s", "data");
-  CHECK(bytes_of(w) == std::vector<unsigned char>{'/', 's', 0, 0, ',', 's', 0, 0, 'd', 'a', 't', 'a', 0, 0, 0, 0});
+  CHECK(netsketch_test::osc_bytes(w) == std::vector<unsigned char>{'/', 's', 0, 0, ',', 's', 0, 0, 'd', 'a', 't', 'a', 0, 0, 0, 0});
 }
 
 TEST_CASE("osc: bundles: #bundle, the time tag, size-prefixed elements, nesting") {
@@ -62,7 +55,7 @@ TEST_CASE("osc: bundles: #bundle, the time tag, size-prefixed elements, nesting"
       0, 0, 0, 28,                                                  // element 2: a bundle
       '#', 'b', 'u', 'n', 'd', 'l', 'e', 0, 0, 0, 0, 0, 0, 0, 0, 1,  // "immediately"
       0, 0, 0, 8, '/', 'b', 0, 0, ',', 0, 0, 0};
-  CHECK(bytes_of(w) == expected);
+  CHECK(netsketch_test::osc_bytes(w) == expected);
   w.clear();
   w.begin_bundle();
   CHECK_FALSE(w.complete());  // open
@@ -94,36 +87,4 @@ TEST_CASE("osc: refusals leave what was written before") {
   tiny.begin_bundle();
   CHECK(tiny.status() == netsketch::Status::overflow);
   CHECK(tiny.size() == 0);
-}
-
-TEST_CASE("vmc: one bundle of Blend/Val per shape, then Blend/Apply") {
-  unsigned char buffer[512];
-  netsketch::OscWriter w(buffer, sizeof buffer);
-  const std::string_view names[] = {"A"};
-  const float values[] = {1.0f};
-  REQUIRE(netsketch::write_vmc_blendshapes(w, names, values, 1) == netsketch::Status::ok);
-  std::vector<unsigned char> expected{'#', 'b', 'u', 'n', 'd', 'l', 'e', 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 32};
-  for (char c : std::string_view("/VMC/Ext/Blend/Val")) expected.push_back(static_cast<unsigned char>(c));
-  expected.insert(expected.end(), {0, 0, ',', 's', 'f', 0, 'A', 0, 0, 0, 0x3f, 0x80, 0, 0, 0, 0, 0, 28});
-  for (char c : std::string_view("/VMC/Ext/Blend/Apply")) expected.push_back(static_cast<unsigned char>(c));
-  expected.insert(expected.end(), {0, 0, 0, 0, ',', 0, 0, 0});
-  CHECK(bytes_of(w) == expected);
-
-  const std::string_view two[] = {"jawOpen", "browInnerUp"};
-  const float nan[] = {0.5f, std::numeric_limits<float>::quiet_NaN()};
-  w.clear();
-  CHECK(netsketch::write_vmc_blendshapes(w, two, nan, 2) == netsketch::Status::invalid_parameter);
-  CHECK(w.size() == 0);
-  // The size it takes, exactly: a buffer of that size holds it, one byte less refuses it whole.
-  CHECK(netsketch::vmc_blendshapes_size(names, 1) == expected.size());
-  const float fine[] = {0.5f, 0.25f};
-  const std::size_t need = netsketch::vmc_blendshapes_size(two, 2);
-  std::vector<unsigned char> exact(need);
-  netsketch::OscWriter fits(exact.data(), exact.size());
-  CHECK(netsketch::write_vmc_blendshapes(fits, two, fine, 2) == netsketch::Status::ok);
-  CHECK(fits.size() == need);
-  netsketch::OscWriter full(exact.data(), need - 1);
-  CHECK(netsketch::write_vmc_blendshapes(full, two, fine, 2) == netsketch::Status::overflow);
-  CHECK(full.size() == 0);
-  CHECK(full.status() == netsketch::Status::ok);  // nothing was tried: the writer is still usable
 }
