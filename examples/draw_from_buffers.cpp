@@ -20,7 +20,7 @@
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 
 #include <algorithm>
 #include <cstdio>

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <netsketch/io/sketch_io.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <sstream>
 #include <string>
 #include <vector>

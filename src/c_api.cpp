@@ -14,7 +14,7 @@
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 
 #include <cstdio>
 #include <cstring>

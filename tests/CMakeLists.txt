@@ -128,7 +128,7 @@ if(NETSKETCH_UNITY_TESTS)
   # sketch, SVG and track readers.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp core/head_pose.cpp
-                        pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
+                        core/sketch.cpp pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
                         core/knn.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
@@ -143,7 +143,7 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(pipeline solvers pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/live_transfer.cpp pipeline/performer.cpp
                         pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
-                        pipeline/sketch.cpp pipeline/face_parameters.cpp tools/frame_choice.cpp
+                        pipeline/face_parameters.cpp tools/frame_choice.cpp
                         tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp

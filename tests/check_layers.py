@@ -104,14 +104,14 @@ def problems(root):
 
 def self_test(root):
     """A copy with one wrong-way include per rule must fail, naming the file and line."""
-    cases = [("core/shape.hpp", "#include <netsketch/pipeline/sketch.hpp>", "core includes pipeline"),
+    cases = [("core/shape.hpp", "#include <netsketch/pipeline/performer.hpp>", "core includes pipeline"),
              ("model/net.hpp", "#include <netsketch/io/pts.hpp>", "model includes io"),
              ("netsketch.hpp", "#include <netsketch/io/track.hpp>", "umbrella includes io"),
              ("detail/report.hpp", "#include <netsketch/model/net.hpp>", "detail/ includes model"),
              ("core/layout.hpp", "#include <fstream>", "core opens files"),
              ("model/net.hpp", "#include <filesystem>", "model opens files"),
-             ("pipeline/sketch.hpp", "#include <netsketch/detail/text_io.hpp>", "which opens files"),
-             ("core/shape.hpp", "#include \"netsketch/pipeline/sketch.hpp\"", "core includes pipeline"),
+             ("pipeline/performer.hpp", "#include <netsketch/detail/text_io.hpp>", "which opens files"),
+             ("core/shape.hpp", "#include \"netsketch/pipeline/performer.hpp\"", "core includes pipeline"),
              ("core/shape.hpp", "#include \"../io/pts.hpp\"", "a relative include"),
              ("core/shape.hpp", "#include <netsketch/core/no_such.hpp>", "not a header of a known layer")]
     failures = []

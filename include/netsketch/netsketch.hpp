@@ -14,6 +14,7 @@
 #include <netsketch/core/shape.hpp>
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/core/simplex_qp.hpp>
+#include <netsketch/core/sketch.hpp>
 
 #include <netsketch/deformation/concepts.hpp>
 #include <netsketch/deformation/offset.hpp>
@@ -47,7 +48,6 @@
 #include <netsketch/pipeline/performer.hpp>
 #include <netsketch/pipeline/render_level.hpp>
 #include <netsketch/pipeline/rest_pose.hpp>
-#include <netsketch/pipeline/sketch.hpp>
 #include <netsketch/pipeline/source_alignment.hpp>
 #include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/structure_level.hpp>

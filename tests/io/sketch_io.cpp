@@ -14,7 +14,7 @@
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/tem.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <sstream>
 #include <string>
 #include <vector>

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "model/london_smiles.hpp"
+#include "model/reconstruct_contract.hpp"
 #include "test_errors.hpp"
 
 namespace {
@@ -336,19 +337,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: outputs into Maps and blocks, and 
   std::mt19937 rng(7);
   const MatrixXd E = spectral_examples(rng, 20, 12, 6);
   ActiveShapeModel<S> model(E);
-  const AsmPoints<S> s = as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5)));
-  AsmPoints<S> expected(2, 10);
-  REQUIRE(model.reconstruct(s, expected) == Status::ok);
-  S buffer[20];
-  REQUIRE(model.reconstruct(s, netsketch::map_interleaved(buffer, 10)) == Status::ok);
-  CHECK(netsketch::map_interleaved(buffer, 10) == expected);
-  Eigen::Matrix<S, 4, 12> big = Eigen::Matrix<S, 4, 12>::Constant(-1);
-  REQUIRE(model.reconstruct(s, big.block(1, 2, 2, 10)) == Status::ok);
-  CHECK(big.block(1, 2, 2, 10) == expected);
-  CHECK(big.row(3) == Eigen::Matrix<S, 1, 12>::Constant(-1));
-  AsmPoints<S> in_place = s;
-  REQUIRE(model.reconstruct(in_place, in_place) == Status::ok);
-  CHECK(in_place == expected);
+  netsketch_test::check_output_forms(model, as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5))));
 }
 
 TEST_CASE("model/active_shape_model: invalid examples and settings are rejected, naming them") {
@@ -396,8 +385,7 @@ TEST_CASE("model/active_shape_model: invalid examples and settings are rejected,
 TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the coefficients "
                    "untouched", S, float, double) {
   ActiveShapeModel<S> empty;
-  AsmPoints<S> out = AsmPoints<S>::Constant(2, 10, 9);
-  CHECK(empty.reconstruct(out, out) == Status::not_initialized);
+  netsketch_test::check_not_initialized(empty, AsmPoints<S>(AsmPoints<S>::Zero(2, 10)));
 
   std::mt19937 rng(8);
   const MatrixXd E = spectral_examples(rng, 20, 12, 6);
@@ -406,15 +394,9 @@ TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the
   const AsmPoints<S> good = as_shape<S>(VectorXd(E.col(1)));
   REQUIRE(model.reconstruct(good, scratch) == Status::ok);
   const auto coefficients = model.coefficients();
-  AsmPoints<S> nan = good;
-  nan(0, 3) = std::numeric_limits<S>::quiet_NaN();
-  CHECK(model.reconstruct(nan, out) == Status::non_finite_input);
-  CHECK(model.reconstruct(good.leftCols(9), out) == Status::size_mismatch);
-  AsmPoints<S> small(2, 9);
-  CHECK(model.reconstruct(good, small) == Status::size_mismatch);
-  Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, 10);
-  CHECK(model.reconstruct(three, out) == Status::size_mismatch);
-  CHECK(model.reconstruct(good, three) == Status::size_mismatch);
+  netsketch_test::check_bad_frames_change_nothing(model, good);
+  CHECK(model.coefficients() == coefficients);
+  AsmPoints<S> out = AsmPoints<S>::Constant(2, 10, 9);
   // Unclamped, finite input so large along mode 0 that the projection overflows.
   VectorXd u = model.modes().col(0).template cast<double>();
   u /= u.cwiseAbs().maxCoeff();
@@ -426,7 +408,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the
   CHECK(model.coefficients() == coefficients);
 }
 
-TEST_CASE_TEMPLATE("model/active_shape_model: identical real faces keep no mode (review)", S, float,
+TEST_CASE_TEMPLATE("model/active_shape_model: identical real faces keep no mode", S, float,
                    double) {
   // A real face at ~150 px, five times: the centred examples are rounding (~1e-14), not 0, and
   // the rule relative to lambda_max alone kept that noise as a mode (mode_count() == 1, variance

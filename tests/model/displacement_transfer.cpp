@@ -13,6 +13,7 @@
 #include <string>
 
 #include "model/london_smiles.hpp"
+#include "model/reconstruct_contract.hpp"
 #include "test_errors.hpp"
 
 namespace {
@@ -79,18 +80,7 @@ TEST_CASE_TEMPLATE("model/displacement_transfer: outputs into Maps and blocks, a
   const BlanzPoints<S> tn = BlanzPoints<S>::Random(2, 10) * S(100), sn = BlanzPoints<S>::Random(2, 10) * S(100);
   const BlanzPoints<S> se = sn + BlanzPoints<S>::Constant(2, 10, S(2));
   const DisplacementTransfer<S> blanz(tn, sn);
-  BlanzPoints<S> expected(2, 10);
-  REQUIRE(blanz.reconstruct(se, expected) == Status::ok);
-  S buffer[20];
-  REQUIRE(blanz.reconstruct(se, netsketch::map_interleaved(buffer, 10)) == Status::ok);
-  CHECK(netsketch::map_interleaved(buffer, 10) == expected);
-  Eigen::Matrix<S, 4, 12> big = Eigen::Matrix<S, 4, 12>::Constant(-1);
-  REQUIRE(blanz.reconstruct(se, big.block(1, 2, 2, 10)) == Status::ok);
-  CHECK(big.block(1, 2, 2, 10) == expected);
-  CHECK(big.col(0) == Eigen::Matrix<S, 4, 1>::Constant(-1));
-  BlanzPoints<S> in_place = se;
-  REQUIRE(blanz.reconstruct(in_place, in_place) == Status::ok);
-  CHECK(in_place == expected);
+  netsketch_test::check_output_forms(blanz, se);
 }
 
 TEST_CASE("model/displacement_transfer: invalid neutral faces are rejected, naming them") {
@@ -120,20 +110,12 @@ TEST_CASE("model/displacement_transfer: invalid neutral faces are rejected, nami
 TEST_CASE_TEMPLATE("model/displacement_transfer: per-frame errors leave out untouched", S, float,
                    double) {
   DisplacementTransfer<S> empty;
-  BlanzPoints<S> out = BlanzPoints<S>::Constant(2, 10, 9);
-  CHECK(empty.reconstruct(out, out) == Status::not_initialized);
+  netsketch_test::check_not_initialized(empty, BlanzPoints<S>(BlanzPoints<S>::Zero(2, 10)));
 
   const BlanzPoints<S> tn = BlanzPoints<S>::Random(2, 10) * S(100), sn = BlanzPoints<S>::Random(2, 10) * S(100);
   const DisplacementTransfer<S> blanz(tn, sn);
-  BlanzPoints<S> nan = sn;
-  nan(1, 2) = std::numeric_limits<S>::infinity();
-  CHECK(blanz.reconstruct(nan, out) == Status::non_finite_input);
-  CHECK(blanz.reconstruct(sn.leftCols(9), out) == Status::size_mismatch);
-  BlanzPoints<S> small(2, 9);
-  CHECK(blanz.reconstruct(sn, small) == Status::size_mismatch);
-  Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, 10);
-  CHECK(blanz.reconstruct(three, out) == Status::size_mismatch);
-  CHECK(blanz.reconstruct(sn, three) == Status::size_mismatch);
+  netsketch_test::check_bad_frames_change_nothing(blanz, sn);
+  BlanzPoints<S> out = BlanzPoints<S>::Constant(2, 10, 9);
   // Finite, but target + displacement overflows: reported, nothing written.
   BlanzPoints<S> huge = sn;
   huge(0, 0) = std::numeric_limits<S>::max();

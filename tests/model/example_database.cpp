@@ -133,7 +133,7 @@ TEST_CASE("model/example_database: stable-point alignment removes the head motio
                   netsketch::invalid_argument);
 }
 
-TEST_CASE("model/example_database: faces with the wrong row count throw and are named (review)") {
+TEST_CASE("model/example_database: faces with the wrong row count throw and are named") {
   // check_shape counts landmarks only: a Dynamic 3 x 68 face used to reach the copy into a
   // 2-row Face and trip Eigen's size assertion (abort) instead of throwing.
   const auto& db = london_database();
@@ -151,7 +151,7 @@ TEST_CASE("model/example_database: faces with the wrong row count throw and are 
   CHECK((db.normalize(two).face - db.normalize(london("neutral", "001")).face).norm() == 0);
 }
 
-TEST_CASE("model/example_database: stable points must be at least two distinct points (review)") {
+TEST_CASE("model/example_database: stable points must be at least two distinct points") {
   // {36, 36} has two entries but is one point: it used to be accepted, and then every add()
   // failed with "cannot fit the stable points".
   const auto stable = netsketch::ExpressionAlignment::stable_points;

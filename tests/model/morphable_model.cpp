@@ -15,6 +15,7 @@
 #include <string>
 
 #include "model/london_smiles.hpp"
+#include "model/reconstruct_contract.hpp"
 #include "test_errors.hpp"
 
 namespace {
@@ -299,19 +300,7 @@ TEST_CASE_TEMPLATE("model/morphable_model: outputs into Maps and blocks, and in 
   std::mt19937 rng(7);
   const MatrixXd E = face_like(rng, 20, 6, 5.0);
   MorphableModel<S> mm(E);
-  const MmPoints<S> s = as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5)));
-  MmPoints<S> expected(2, 10);
-  REQUIRE(mm.reconstruct(s, expected) == Status::ok);
-  S buffer[20];
-  REQUIRE(mm.reconstruct(s, netsketch::map_interleaved(buffer, 10)) == Status::ok);
-  CHECK(netsketch::map_interleaved(buffer, 10) == expected);
-  Eigen::Matrix<S, 4, 12> big = Eigen::Matrix<S, 4, 12>::Constant(-1);
-  REQUIRE(mm.reconstruct(s, big.block(1, 2, 2, 10)) == Status::ok);
-  CHECK(big.block(1, 2, 2, 10) == expected);
-  CHECK(big.row(0) == Eigen::Matrix<S, 1, 12>::Constant(-1));
-  MmPoints<S> in_place = s;
-  REQUIRE(mm.reconstruct(in_place, in_place) == Status::ok);
-  CHECK(in_place == expected);
+  netsketch_test::check_output_forms(mm, as_shape<S>(VectorXd(E.col(2) + VectorXd::Constant(20, 1.5))));
 }
 
 TEST_CASE("model/morphable_model: invalid examples are rejected, naming them") {
@@ -337,8 +326,7 @@ TEST_CASE("model/morphable_model: invalid examples are rejected, naming them") {
 TEST_CASE_TEMPLATE("model/morphable_model: per-frame errors leave out and the weights untouched", S,
                    float, double) {
   MorphableModel<S> empty;
-  MmPoints<S> out = MmPoints<S>::Constant(2, 10, 9);
-  CHECK(empty.reconstruct(out, out) == Status::not_initialized);
+  netsketch_test::check_not_initialized(empty, MmPoints<S>(MmPoints<S>::Zero(2, 10)));
 
   std::mt19937 rng(8);
   const MatrixXd E = face_like(rng, 20, 6, 5.0);
@@ -347,18 +335,9 @@ TEST_CASE_TEMPLATE("model/morphable_model: per-frame errors leave out and the we
   MmPoints<S> scratch(2, 10);
   REQUIRE(mm.reconstruct(good, scratch) == Status::ok);
   const auto weights = mm.weights();
-  MmPoints<S> nan = good;
-  nan(1, 4) = std::numeric_limits<S>::quiet_NaN();
-  MmPoints<S> inf = good;
-  inf(0, 9) = -std::numeric_limits<S>::infinity();
-  CHECK(mm.reconstruct(nan, out) == Status::non_finite_input);
-  CHECK(mm.reconstruct(inf, out) == Status::non_finite_input);
-  CHECK(mm.reconstruct(good.leftCols(9), out) == Status::size_mismatch);
-  MmPoints<S> small(2, 9);
-  CHECK(mm.reconstruct(good, small) == Status::size_mismatch);
-  Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, 10);
-  CHECK(mm.reconstruct(three, out) == Status::size_mismatch);
-  CHECK(mm.reconstruct(good, three) == Status::size_mismatch);
+  netsketch_test::check_bad_frames_change_nothing(mm, good);
+  CHECK(mm.weights() == weights);
+  MmPoints<S> out = MmPoints<S>::Constant(2, 10, 9);
   // Finite but so large along the hull that the projection overflows.
   VectorXd u = mm.basis().col(0).template cast<double>();
   u /= u.cwiseAbs().maxCoeff();

@@ -1,7 +1,9 @@
-// Tests for model/net.hpp, model/neighbour_examples.hpp, model/blendshapes.hpp and core/knn.hpp:
-// the special cases' closed forms, reproduction inside the hull, optimality of Eq. 3 against an
-// independently formed QP, the lambda limit, fixed == dynamic sizes, and invalid input.
+// Tests for model/net.hpp, model/neighbour_examples.hpp and model/blendshapes.hpp: the special
+// cases' closed forms, reproduction inside the hull, optimality of Eq. 3 against an independently
+// formed QP, the lambda limit, fixed == dynamic sizes, invalid input, and the models' per-frame
+// contract (reconstruct_contract.hpp). core/knn.hpp has its own file.
 #include "model/london_database.hpp"
+#include "model/reconstruct_contract.hpp"
 #include "test_errors.hpp"
 
 #include <netsketch/core/knn.hpp>
@@ -55,17 +57,6 @@ long double duality_gap(const Eigen::MatrixXd& E, const Eigen::MatrixXd& N, cons
 }
 
 }  // namespace
-
-TEST_CASE("core/knn: nearest columns, nearest first, ties by index") {
-  Eigen::MatrixXd columns(1, 5);
-  columns << 4, 1, 3, 1, 0;
-  const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 1.0);
-  const netsketch::Neighbours nn = netsketch::nearest_neighbours(columns, q, 4);
-  CHECK(nn.index == std::vector<Index>{1, 3, 4, 2});
-  CHECK(nn.squared_distance == std::vector<double>{0, 0, 1, 4});
-  CHECK_THROWS_AS(netsketch::nearest_neighbours(columns, q, 6), netsketch::invalid_argument);
-  CHECK_THROWS_AS(netsketch::nearest_neighbours(columns, q, 0), netsketch::invalid_argument);
-}
 
 TEST_CASE("model/net: the neighbours are the k nearest example neutrals (brute force)") {
   const LeaveOneOut loo = leave_out(0);
@@ -253,20 +244,16 @@ TEST_CASE("model/net: invalid input") {
                    Status::degenerate_input)
             .find("got 0") != std::string::npos);
 
-  // Per frame: a bad frame returns a status and changes nothing.
+  // Per frame: the models' contract (tests/model/reconstruct_contract.hpp); a bad frame changes
+  // neither the output nor the weights.
   NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{10, 1.0});
   Face out = Face::Constant(2, 68, 7.0);
   REQUIRE(net.reconstruct(loo.smile, out) == Status::ok);
-  const Face good = out;
   const Eigen::VectorXd weights = net.weights();
-  Face bad = loo.smile;
-  bad(0, 3) = std::numeric_limits<double>::infinity();
-  CHECK(net.reconstruct(bad, out) == Status::non_finite_input);
-  CHECK(net.reconstruct(loo.smile.leftCols(67), out) == Status::size_mismatch);
-  Face wrong(2, 67);
-  CHECK(net.reconstruct(loo.smile, wrong) == Status::size_mismatch);
-  CHECK(out == good);
+  netsketch_test::check_bad_frames_change_nothing(net, loo.smile);
   CHECK(net.weights() == weights);
+  // Warm-started from the frame before, the QP may differ in the last bits between calls.
+  netsketch_test::check_output_forms(net, loo.smile, 1e-9);
 }
 
 TEST_CASE("model/blendshapes: special case 1 recovers a blend of the face's own examples exactly") {
@@ -297,7 +284,7 @@ TEST_CASE("model/blendshapes: special case 1 recovers a blend of the face's own 
             .find("example 1: expected 68 landmarks, got 60") != std::string::npos);
 }
 
-TEST_CASE("model/net: a target with the wrong row count throws before it is copied (review)") {
+TEST_CASE("model/net: a target with the wrong row count throws before it is copied") {
   // target_ has 2 rows at compile time: a Dynamic 3 x 68 or transposed 68 x 2 target used to be
   // copied into it before any check, tripping Eigen's resize assertion (abort) instead of the
   // documented netsketch::invalid_argument.
@@ -317,7 +304,7 @@ TEST_CASE("model/net: a target with the wrong row count throws before it is copi
   CHECK(net.target_neutral() == loo.neutral);
 }
 
-TEST_CASE("model/net: synthesized(j) checks j (review)") {
+TEST_CASE("model/net: synthesized(j) checks j") {
   const LeaveOneOut loo = leave_out(2);
   const NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{4, 1.0});
   CHECK(net.synthesized(3).cols() == 68);
@@ -327,7 +314,7 @@ TEST_CASE("model/net: synthesized(j) checks j (review)") {
             .find("got -1") != std::string::npos);
 }
 
-TEST_CASE("model/net: a lambda beyond the Scalar and an empty set with a fixed N are named (review)") {
+TEST_CASE("model/net: a lambda beyond the Scalar and an empty set with a fixed N are named") {
   const LeaveOneOut loo = leave_out(2);
   ExampleSet<float> rest_f;
   for (Index i = 0; i < loo.rest.size(); ++i)
@@ -351,7 +338,7 @@ TEST_CASE("model/net: a lambda beyond the Scalar and an empty set with a fixed N
             .find("expected at least 1 example pair, got 0") != std::string::npos);
 }
 
-TEST_CASE("model/net: identical examples or one example or duplicated neighbours give valid faces (review)") {
+TEST_CASE("model/net: identical examples or one example or duplicated neighbours give valid faces") {
   const ExampleSet<double>& all = london_database().examples();
   const auto on_simplex = [](const Eigen::VectorXd& a) {
     return a.minCoeff() >= 0 && std::abs(a.sum() - 1) < 1e-12;
@@ -395,7 +382,7 @@ TEST_CASE("model/net: identical examples or one example or duplicated neighbours
   CHECK((a - b).cwiseAbs().maxCoeff() < 1e-6);
 }
 
-TEST_CASE("model/blendshapes: a count that differs from K or N is named (review)") {
+TEST_CASE("model/blendshapes: a count that differs from K or N is named") {
   // These used to surface the solver's messages, naming neither Blendshapes nor the examples and
   // counting N in flat coordinates ("SimplexLeastSquares: d: expected 120, got 136").
   const ExampleSet<double>& set = london_database().examples();

@@ -87,7 +87,7 @@ TEST_CASE("model/parameter_selection: invalid settings are named") {
                    Status::degenerate_input).find("at least 2 identities") != std::string::npos);
 }
 
-TEST_CASE("model/parameter_selection: a lambda beyond the Scalar is named (review)") {
+TEST_CASE("model/parameter_selection: a lambda beyond the Scalar is named") {
   // 1e39 passes the double checks but is beyond float: it used to reach the QP as +inf and fail
   // as "fold '...': invalid_parameter", naming neither lambda nor its value.
   const ExampleSet<double> set = netsketch_test::london_database().examples().subset({0, 1, 2, 3});
@@ -111,7 +111,7 @@ TEST_CASE("model/parameter_selection: a lambda beyond the Scalar is named (revie
   CHECK(netsketch::select_parameters<Offset<double>>(set, s).table.allFinite());
 }
 
-TEST_CASE("model/parameter_selection: several pairs per identity with labels and more folds than identities (review)") {
+TEST_CASE("model/parameter_selection: several pairs per identity with labels and more folds than identities") {
   // Four identities, each with a smile and a "neutral -> neutral" pair: a fold holds out both
   // pairs of its identity, so every fold has 6 pairs left and K = 50 is clipped to 6.
   const ExampleSet<double>& all = netsketch_test::london_database().examples();
@@ -144,7 +144,7 @@ TEST_CASE("model/parameter_selection: several pairs per identity with labels and
   CHECK(choice.table(1, 0) == doctest::Approx(sum / 8).epsilon(1e-9));
 }
 
-TEST_CASE("model/parameter_selection: ties go to the earlier grid entry row by row (review)") {
+TEST_CASE("model/parameter_selection: ties go to the earlier grid entry row by row") {
   // Identical pairs with integer coordinates: every mean and centring is exact, so every
   // (K, lambda) reconstructs the held-out face exactly and the whole table ties at 0. The first
   // K, then the first lambda, must win.

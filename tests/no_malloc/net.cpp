@@ -92,7 +92,7 @@ TEST_CASE_TEMPLATE("no_malloc: NET::reconstruct and Blendshapes::reconstruct", S
   }
 }
 
-TEST_CASE_TEMPLATE("no_malloc: NET reads casts and sums and strided Maps without allocating (review)", S,
+TEST_CASE_TEMPLATE("no_malloc: NET reads casts and sums and strided Maps without allocating", S,
                    float, double) {
   // What SimplexReconstruction's comment promises: any input read coefficient by coefficient
   // (a matrix product is not: Eigen evaluates it into a heap temporary at every read).

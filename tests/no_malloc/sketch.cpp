@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <netsketch/io/sketch_io.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <string>
 
 using netsketch_test::NoAllocationScope;

@@ -11,7 +11,7 @@
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/svg.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 
 #include <algorithm>
 #include <cerrno>

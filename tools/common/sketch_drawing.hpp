@@ -4,7 +4,7 @@
 #pragma once
 
 #include <netsketch/io/svg.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 
 #include <Eigen/Core>
 

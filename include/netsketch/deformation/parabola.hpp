@@ -79,10 +79,9 @@ struct ParabolaSettings {
   int max_iterations = 200;
   /// rho, the weight of d^2 (apex offset, in the curve's local units); 0 gives the pure least
   /// squares. The default steadies arcs the data barely determine: an iBUG eye arc has two
-  /// interior points, so (c, t_0, t_1) interpolate them exactly and, on the London faces, the
-  /// unregularised apex offset reaches 0.72 (a lid folding back past its own corner); with 1e-3 it
-  /// stays under 0.3 at a cost of at most 0.006 end-point distances of residual (0.2 px on a
-  /// 30 px eye). Curves with more points (brows, jaw, lips) move by less than 0.005.
+  /// interior points, so (c, t_0, t_1) interpolate them exactly, and unregularised a lid can fold
+  /// back past its own corner; the default keeps the apex on the arc for a residual well under a
+  /// pixel, and barely moves curves with more points (docs/results.md section 4, "Level 1").
   double apex_regularization = 1e-3;
 };
 

@@ -21,7 +21,7 @@
 #include <netsketch/core/layout.hpp>
 #include <netsketch/detail/byte_io.hpp>
 #include <netsketch/model/example_database.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 #include <netsketch/status.hpp>
 

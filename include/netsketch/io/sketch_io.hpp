@@ -19,7 +19,7 @@
 #include <netsketch/errors.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/tem.hpp>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <ostream>
 #include <string>
 #include <string_view>

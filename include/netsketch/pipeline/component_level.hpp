@@ -32,9 +32,9 @@ inline namespace NETSKETCH_ABI {
 ///
 /// The default F_i is the Offset, not the paper's TPS: dlib gives closed lips as coincident
 /// inner-lip points, and a TPS (a function of position) moves coincident points together, so
-/// TPS examples can never open a closed mouth. Measured on the Pexels performance with a London
-/// target: the largest mouth opening (inner lips / eye distance) reached 0.08 with TPS F_i and
-/// 0.21 with Offset F_i, against the performer's 0.22 (docs/results.md).
+/// TPS examples can never open a closed mouth: on a real performance they left the target's mouth
+/// at about a third of the performer's opening, Offset examples near all of it (docs/results.md,
+/// section 4).
 template <typename Deformation = Offset<double>>
 class ComponentLevel {
  public:

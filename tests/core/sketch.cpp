@@ -1,4 +1,4 @@
-// Tests for pipeline/sketch.hpp: stroke_points concatenates the strokes in order,
+// Tests for core/sketch.hpp: stroke_points concatenates the strokes in order,
 // assign_points puts (warped) points back exactly and refuses a wrong size or a non-finite point
 // without touching the sketch, and validate_sketch / check_sketch agree on every kind of bad
 // sketch, naming the stroke.
@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
-#include <netsketch/pipeline/sketch.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <string>
 #include <vector>
 
@@ -61,7 +61,7 @@ bool same(const Sketch<T>& a, const Sketch<T>& b) {
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("pipeline/sketch: point_count and stroke_points concatenate in stroke order", T,
+TEST_CASE_TEMPLATE("core/sketch: point_count and stroke_points concatenate in stroke order", T,
                    float, double) {
   const Sketch<T> s = small_sketch<T>();
   CHECK(s.point_count() == 8);
@@ -76,7 +76,7 @@ TEST_CASE_TEMPLATE("pipeline/sketch: point_count and stroke_points concatenate i
   CHECK(netsketch::validate_sketch(s) == Status::ok);
 }
 
-TEST_CASE_TEMPLATE("pipeline/sketch: stroke_ranges cover stroke_points in order, with each stroke's drawing", T,
+TEST_CASE_TEMPLATE("core/sketch: stroke_ranges cover stroke_points in order, with each stroke's drawing", T,
                    float, double) {
   const Sketch<T> s = small_sketch<T>();
   const std::vector<netsketch::StrokeRange> ranges = s.stroke_ranges();
@@ -99,7 +99,7 @@ TEST_CASE_TEMPLATE("pipeline/sketch: stroke_ranges cover stroke_points in order,
   CHECK(Sketch<T>{}.stroke_ranges().empty());
 }
 
-TEST_CASE_TEMPLATE("pipeline/sketch: assign_points puts the points back and keeps the rest", T,
+TEST_CASE_TEMPLATE("core/sketch: assign_points puts the points back and keeps the rest", T,
                    float, double) {
   Sketch<T> s = small_sketch<T>();
   const Sketch<T> before = s;
@@ -139,7 +139,7 @@ TEST_CASE_TEMPLATE("pipeline/sketch: assign_points puts the points back and keep
 }
 
 TEST_CASE_TEMPLATE(
-    "pipeline/sketch: assign_points refuses a wrong size or a non-finite point "
+    "core/sketch: assign_points refuses a wrong size or a non-finite point "
     "and leaves the sketch untouched",
     T, float, double) {
   Sketch<T> s = small_sketch<T>();
@@ -168,7 +168,7 @@ TEST_CASE_TEMPLATE(
   CHECK(empty.assign_points(ok) == Status::size_mismatch);
 }
 
-TEST_CASE_TEMPLATE("pipeline/sketch: validate_sketch and check_sketch agree and name the stroke", T,
+TEST_CASE_TEMPLATE("core/sketch: validate_sketch and check_sketch agree and name the stroke", T,
                    float, double) {
   const T nan = std::numeric_limits<T>::quiet_NaN();
   const auto expect = [](const Sketch<T>& s, Status status, const std::string& message) {
