@@ -66,12 +66,13 @@ endif()
 foreach(t ${netsketch_test_targets})
   target_compile_options(${t} PRIVATE -UNDEBUG $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O2>)
 endforeach()
-# The no-allocation cases at -O0: what allocates does not depend on the optimisation level (a
-# higher one may only elide a new/delete pair, never add one), so -O0 checks at least what -O2
-# would, for about 0.8 of -O1's compile time on build/'s largest unit; the cases then run in
-# about 4 s instead of 0.5 (docs/ci.md).
+# The no-allocation cases at -O1: what allocates does not depend on the optimisation level (a
+# higher one may only elide a new/delete pair, never add one), so -O1 checks at least what -O2
+# would, for about a quarter less compile time on build/'s largest unit. -O0 compiles in about
+# 0.8 of -O1's time but runs the cases' set-up 50 times slower (25 s against 0.5), and -Og
+# compiles as slowly as -O1 (docs/ci.md).
 if(TARGET netsketch_no_malloc)
-  target_compile_options(netsketch_no_malloc PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O0>)
+  target_compile_options(netsketch_no_malloc PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O1>)
 endif()
 
 # Precompiled headers: Eigen and doctest are parsed once per target, not once per file (about 3.5 s
