@@ -14,13 +14,13 @@
 // --frames: how many frames are drawn, evenly over the track (1 to 50, default 4).
 #include "common/options.hpp"
 
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/io/example_database_sources.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
-#include <netsketch/core/sketch.hpp>
 
 #include <algorithm>
 #include <cstdio>

@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <netsketch/io/sketch_io.hpp>
 #include <netsketch/core/sketch.hpp>
+#include <netsketch/io/sketch_io.hpp>
 #include <sstream>
 #include <string>
 #include <vector>

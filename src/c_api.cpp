@@ -7,6 +7,7 @@
 #define NETSKETCH_C_BUILDING 1
 #include <netsketch.h>
 
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/example_database_sources.hpp>
@@ -14,7 +15,6 @@
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
-#include <netsketch/core/sketch.hpp>
 
 #include <cstdio>
 #include <cstring>

@@ -68,9 +68,9 @@ foreach(t ${netsketch_test_targets})
 endforeach()
 # The no-allocation cases at -O1: what allocates does not depend on the optimisation level (a
 # higher one may only elide a new/delete pair, never add one), so -O1 checks at least what -O2
-# would, for about a quarter less compile time on build/'s largest unit. -O0 compiles in about
-# 0.8 of -O1's time but runs the cases' set-up 50 times slower (25 s against 0.5), and -Og
-# compiles as slowly as -O1 (docs/ci.md).
+# would, for about a sixth less compile time on build/'s largest unit (229 against 276 s). -O0
+# compiles in about 0.8 of -O1's time but runs the cases' set-up 50 times slower (25 s against
+# 0.5), and -Og compiles as slowly as -O1 (docs/ci.md, "Commit 094ae3a").
 if(TARGET netsketch_no_malloc)
   target_compile_options(netsketch_no_malloc PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O1>)
 endif()
@@ -129,9 +129,10 @@ if(NETSKETCH_UNITY_TESTS)
   # sketch, SVG and track readers.
   netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
                         core/layout.cpp core/one_euro_filter.cpp core/head_pose.cpp
-                        core/sketch.cpp pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
+                        pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
+  # core/sketch.cpp here, not with the other core files: the geometry half was the longer by 34 s.
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
-                        core/knn.cpp)
+                        core/knn.cpp core/sketch.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp

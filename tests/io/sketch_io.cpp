@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/tem.hpp>
-#include <netsketch/core/sketch.hpp>
 #include <sstream>
 #include <string>
 #include <vector>

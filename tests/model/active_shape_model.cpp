@@ -394,7 +394,7 @@ TEST_CASE_TEMPLATE("model/active_shape_model: per-frame errors leave out and the
   const AsmPoints<S> good = as_shape<S>(VectorXd(E.col(1)));
   REQUIRE(model.reconstruct(good, scratch) == Status::ok);
   const auto coefficients = model.coefficients();
-  netsketch_test::check_bad_frames_change_nothing(model, good);
+  netsketch_test::check_bad_frames_change_nothing(model, good, [&] { return model.coefficients(); });
   CHECK(model.coefficients() == coefficients);
   AsmPoints<S> out = AsmPoints<S>::Constant(2, 10, 9);
   // Unclamped, finite input so large along mode 0 that the projection overflows.

@@ -335,7 +335,7 @@ TEST_CASE_TEMPLATE("model/morphable_model: per-frame errors leave out and the we
   MmPoints<S> scratch(2, 10);
   REQUIRE(mm.reconstruct(good, scratch) == Status::ok);
   const auto weights = mm.weights();
-  netsketch_test::check_bad_frames_change_nothing(mm, good);
+  netsketch_test::check_bad_frames_change_nothing(mm, good, [&] { return mm.weights(); });
   CHECK(mm.weights() == weights);
   MmPoints<S> out = MmPoints<S>::Constant(2, 10, 9);
   // Finite but so large along the hull that the projection overflows.

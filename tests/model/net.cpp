@@ -249,9 +249,7 @@ TEST_CASE("model/net: invalid input") {
   NET<Offset<double>> net(loo.rest, loo.neutral, NETParameters{10, 1.0});
   Face out = Face::Constant(2, 68, 7.0);
   REQUIRE(net.reconstruct(loo.smile, out) == Status::ok);
-  const Eigen::VectorXd weights = net.weights();
-  netsketch_test::check_bad_frames_change_nothing(net, loo.smile);
-  CHECK(net.weights() == weights);
+  netsketch_test::check_bad_frames_change_nothing(net, loo.smile, [&] { return Eigen::VectorXd(net.weights()); });
   // Warm-started from the frame before, the QP may differ in the last bits between calls.
   netsketch_test::check_output_forms(net, loo.smile, 1e-9);
 }

@@ -1,7 +1,7 @@
 /// @file
-/// The per-frame contract every model's reconstruct(input, out) keeps (NET, MorphableModel,
-/// ActiveShapeModel, DisplacementTransfer), written once and run by each model's test file on
-/// its own model: any 2 x n output expression works (a Map over an engine's buffer, a block, the
+/// The per-frame contract the models' reconstruct(input, out) keeps (NET, MorphableModel,
+/// ActiveShapeModel, DisplacementTransfer; Blendshapes takes weights, not a face, and has its
+/// own tests), written once and run by each model's test file on its own model: any 2 x n output expression works (a Map over an engine's buffer, a block, the
 /// input itself), and a bad frame returns its Status and writes nothing.
 #pragma once
 
@@ -17,11 +17,16 @@
 
 namespace netsketch_test {
 
-/// The largest difference between two shapes of one size.
+/// Whether two shapes of one size agree to `tolerance` everywhere (a NaN anywhere disagrees).
 template <typename A, typename B>
-double contract_max_difference(const A& a, const B& b) {
-  return double((a.template cast<double>() - b.template cast<double>()).cwiseAbs().maxCoeff());
+bool contract_agree(const A& a, const B& b, double tolerance) {
+  return ((a.template cast<double>() - b.template cast<double>()).array().abs() <= tolerance).all();
 }
+
+/// No model state to compare: for models whose reconstruct keeps none.
+struct NoModelState {
+  bool operator==(const NoModelState&) const { return true; }
+};
 
 /// reconstruct into a plain shape, a Map over an interleaved buffer, a block of a larger matrix
 /// (nothing outside the block touched) and in place gives one result. `tolerance`: 0 for the
@@ -32,43 +37,47 @@ void check_output_forms(Model& model, const Face& input, double tolerance = 0) {
   const Eigen::Index n = input.cols();
   Face expected(2, n);
   REQUIRE(model.reconstruct(input, expected) == netsketch::Status::ok);
+  REQUIRE(expected.allFinite());
 
   std::vector<S> buffer(static_cast<std::size_t>(2 * n), S(-7));
   REQUIRE(model.reconstruct(input, netsketch::map_interleaved(buffer.data(), n)) == netsketch::Status::ok);
-  CHECK(contract_max_difference(netsketch::map_interleaved(buffer.data(), n), expected) <= tolerance);
+  CHECK(contract_agree(netsketch::map_interleaved(buffer.data(), n), expected, tolerance));
 
   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> big =
       Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>::Constant(4, n + 2, S(-1));
   REQUIRE(model.reconstruct(input, big.block(1, 2, 2, n)) == netsketch::Status::ok);
-  CHECK(contract_max_difference(big.block(1, 2, 2, n), expected) <= tolerance);
+  CHECK(contract_agree(big.block(1, 2, 2, n), expected, tolerance));
   CHECK((big.row(0).array() == S(-1)).all());
   CHECK((big.row(3).array() == S(-1)).all());
   CHECK((big.block(1, 0, 2, 2).array() == S(-1)).all());
 
   Face in_place = input;
   REQUIRE(model.reconstruct(in_place, in_place) == netsketch::Status::ok);
-  CHECK(contract_max_difference(in_place, expected) <= tolerance);
+  CHECK(contract_agree(in_place, expected, tolerance));
 }
 
-/// Bad frames: a NaN or an infinite coordinate (non_finite_input), a point too few, an output a
-/// point too small, three rows in or out (size_mismatch). Each returns its Status and leaves
-/// `out` as it was. `good` is a frame the model reconstructs.
-template <typename Model, typename Face>
-void check_bad_frames_change_nothing(Model& model, const Face& good) {
+/// Bad frames: a NaN, +inf or -inf coordinate (non_finite_input), a point too few (a block of a
+/// good frame), an output a point too small, three rows in or out (size_mismatch). Each returns
+/// its Status and leaves `out`, and the model's `state()` (its weights or coefficients), as the
+/// last good frame left them. `good` is a frame the model reconstructs.
+template <typename Model, typename Face, typename State>
+void check_bad_frames_change_nothing(Model& model, const Face& good, const State& state) {
   using S = typename Face::Scalar;
   using netsketch::Status;
   const Eigen::Index n = good.cols();
   Face scratch(2, n);
   REQUIRE(model.reconstruct(good, scratch) == Status::ok);
+  const auto state_before = state();
   const Face before = Face::Constant(2, n, S(9));
   Face out = before;
-  Face nan = good;
+  Face nan = good, inf = good, minus_inf = good;
   nan(1, n / 2) = std::numeric_limits<S>::quiet_NaN();
-  Face inf = good;
-  inf(0, n - 1) = -std::numeric_limits<S>::infinity();
+  inf(0, 0) = std::numeric_limits<S>::infinity();
+  minus_inf(0, n - 1) = -std::numeric_limits<S>::infinity();
   CHECK(model.reconstruct(nan, out) == Status::non_finite_input);
   CHECK(model.reconstruct(inf, out) == Status::non_finite_input);
-  CHECK(model.reconstruct(Face(good.leftCols(n - 1)), out) == Status::size_mismatch);
+  CHECK(model.reconstruct(minus_inf, out) == Status::non_finite_input);
+  CHECK(model.reconstruct(good.leftCols(n - 1), out) == Status::size_mismatch);
   Face small(2, n - 1);
   CHECK(model.reconstruct(good, small) == Status::size_mismatch);
   const Eigen::Matrix<S, 3, Eigen::Dynamic> three = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, n);
@@ -76,14 +85,23 @@ void check_bad_frames_change_nothing(Model& model, const Face& good) {
   Eigen::Matrix<S, 3, Eigen::Dynamic> three_out = Eigen::Matrix<S, 3, Eigen::Dynamic>::Zero(3, n);
   CHECK(model.reconstruct(good, three_out) == Status::size_mismatch);
   CHECK(out == before);
+  CHECK(state() == state_before);
 }
 
-/// A model built by its default constructor reconstructs nothing: not_initialized, `out` kept.
+/// The same for a model that keeps no state of its own.
+template <typename Model, typename Face>
+void check_bad_frames_change_nothing(Model& model, const Face& good) {
+  check_bad_frames_change_nothing(model, good, [] { return NoModelState{}; });
+}
+
+/// A model built by its default constructor reconstructs nothing: not_initialized, `out` kept,
+/// into another shape and in place.
 template <typename Model, typename Face>
 void check_not_initialized(Model& empty, const Face& frame) {
   Face out = Face::Constant(2, frame.cols(), typename Face::Scalar(9));
   const Face before = out;
   CHECK(empty.reconstruct(frame, out) == netsketch::Status::not_initialized);
+  CHECK(empty.reconstruct(out, out) == netsketch::Status::not_initialized);
   CHECK(out == before);
 }
 

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-#include <netsketch/io/sketch_io.hpp>
 #include <netsketch/core/sketch.hpp>
+#include <netsketch/io/sketch_io.hpp>
 #include <string>
 
 using netsketch_test::NoAllocationScope;

@@ -8,10 +8,10 @@
 #include "common/atomic_file.hpp"
 #include "common/sketch_drawing.hpp"
 
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/svg.hpp>
-#include <netsketch/core/sketch.hpp>
 
 #include <algorithm>
 #include <cerrno>

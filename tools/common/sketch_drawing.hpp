@@ -3,8 +3,8 @@
 /// and the strokes in layer order with Bezier pieces flattened.
 #pragma once
 
-#include <netsketch/io/svg.hpp>
 #include <netsketch/core/sketch.hpp>
+#include <netsketch/io/svg.hpp>
 
 #include <Eigen/Core>
 

@@ -80,8 +80,9 @@ struct ParabolaSettings {
   /// rho, the weight of d^2 (apex offset, in the curve's local units); 0 gives the pure least
   /// squares. The default steadies arcs the data barely determine: an iBUG eye arc has two
   /// interior points, so (c, t_0, t_1) interpolate them exactly, and unregularised a lid can fold
-  /// back past its own corner; the default keeps the apex on the arc for a residual well under a
-  /// pixel, and barely moves curves with more points (docs/results.md section 4, "Level 1").
+  /// back past its own corner; the default holds the apex near the middle of the chord for a
+  /// residual of a small fraction of the arc's length, and barely moves curves with more points
+  /// (docs/results.md section 4, "Level 1", has the measured figures).
   double apex_regularization = 1e-3;
 };
 

@@ -19,9 +19,9 @@
 
 #include <netsketch/config.hpp>
 #include <netsketch/core/layout.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/detail/byte_io.hpp>
 #include <netsketch/model/example_database.hpp>
-#include <netsketch/core/sketch.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 #include <netsketch/status.hpp>
 

@@ -12,6 +12,7 @@
 #include <istream>
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/core/sketch.hpp>
 #include <netsketch/detail/svg_path.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/detail/utf8.hpp>
@@ -19,7 +20,6 @@
 #include <netsketch/errors.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/tem.hpp>
-#include <netsketch/core/sketch.hpp>
 #include <ostream>
 #include <string>
 #include <string_view>
