@@ -224,7 +224,6 @@ inline std::string shown(std::string_view token) {
   return "'" + std::string(token) + "'";
 }
 
-
 /// "(x, y)" in the shortest text of each number, for messages.
 inline std::string number_pair_text(double x, double y) {
   std::string text = "(";

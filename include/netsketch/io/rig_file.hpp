@@ -327,9 +327,9 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
   }
   // The pipeline's own rule (TransferContext), which would throw: the frames are aligned on the
   // layout's stable points, so the pairs must be too.
-  if (stable_points != ibug68().stable_points)
-    return r.fail_at(start, "database stable points: expected iBUG 68's " +
-                                std::to_string(ibug68().stable_points.size()) +
+  const std::vector<int> layout_points = ibug68().stable_points;
+  if (stable_points != layout_points)
+    return r.fail_at(start, "database stable points: expected iBUG 68's " + std::to_string(layout_points.size()) +
                                 " (nose bridge and eye corners, as the pipeline aligns its frames)");
   out = ExampleDatabase<double>(ibug68(), f, ExpressionAlignment::stable_points, stable_points);
   start = r.offset();

@@ -48,8 +48,8 @@ class SourceAlignment {
       detail::raise_invalid_argument("head pose: expected similarity or rotation_3d, got the value " +
                                          std::to_string(static_cast<int>(fit)),
                                      Status::invalid_parameter);
+    check_layout(layout);  // before any index of it is used; its stable points in range, distinct
     canonical_ = canonical_transform(neutral_, layout, frame);
-    check_layout(layout);  // its stable points among the rest: in range, distinct
     if (layout.stable_points.size() < 2)
       detail::raise_invalid_argument("layout '" + layout.name + "': stable_points: expected at least 2 points to align " +
                                          "frames on, got " + std::to_string(layout.stable_points.size()),
