@@ -143,9 +143,8 @@ if(NETSKETCH_INSTALL)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/netsketch)
 endif()
 
-if(NETSKETCH_BUILD_C_API)
-  add_subdirectory(src)
-endif()
+# netsketch::compiled always (built only when something links it), the C libraries when asked.
+add_subdirectory(src)
 if(NETSKETCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,6 +1,9 @@
 function(netsketch_example name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE netsketch::netsketch)
+  # The levels' set-up from netsketch::compiled, as an engine's loading code would take it
+  # (docs/design.md, "Compiled set-up"): draw_from_buffers compiles in 24 s instead of 85.
+  target_link_libraries(${name} PRIVATE netsketch::compiled)
   # The option parser and face drawing the tools share (tools/common/).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   target_compile_definitions(${name} PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")

@@ -56,6 +56,24 @@ if(NOT NETSKETCH_TEST_SUITE_ONLY)
   target_compile_options(netsketch_no_malloc PRIVATE
     $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
   add_test(NAME no_malloc COMMAND netsketch_no_malloc)
+  # A unit linked with netsketch::compiled compiles none of the levels' set-up (tests/compiled/).
+  # (The no-allocation unit stays header-only: it instantiates NET and the models directly, and
+  # linking the library saved none of its compile, 158 against 134 s side by side; docs/ci.md.)
+  if(CMAKE_NM)  # the check reads the probe's symbols with nm
+    add_library(netsketch_compiled_probe_object OBJECT compiled/probe.cpp)
+    target_link_libraries(netsketch_compiled_probe_object PRIVATE netsketch::compiled)
+    netsketch_warnings(netsketch_compiled_probe_object)
+    # Optimised in every build type: at -O0 g++ does not instantiate even an inline function
+    # declared `extern template`, so a set-up moved back into its class would pass unseen.
+    netsketch_optimised_in_debug(netsketch_compiled_probe_object)
+    add_executable(netsketch_compiled_probe $<TARGET_OBJECTS:netsketch_compiled_probe_object>)
+    target_link_libraries(netsketch_compiled_probe PRIVATE netsketch::compiled)
+    add_test(NAME compiled_setup
+      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+              "-DOBJECT=$<TARGET_OBJECTS:netsketch_compiled_probe_object>"
+              -DLIBRARY=$<TARGET_FILE:netsketch_compiled>
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/compiled/check_compiled_setup.cmake)
+  endif()
   list(APPEND netsketch_test_targets netsketch_no_malloc)
 endif()
 

@@ -2,18 +2,23 @@
 # database and rig options) is in common/, included as "common/NAME.hpp" by every tool here and in
 # live/ and track/, and by the examples.
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+# netsketch-bake and netsketch-animate take the levels' set-up from netsketch::compiled
+# (docs/design.md, "Compiled set-up"): bake's compile is mostly that set-up (16 against 43 s,
+# docs/ci.md); animate's is not (121 against 118 s), but linked so, its frames are compared with
+# the C library's, which compiles the set-up itself (tests/c_api/, to float rounding).
+# netsketch-eval instantiates NET and the models directly and would gain nothing.
 
 # netsketch-animate first: the longest compile starts first (Ninja starts ready steps in the
 # order they are defined; docs/ci.md).
 # netsketch-animate: the main job (a sketch animated by a tracked performance).
 add_executable(netsketch-animate animate/main.cpp)
-target_link_libraries(netsketch-animate PRIVATE netsketch::netsketch Threads::Threads)
+target_link_libraries(netsketch-animate PRIVATE netsketch::compiled Threads::Threads)
 target_compile_definitions(netsketch-animate PRIVATE NETSKETCH_EXAMPLES_DATA_DIR="${NETSKETCH_DATA_DIR}")
 netsketch_warnings(netsketch-animate)
 
 # netsketch-bake: a rig prepared offline into one file (netsketch-animate --rig, netsketch_rig_load).
 add_executable(netsketch-bake bake/main.cpp)
-target_link_libraries(netsketch-bake PRIVATE netsketch::netsketch Threads::Threads)
+target_link_libraries(netsketch-bake PRIVATE netsketch::compiled Threads::Threads)
 # -O1: half the compile of -O3 (69 against 133 s) for a bake of 0.9 s against 0.4 s, run once
 # per target, offline; the rig files are identical (docs/ci.md).
 target_compile_options(netsketch-bake PRIVATE $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O1>)

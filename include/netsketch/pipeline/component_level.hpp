@@ -55,9 +55,7 @@ class ComponentLevel {
 
   /// The rig's part: the NETs. Allocates; throws netsketch::invalid_argument for an F_i that
   /// cannot be built.
-  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database) {
-    nets_.prepare(ctx, database);
-  }
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database);
 
   /// Allocates; throws netsketch::invalid_argument for a spline that cannot be fitted on the
   /// neutral curves.
@@ -99,6 +97,27 @@ class ComponentLevel {
  private:
   ComponentNets<Deformation> nets_;
 };
+
+// Defined out of the class, so not inline: a unit linked with netsketch::compiled then takes it
+// from that library instead of compiling it (the `extern template` list at the end).
+template <typename Deformation>
+void ComponentLevel<Deformation>::prepare(const TransferContext<Scalar>& ctx,
+                                          const ExampleDatabase<Scalar>& database) {
+  nets_.prepare(ctx, database);
+}
+
+#if defined(NETSKETCH_COMPILED_LEVELS)
+// A unit linked with netsketch::compiled (CMake) takes these from that library instead of
+// compiling its own (src/compiled_setup.cpp; docs/design.md, "Compiled set-up").
+extern template void ComponentLevel<Offset<float>>::prepare(
+    const TransferContext<float>&, const ExampleDatabase<float>&);
+extern template void ComponentLevel<ThinPlateSpline<float>>::prepare(
+    const TransferContext<float>&, const ExampleDatabase<float>&);
+extern template void ComponentLevel<Offset<double>>::prepare(
+    const TransferContext<double>&, const ExampleDatabase<double>&);
+extern template void ComponentLevel<ThinPlateSpline<double>>::prepare(
+    const TransferContext<double>&, const ExampleDatabase<double>&);
+#endif
 
 }  // namespace NETSKETCH_ABI
 }  // namespace netsketch

@@ -6,6 +6,7 @@
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/deformation/offset.hpp>
+#include <netsketch/deformation/thin_plate_spline.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/component_nets.hpp>
@@ -48,36 +49,7 @@ class ComponentRefinementLevel {
   /// The rig's part. Allocates; throws netsketch::invalid_argument for an F_i that cannot be built, an
   /// unexplained_motion outside [0, 1], a gain negative or not finite, or a component_motion
   /// entry naming a component the layout does not have (or naming one twice).
-  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database) {
-    const std::size_t count = ctx.layout.components.size();
-    check_share("unexplained_motion", ctx.settings.unexplained_motion);
-    std::vector<Scalar> share(count, static_cast<Scalar>(ctx.settings.unexplained_motion));
-    gain_.assign(count, Scalar(1));
-    std::vector<bool> named(count, false);
-    for (const ComponentMotion& m : ctx.settings.component_motion) {
-      const std::size_t c = component_index(ctx.layout, m.component);
-      if (named[c])
-        detail::raise_invalid_argument("component_motion: component '" + m.component +
-                                           "' is given twice",
-                                       Status::invalid_parameter);
-      named[c] = true;
-      if (m.unexplained_motion) {
-        check_share("component_motion '" + m.component + "': unexplained_motion", *m.unexplained_motion);
-        share[c] = static_cast<Scalar>(*m.unexplained_motion);
-      }
-      if (!(m.gain >= 0 && netsketch::is_finite(m.gain)))
-        detail::raise_invalid_argument("component_motion '" + m.component +
-                                           "': gain: expected a finite value >= 0, got " +
-                                           std::to_string(m.gain),
-                                       Status::invalid_parameter);
-      gain_[c] = static_cast<Scalar>(m.gain);
-    }
-    nets_.prepare(ctx, database, /*with_rest=*/true);
-    keep_.assign(static_cast<std::size_t>(ctx.layout.point_count), static_cast<Scalar>(ctx.settings.unexplained_motion));
-    for (std::size_t c = 0; c < count; ++c)
-      for (int p : ctx.layout.components[c].points) keep_[static_cast<std::size_t>(p)] = share[c];
-    reach_ = example_reach(ctx);
-  }
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database);
 
   State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
                    TransferFrame<Scalar>&) const {
@@ -159,6 +131,54 @@ class ComponentRefinementLevel {
   std::vector<Scalar> gain_;   // per component
   std::vector<Scalar> reach_;  // per component: example_reach()
 };
+
+// Defined out of the class, so not inline: a unit linked with netsketch::compiled then takes it
+// from that library instead of compiling it (the `extern template` list at the end).
+template <typename Deformation>
+void ComponentRefinementLevel<Deformation>::prepare(const TransferContext<Scalar>& ctx,
+                                                    const ExampleDatabase<Scalar>& database) {
+  const std::size_t count = ctx.layout.components.size();
+  check_share("unexplained_motion", ctx.settings.unexplained_motion);
+  std::vector<Scalar> share(count, static_cast<Scalar>(ctx.settings.unexplained_motion));
+  gain_.assign(count, Scalar(1));
+  std::vector<bool> named(count, false);
+  for (const ComponentMotion& m : ctx.settings.component_motion) {
+    const std::size_t c = component_index(ctx.layout, m.component);
+    if (named[c])
+      detail::raise_invalid_argument("component_motion: component '" + m.component +
+                                         "' is given twice",
+                                     Status::invalid_parameter);
+    named[c] = true;
+    if (m.unexplained_motion) {
+      check_share("component_motion '" + m.component + "': unexplained_motion", *m.unexplained_motion);
+      share[c] = static_cast<Scalar>(*m.unexplained_motion);
+    }
+    if (!(m.gain >= 0 && netsketch::is_finite(m.gain)))
+      detail::raise_invalid_argument("component_motion '" + m.component +
+                                         "': gain: expected a finite value >= 0, got " +
+                                         std::to_string(m.gain),
+                                     Status::invalid_parameter);
+    gain_[c] = static_cast<Scalar>(m.gain);
+  }
+  nets_.prepare(ctx, database, /*with_rest=*/true);
+  keep_.assign(static_cast<std::size_t>(ctx.layout.point_count), static_cast<Scalar>(ctx.settings.unexplained_motion));
+  for (std::size_t c = 0; c < count; ++c)
+    for (int p : ctx.layout.components[c].points) keep_[static_cast<std::size_t>(p)] = share[c];
+  reach_ = example_reach(ctx);
+}
+
+#if defined(NETSKETCH_COMPILED_LEVELS)
+// A unit linked with netsketch::compiled (CMake) takes these from that library instead of
+// compiling its own (src/compiled_setup.cpp; docs/design.md, "Compiled set-up").
+extern template void ComponentRefinementLevel<Offset<float>>::prepare(
+    const TransferContext<float>&, const ExampleDatabase<float>&);
+extern template void ComponentRefinementLevel<ThinPlateSpline<float>>::prepare(
+    const TransferContext<float>&, const ExampleDatabase<float>&);
+extern template void ComponentRefinementLevel<Offset<double>>::prepare(
+    const TransferContext<double>&, const ExampleDatabase<double>&);
+extern template void ComponentRefinementLevel<ThinPlateSpline<double>>::prepare(
+    const TransferContext<double>&, const ExampleDatabase<double>&);
+#endif
 
 }  // namespace NETSKETCH_ABI
 }  // namespace netsketch

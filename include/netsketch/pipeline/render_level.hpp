@@ -34,18 +34,7 @@ class RenderLevel {
   /// A performer's part: nothing (the warp is one product with the rig's evaluator).
   struct State {};
 
-  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>&) {
-    if (ctx.sketch_canonical.cols() == 0)
-      detail::raise_invalid_argument("level 3: the sketch has no stroke points",
-                                     Status::degenerate_input);
-    const double eta = ctx.settings.sketch_regularization;
-    if (!netsketch::is_finite(eta) || eta < 0)
-      detail::raise_invalid_argument("sketch_regularization: expected a finite value >= 0, got " +
-                                         std::to_string(eta),
-                                     Status::invalid_parameter);
-    spline_.emplace(ctx.target_neutral, eta);
-    evaluator_.emplace(spline_->make_evaluator(ctx.sketch_canonical));
-  }
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>&);
 
   State make_state(const TransferContext<Scalar>& ctx, const SourceCalibration<Scalar>&,
                    TransferFrame<Scalar>& frame) const {
@@ -63,6 +52,32 @@ class RenderLevel {
   std::optional<ThinPlateSpline<Scalar>> spline_;
   std::optional<typename ThinPlateSpline<Scalar>::Evaluator> evaluator_;
 };
+
+// Defined out of the class, so not inline: a unit linked with netsketch::compiled then takes it
+// from that library instead of compiling it (the `extern template` list at the end).
+template <typename Scalar_>
+void RenderLevel<Scalar_>::prepare(const TransferContext<Scalar>& ctx,
+                                   const ExampleDatabase<Scalar>&) {
+  if (ctx.sketch_canonical.cols() == 0)
+    detail::raise_invalid_argument("level 3: the sketch has no stroke points",
+                                   Status::degenerate_input);
+  const double eta = ctx.settings.sketch_regularization;
+  if (!netsketch::is_finite(eta) || eta < 0)
+    detail::raise_invalid_argument("sketch_regularization: expected a finite value >= 0, got " +
+                                       std::to_string(eta),
+                                   Status::invalid_parameter);
+  spline_.emplace(ctx.target_neutral, eta);
+  evaluator_.emplace(spline_->make_evaluator(ctx.sketch_canonical));
+}
+
+#if defined(NETSKETCH_COMPILED_LEVELS)
+// A unit linked with netsketch::compiled (CMake) takes these from that library instead of
+// compiling its own (src/compiled_setup.cpp; docs/design.md, "Compiled set-up").
+extern template void RenderLevel<float>::prepare(
+    const TransferContext<float>&, const ExampleDatabase<float>&);
+extern template void RenderLevel<double>::prepare(
+    const TransferContext<double>&, const ExampleDatabase<double>&);
+#endif
 
 }  // namespace NETSKETCH_ABI
 }  // namespace netsketch

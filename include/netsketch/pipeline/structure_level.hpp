@@ -46,26 +46,7 @@ class StructureLevel {
   /// The rig's part: the target's known expressions and their curve samples. Allocates; throws
   /// netsketch::invalid_argument when the database has no pair of a known expression's label
   /// (naming it) or a curve fit fails.
-  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database) {
-    const ExampleSet<Scalar>& all = database.examples();
-    target_faces_.clear();
-    target_samples_.clear();
-    for (std::size_t i = 0; i < ctx.labels.size(); ++i) {
-      Face target = ctx.target_neutral;
-      if (i > 0) {
-        const ExampleSet<Scalar> examples = all.with_label(ctx.labels[i]);
-        if (examples.empty())
-          detail::raise_invalid_argument("level 1: the database has no example of '" +
-                                             ctx.labels[i] + "'",
-                                         Status::invalid_parameter);
-        const Eigen::Index k = std::min(ctx.settings.synthesis_k, examples.size());
-        const NET<ParabolaOffset<Scalar>> net(examples, ctx.target_neutral, {k, 0.0});
-        target = net.synthesize();
-      }
-      target_faces_.push_back(target);
-      target_samples_.push_back(ctx.sample_curves(target));
-    }
-  }
+  void prepare(const TransferContext<Scalar>& ctx, const ExampleDatabase<Scalar>& database);
 
   /// Allocates; throws netsketch::invalid_argument without a frame for each known expression, or
   /// when a known frame's curves cannot be fitted.
@@ -115,6 +96,40 @@ class StructureLevel {
  private:
   std::vector<Face> target_faces_, target_samples_;
 };
+
+// Defined out of the class, so not inline: a unit linked with netsketch::compiled then takes it
+// from that library instead of compiling it (the `extern template` list at the end).
+template <typename Scalar_>
+void StructureLevel<Scalar_>::prepare(const TransferContext<Scalar>& ctx,
+                                      const ExampleDatabase<Scalar>& database) {
+  const ExampleSet<Scalar>& all = database.examples();
+  target_faces_.clear();
+  target_samples_.clear();
+  for (std::size_t i = 0; i < ctx.labels.size(); ++i) {
+    Face target = ctx.target_neutral;
+    if (i > 0) {
+      const ExampleSet<Scalar> examples = all.with_label(ctx.labels[i]);
+      if (examples.empty())
+        detail::raise_invalid_argument("level 1: the database has no example of '" +
+                                           ctx.labels[i] + "'",
+                                       Status::invalid_parameter);
+      const Eigen::Index k = std::min(ctx.settings.synthesis_k, examples.size());
+      const NET<ParabolaOffset<Scalar>> net(examples, ctx.target_neutral, {k, 0.0});
+      target = net.synthesize();
+    }
+    target_faces_.push_back(target);
+    target_samples_.push_back(ctx.sample_curves(target));
+  }
+}
+
+#if defined(NETSKETCH_COMPILED_LEVELS)
+// A unit linked with netsketch::compiled (CMake) takes these from that library instead of
+// compiling its own (src/compiled_setup.cpp; docs/design.md, "Compiled set-up").
+extern template void StructureLevel<float>::prepare(
+    const TransferContext<float>&, const ExampleDatabase<float>&);
+extern template void StructureLevel<double>::prepare(
+    const TransferContext<double>&, const ExampleDatabase<double>&);
+#endif
 
 }  // namespace NETSKETCH_ABI
 }  // namespace netsketch

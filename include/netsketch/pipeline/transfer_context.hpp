@@ -159,25 +159,7 @@ struct TransferContext {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   using Curves = StructureCurves<Scalar>;
 
-  TransferContext(const RigInputs<Scalar>& in, const TransferSettings& s)
-      : settings(s),
-        layout(checked_database(in.database).layout()),
-        curves(layout),
-        sample_t(Curves::interior_parameters(checked_samples(s.curve_samples))) {
-    check_shape("target neutral", in.target_neutral, layout.point_count);
-    check_head_motion_bounds(s.head_motion);
-    const FramedFace<Scalar> target = in.database->normalize(in.target_neutral, "target neutral");
-    target_canonical = target.transform;
-    target_neutral = target.face;
-    if (s.close_crossed_pairs) close_closing_pairs(s.max_neutral_crossing);
-    labels.push_back("neutral");
-    for (const std::string& label : in.expression_labels) labels.push_back(label);
-    sketch_canonical.resize(2, in.sketch_points.cols());
-    if (in.sketch_points.cols() > 0) {
-      check_shape("sketch points", in.sketch_points);
-      (void)target_canonical.apply(in.sketch_points, sketch_canonical);
-    }
-  }
+  TransferContext(const RigInputs<Scalar>& in, const TransferSettings& s);
 
   /// A dlib fit of closed lips often crosses them by a pixel or two (0.3-1.5% of the eye
   /// distance on 28 of the 82 London faces); the sketch's strokes between them then fold once the
@@ -307,6 +289,29 @@ struct TransferContext {
   }
 };
 
+// Defined out of the class, so not inline: a unit linked with netsketch::compiled then takes it
+// from that library instead of compiling it (the `extern template` list at the end).
+template <typename Scalar>
+TransferContext<Scalar>::TransferContext(const RigInputs<Scalar>& in, const TransferSettings& s)
+    : settings(s),
+      layout(checked_database(in.database).layout()),
+      curves(layout),
+      sample_t(Curves::interior_parameters(checked_samples(s.curve_samples))) {
+  check_shape("target neutral", in.target_neutral, layout.point_count);
+  check_head_motion_bounds(s.head_motion);
+  const FramedFace<Scalar> target = in.database->normalize(in.target_neutral, "target neutral");
+  target_canonical = target.transform;
+  target_neutral = target.face;
+  if (s.close_crossed_pairs) close_closing_pairs(s.max_neutral_crossing);
+  labels.push_back("neutral");
+  for (const std::string& label : in.expression_labels) labels.push_back(label);
+  sketch_canonical.resize(2, in.sketch_points.cols());
+  if (in.sketch_points.cols() > 0) {
+    check_shape("sketch points", in.sketch_points);
+    (void)target_canonical.apply(in.sketch_points, sketch_canonical);
+  }
+}
+
 /// One frame's working state, passed through the levels in order. Sized when a performer is
 /// created (each level's make_state); the levels write into it and never resize it.
 template <typename Scalar>
@@ -319,6 +324,15 @@ struct TransferFrame {
   Face face;                                ///< the target's expression, canonical (latest level)
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic> sketch;  ///< level 3: warped stroke points, canonical
 };
+
+#if defined(NETSKETCH_COMPILED_LEVELS)
+// A unit linked with netsketch::compiled (CMake) takes these from that library instead of
+// compiling its own (src/compiled_setup.cpp; docs/design.md, "Compiled set-up").
+extern template TransferContext<float>::TransferContext(const RigInputs<float>&,
+                                                        const TransferSettings&);
+extern template TransferContext<double>::TransferContext(const RigInputs<double>&,
+                                                         const TransferSettings&);
+#endif
 
 }  // namespace NETSKETCH_ABI
 }  // namespace netsketch
