@@ -53,17 +53,18 @@ run recognition --database "$london" --database "$ict" --out "$out/recognition.c
 run recognition --database "$london" --out "$out/recognition_london.csv"
 run sdr --database "$london" --out "$out/sdr_london.csv" --plot "$fig/sdr_london.svg" \
     --figure "$fig/transfer_sketches.svg" --sketches "$london/sketch"
-# The main job (section 4): the demo's contact sheet and two of its frames.
+# The paper's transfer on the demo's track (section 4): its contact sheet and two of its frames.
+# --method paper: the section's subject (the default, the following transfer, is section 6's).
 animate_tool="${NETSKETCH_BUILD:-$root/build}/tools/netsketch-animate"
 demo=$(mktemp -d)
 echo "+ netsketch-animate (the demo) into $demo" >&2
 "$animate_tool" --track "$data/tracks/pexels_woman.lm68.txt" --sketch "$london/sketch/001.tem" \
-    --landmarks "$london/neutral/001.pts" --data "$data" --out "$demo" | grep -v '^prepared'
+    --landmarks "$london/neutral/001.pts" --data "$data" --method paper --out "$demo" | grep -v '^prepared'
 cp "$demo/contact_sheet.svg" "$fig/animate_contact_sheet.svg"
 cp "$demo/frames/frame_00285.svg" "$fig/animate_frame_00285.svg"
 cp "$demo/frames/frame_00459.svg" "$fig/animate_frame_00459.svg"
 "$animate_tool" --track "$data/tracks/pexels_woman.lm68.txt" --sketch "$london/sketch/001.tem" \
-    --landmarks "$london/neutral/001.pts" --data "$data" --out "$demo/eta0" --sketch-smoothing 0 \
+    --landmarks "$london/neutral/001.pts" --data "$data" --method paper --out "$demo/eta0" --sketch-smoothing 0 \
     | grep 'sketch warp'
 cp "$demo/eta0/frames/frame_00285.svg" "$fig/animate_frame_00285_eta0.svg"
 rm -r "$demo"

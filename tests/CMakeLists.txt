@@ -150,9 +150,9 @@ if(NETSKETCH_UNITY_TESTS)
                         pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
   # core/sketch.cpp here, not with the other core files: the geometry half was the longer by 34 s.
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
-                        core/knn.cpp core/sketch.cpp)
+                        core/knn.cpp core/sketch.cpp core/random.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
-                        deformation/thin_plate_spline.cpp)
+                        deformation/thin_plate_spline.cpp deformation/warp_folds.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
                         deformation/parabola_offset.cpp deformation/offset.cpp
                         deformation/concepts.cpp)

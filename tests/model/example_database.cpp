@@ -1,5 +1,5 @@
 // Tests for model/example_set.hpp and model/example_database.hpp: alignment with the NEUTRAL's
-// transform, component frames, leave-one-out filters, and invalid input.
+// transform, component frames, leave-one-out filters and databases, and invalid input.
 #include "model/london_database.hpp"
 #include "test_errors.hpp"
 
@@ -175,4 +175,48 @@ TEST_CASE("model/example_database: stable points must be at least two distinct p
   CHECK(ExampleDatabase<double>(small).size() == 0);
   // By default the layout's own are used.
   CHECK(ExampleDatabase<double>(netsketch::ibug68(), {}, stable).stable_points() == netsketch::ibug68().stable_points);
+}
+
+TEST_CASE("model/example_database: without_identity keeps every other pair bit for bit, with its transform") {
+  // Two labels, so one identity has two pairs; stable-point alignment, so the settings a fold
+  // must carry over differ from the defaults.
+  netsketch::ExampleDatabase<double> db(netsketch::ibug68(), {},
+                                        netsketch::ExpressionAlignment::stable_points);
+  const auto& paper = london_database();
+  for (Eigen::Index i = 0; i < 5; ++i) {
+    const std::string id = paper.examples().identity(i);
+    db.add(id, "smiling", london("neutral", id), london("smiling", id));
+  }
+  const std::string twice = paper.examples().identity(2);
+  db.add(twice, "neutral again", london("neutral", twice), london("neutral", twice));
+  REQUIRE(db.size() == 6);
+
+  const auto fold = db.without_identity(twice);
+  REQUIRE(fold.size() == 4);
+  CHECK(fold.alignment() == db.alignment());
+  CHECK(fold.stable_points() == db.stable_points());
+  CHECK(fold.layout().point_count == db.layout().point_count);
+  CHECK(fold.examples().of_identity(twice).size() == 0);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < db.size(); ++i) {
+    if (db.examples().identity(i) == twice) continue;
+    CAPTURE(i);
+    CHECK(fold.examples().identity(k) == db.examples().identity(i));
+    CHECK(fold.examples().label(k) == db.examples().label(i));
+    CHECK(fold.examples().neutral(k) == db.examples().neutral(i));        // exactly: not re-aligned
+    CHECK(fold.examples().expression(k) == db.examples().expression(i));
+    CHECK(fold.transform(k).scale() == db.transform(i).scale());
+    CHECK(fold.transform(k).rotation() == db.transform(i).rotation());
+    CHECK(fold.transform(k).translation() == db.transform(i).translation());
+    ++k;
+  }
+  // The components the pipeline reads follow.
+  const int mouth = db.component_index("mouth");
+  CHECK(fold.component(mouth).size() == 4);
+  CHECK(fold.component(mouth).expression(0) == db.component(mouth).expression(0));
+  // An identity with no pair: a copy.
+  const auto same = db.without_identity("nobody");
+  REQUIRE(same.size() == db.size());
+  for (Eigen::Index i = 0; i < db.size(); ++i)
+    CHECK(same.examples().expression(i) == db.examples().expression(i));
 }

@@ -7,6 +7,7 @@
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/deformation/radial_basis.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
+#include <netsketch/deformation/warp_folds.hpp>
 #include <netsketch/io/pts.hpp>
 
 #include <Eigen/Core>
@@ -101,4 +102,23 @@ TEST_CASE("no_malloc: offset fit and apply") {
   }
   CHECK(failures == 0);
   CHECK(allocations == 0);
+}
+
+TEST_CASE("no_malloc: count_folds over a warped stencil") {
+  const Points stencil = netsketch::fold_stencil(face("001"), 0.5);
+  const netsketch::ThinPlateSpline<double> tps(face("001"));
+  const auto ev = tps.make_evaluator(stencil);
+  const Points target = face("033");
+  Points warped(2, stencil.cols());
+  Eigen::Index folded = -1, failures = 0;
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    failures += ev.apply(target, warped) != netsketch::Status::ok;
+    failures += netsketch::count_folds(warped, folded) != netsketch::Status::ok;
+    allocations = scope.allocations();
+  }
+  CHECK(failures == 0);
+  CHECK(allocations == 0);
+  CHECK(folded >= 0);
 }

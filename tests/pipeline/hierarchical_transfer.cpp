@@ -8,6 +8,7 @@
 #include "pipeline/pipeline_data.hpp"
 #include "test_errors.hpp"
 
+#include <netsketch/deformation/warp_folds.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 
 #include <doctest/doctest.h>
@@ -169,20 +170,12 @@ TEST_CASE("pipeline/hierarchical_transfer: the animated target follows the real 
 
 // Level 3 measured through the pipeline itself: every stroke point of the London sketch becomes
 // four points half a pixel away (x +- h, y +- h), which level 3 warps like any stroke point; the
-// warp's Jacobian determinant at the stroke point is then a central difference of the outputs.
-// A determinant <= 0 turns the strokes there inside out.
+// warp's Jacobian determinant at the stroke point is then a central difference of the outputs
+// (deformation/warp_folds.hpp). A determinant <= 0 turns the strokes there inside out.
 namespace {
 long frames_with_a_fold(const std::string& target, double sketch_regularization) {
   auto in = pipeline_inputs(target);
-  const double h = 0.5;
-  Eigen::Matrix<double, 2, Eigen::Dynamic> stencil(2, 4 * in.sketch_points.cols());
-  for (Eigen::Index j = 0; j < in.sketch_points.cols(); ++j) {
-    stencil.col(4 * j) = in.sketch_points.col(j) + Eigen::Vector2d(h, 0);
-    stencil.col(4 * j + 1) = in.sketch_points.col(j) - Eigen::Vector2d(h, 0);
-    stencil.col(4 * j + 2) = in.sketch_points.col(j) + Eigen::Vector2d(0, h);
-    stencil.col(4 * j + 3) = in.sketch_points.col(j) - Eigen::Vector2d(0, h);
-  }
-  in.sketch_points = stencil;
+  in.sketch_points = netsketch::fold_stencil(in.sketch_points, 0.5);
   netsketch::TransferSettings s = fast_settings();
   s.sketch_regularization = sketch_regularization;
   Full transfer;
@@ -191,13 +184,9 @@ long frames_with_a_fold(const std::string& target, double sketch_regularization)
   long folded = 0;
   for (Eigen::Index f = 0; f < pexels().size(); ++f) {
     REQUIRE(transfer.step(pexels().shape(f), out) == Status::ok);
-    bool fold = false;
-    for (Eigen::Index j = 0; j < stencil.cols() / 4 && !fold; ++j) {
-      const Eigen::Vector2d dx = out.sketch_points.col(4 * j) - out.sketch_points.col(4 * j + 1);
-      const Eigen::Vector2d dy = out.sketch_points.col(4 * j + 2) - out.sketch_points.col(4 * j + 3);
-      fold = dx(0) * dy(1) - dx(1) * dy(0) <= 0;
-    }
-    folded += fold;
+    Eigen::Index points = 0;
+    REQUIRE(netsketch::count_folds(out.sketch_points, points) == Status::ok);
+    folded += points > 0;
   }
   return folded;
 }

@@ -6,6 +6,7 @@
 #include <netsketch/core/alignment.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
+#include <netsketch/deformation/warp_folds.hpp>
 #include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
@@ -211,22 +212,20 @@ class WarpCheck {
 
   explicit WarpCheck(const netsketch::TransferContext<double>& ctx)
       : spline_(ctx.target_neutral, ctx.settings.sketch_regularization),
-        strokes_(spline_.make_evaluator(stencil(ctx.sketch_canonical))),
+        strokes_(spline_.make_evaluator(netsketch::fold_stencil(ctx.sketch_canonical, step))),
         landmarks_(spline_.make_evaluator(ctx.target_neutral)),
         moved_(2, 4 * ctx.sketch_canonical.cols()),
         warped_landmarks_(2, ctx.target_neutral.cols()),
-        eye_distance_((ctx.target_neutral.col(45) - ctx.target_neutral.col(36)).norm()) {}
+        eye_distance_((ctx.target_neutral.col(ctx.layout.eye_corners[1]) -
+                       ctx.target_neutral.col(ctx.layout.eye_corners[0]))
+                          .norm()) {}
 
   /// The stroke points where the warp to `face` (canonical) folds.
   long folded_points(const Face& face) {
-    if (strokes_.apply(face, moved_) != netsketch::Status::ok) return static_cast<long>(moved_.cols() / 4);
-    long folded = 0;
-    for (Eigen::Index j = 0; j < moved_.cols() / 4; ++j) {
-      const Eigen::Vector2d dx = moved_.col(4 * j) - moved_.col(4 * j + 1);
-      const Eigen::Vector2d dy = moved_.col(4 * j + 2) - moved_.col(4 * j + 3);
-      if (dx(0) * dy(1) - dx(1) * dy(0) <= 0) ++folded;
-    }
-    return folded;
+    Eigen::Index folded = moved_.cols() / 4;  // every point, when the warp fails
+    if (strokes_.apply(face, moved_) == netsketch::Status::ok)
+      (void)netsketch::count_folds(moved_, folded);  // ok: the stencil's size
+    return static_cast<long>(folded);
   }
 
   /// RMS distance between the warped neutral feature points and `face`, over the eye distance.
@@ -237,16 +236,6 @@ class WarpCheck {
 
  private:
   static constexpr double step = 0.25;  // canonical units (the 300 x 300 frame): well under a stroke's detail
-  static Points stencil(const Points& p) {
-    Points out(2, 4 * p.cols());
-    for (Eigen::Index j = 0; j < p.cols(); ++j) {
-      out.col(4 * j) = p.col(j) + Eigen::Vector2d(step, 0);
-      out.col(4 * j + 1) = p.col(j) - Eigen::Vector2d(step, 0);
-      out.col(4 * j + 2) = p.col(j) + Eigen::Vector2d(0, step);
-      out.col(4 * j + 3) = p.col(j) - Eigen::Vector2d(0, step);
-    }
-    return out;
-  }
 
   netsketch::ThinPlateSpline<double> spline_;
   netsketch::ThinPlateSpline<double>::Evaluator strokes_, landmarks_;

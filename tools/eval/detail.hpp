@@ -6,6 +6,7 @@
 #include "common/face_drawing.hpp"
 #include "common/model_options.hpp"
 
+#include <netsketch/core/random.hpp>
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/svg.hpp>
 #include <netsketch/model/active_shape_model.hpp>
@@ -67,7 +68,7 @@ inline int detail_command(examples::Options& options) {
     std::mt19937_64 rng(seed * 7777u + t);
     std::vector<Eigen::Index> order(static_cast<std::size_t>(target.database.size()));
     std::iota(order.begin(), order.end(), Eigen::Index(0));
-    std::shuffle(order.begin(), order.end(), rng);
+    netsketch::shuffle(order.begin(), order.end(), rng);  // core/random.hpp: the same everywhere
     order.resize(static_cast<std::size_t>(size));  // checked: every target's database has them
     const Set small = target.database.subset(order);
     const Face neutral = target.neutral + detail, truth = target.expression + detail;

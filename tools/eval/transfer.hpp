@@ -8,6 +8,7 @@
 
 #include "common/model_options.hpp"
 
+#include <netsketch/core/random.hpp>
 #include <netsketch/io/csv.hpp>
 #include <netsketch/model/active_shape_model.hpp>
 #include <netsketch/model/displacement_transfer.hpp>
@@ -78,25 +79,11 @@ inline std::vector<TransferCase> make_transfer_cases(const Set& all,
     for (std::size_t t = 0; t < count; ++t) {  // evenly spaced, as evenly_spaced() picks them
       const std::size_t at = t * n / count;
       // Any other pair of the label: identities are distinct, so that is another person.
-      std::uniform_int_distribution<std::size_t> pick(0, n - 2);
-      std::size_t other = pick(rng);
+      auto other = static_cast<std::size_t>(netsketch::uniform_below(rng, n - 1));
       if (other >= at) ++other;
       out.push_back({label, pairs[at], pairs[other], static_cast<Eigen::Index>(at)});
     }
   }
-  return out;
-}
-
-/// The database without one identity, as an ExampleDatabase (the pipeline needs its components).
-/// Canonical pairs re-added are unchanged up to rounding: their eye corners already sit where
-/// the frame puts them and their stable points already fit.
-inline netsketch::ExampleDatabase<double> database_without(const netsketch::ExampleDatabase<double>& db,
-                                                           const std::string& identity) {
-  netsketch::ExampleDatabase<double> out(db.layout(), db.frame(), db.alignment(), db.stable_points());
-  const Set& all = db.examples();
-  for (Eigen::Index i = 0; i < all.size(); ++i)
-    if (all.identity(i) != identity)
-      out.add(all.identity(i), all.label(i), all.neutral(i), all.expression(i));
   return out;
 }
 
@@ -150,7 +137,7 @@ inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const
                            Eigen::Index match_points, std::size_t index) {
   const Set& all = full.examples();
   const std::string who = "target '" + all.identity(c.target) + "' (" + c.label + ")";
-  const netsketch::ExampleDatabase<double> db = database_without(full, all.identity(c.target));
+  const netsketch::ExampleDatabase<double> db = full.without_identity(all.identity(c.target));
   TransferScorer scorer;
   scorer.matcher.emplace(gallery, netsketch::least_moving_points(db.examples(), match_points));
   const auto component = [&](const char* name) {

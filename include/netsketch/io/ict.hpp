@@ -16,6 +16,7 @@
 #include <map>
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/core/random.hpp>
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/example_pair.hpp>
@@ -285,23 +286,6 @@ struct IctSettings {
 
 namespace detail {
 
-// Portable random numbers: std::mt19937_64's output sequence is fixed by the standard, but the
-// std:: distributions are not (libstdc++, libc++ and MSVC give different normals for one seed).
-// These mappings are ours, so a seed means the same database everywhere (up to the last bit of
-// log/cos, which the C libraries round alike on the common platforms).
-inline double uniform01(std::mt19937_64& rng) {
-  constexpr double two_to_minus_53 = 1.0 / 9007199254740992.0;
-  return static_cast<double>(rng() >> 11) * two_to_minus_53;  // [0, 1), 53 random bits
-}
-
-// Box-Muller, one value per call: u1 in (0, 1] keeps the log finite.
-inline double standard_normal(std::mt19937_64& rng) {
-  constexpr double two_pi = 6.283185307179586476925;
-  const double u1 = 1.0 - uniform01(rng);
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(two_pi * u2);
-}
-
 // A recipe term resolved to the model's deltas (one shape, or its _L and _R halves).
 template <typename Scalar>
 struct IctResolvedTerm {
@@ -381,8 +365,9 @@ void check_ict_model(const IctModel<Scalar>& model) {
 /// subject's right outer eye corner) lies at smaller x than point 45, as in the ICT file, and is
 /// mirrored otherwise, so point 36 is always image-left of 45 as in dlib's output.
 ///
-/// Deterministic for a seed (std::mt19937_64 with our own uniform and Box-Muller mappings). The
-/// identities come from one stream and the jitter factors from another, so the neutral faces
+/// Deterministic for a seed (std::mt19937_64 with our own uniform and Box-Muller mappings,
+/// core/random.hpp). The identities come from one stream and the jitter factors from another,
+/// so the neutral faces
 /// depend on the seed only: not on how many identities are asked for, nor on the recipes or the
 /// jitter; a longer database extends a shorter one.
 ///
@@ -471,7 +456,7 @@ std::vector<ExamplePair<Scalar>> generate_ict_pairs(const IctModel<ModelScalar>&
 
     face = neutral;
     for (const auto& mode : modes)
-      face += (settings.identity_scale * detail::standard_normal(rng)) * mode;
+      face += (settings.identity_scale * detail::box_muller_normal(rng)) * mode;
     const auto neutral_px = project(face, identity + " neutral");
 
     for (std::size_t r = 0; r < recipes.size(); ++r) {

@@ -5,6 +5,7 @@
 
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
+#include <netsketch/core/random.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
@@ -53,10 +54,15 @@ void add_gaussian_noise(Eigen::MatrixBase<D>& shape, double variance, Rng& rng) 
                                        std::to_string(variance),
                                    Status::invalid_parameter);
   if (variance == 0) return;
-  std::normal_distribution<double> noise(0.0, std::sqrt(variance));
+  // Our normal source, not std::normal_distribution: the same seed gives the same noise (and so
+  // the same cross-validated K and lambda) with every standard library (core/random.hpp). The
+  // "+ 0.0" is the distribution's mean: with it these are libstdc++'s values to the bit.
+  const double deviation = std::sqrt(variance);
+  NormalSource noise;
   for (Eigen::Index j = 0; j < shape.cols(); ++j)
     for (Eigen::Index i = 0; i < shape.rows(); ++i)
-      shape(i, j) = static_cast<typename D::Scalar>(static_cast<double>(shape(i, j)) + noise(rng));
+      shape(i, j) = static_cast<typename D::Scalar>(static_cast<double>(shape(i, j)) +
+                                                    (noise(rng) * deviation + 0.0));
 }
 
 /// The area enclosed by the polygon through `points` (columns of a 2 x m shape) in order and back

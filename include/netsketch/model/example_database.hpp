@@ -143,6 +143,23 @@ class ExampleDatabase {
     return Status::ok;
   }
 
+  /// This database without `identity`'s pairs: a leave-one-out fold with everything the pipeline
+  /// reads (layout, frame, alignment, stable points, components). The other pairs are kept bit
+  /// for bit, with their transforms (add_normalized: nothing is aligned again). An identity with
+  /// no pair gives a copy. Offline: allocates.
+  ExampleDatabase without_identity(const std::string& identity) const {
+    ExampleDatabase out(layout_, frame_, alignment_, stable_);
+    for (Eigen::Index i = 0; i < examples_.size(); ++i) {
+      if (examples_.identity(i) == identity) continue;
+      // Cannot fail: every pair here passed the same checks when it was added.
+      const Status s =
+          out.add_normalized(examples_.identity(i), examples_.label(i), examples_.neutral(i),
+                             examples_.expression(i), transforms_[static_cast<std::size_t>(i)]);
+      (void)s;
+    }
+    return out;
+  }
+
   /// The points the stable_points alignment fits (ExpressionAlignment::stable_points).
   const std::vector<int>& stable_points() const noexcept { return stable_; }
   const Layout& layout() const noexcept { return layout_; }
