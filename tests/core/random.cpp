@@ -1,4 +1,4 @@
-// Tests for core/random.hpp. With libstdc++ every function must give the standard library's own
+// Tests for core/random.hpp. With libstdc++ (64-bit) every function must give the standard library's own
 // values bit for bit (std::generate_canonical, normal_distribution, uniform_int_distribution,
 // shuffle: the algorithms it writes out), over every path (64-bit, 32-bit and other generators,
 // ranges below, at and above the generator's). With any library: the standard's fixed
@@ -113,7 +113,9 @@ TEST_CASE("core/random: shuffle permutes; uniform_below refuses an empty range")
   });
 }
 
-#if defined(__GLIBCXX__)
+// libstdc++ uses Lemire's method for a 64-bit generator only where it has a 128-bit integer
+// (64-bit platforms); on the others its integers and shuffles are another algorithm's.
+#if defined(__GLIBCXX__) && defined(__SIZEOF_INT128__)
 TEST_CASE("core/random: with libstdc++, the standard library's own values bit for bit") {
   for_each_generator_kind([](auto g, const char* name) {
     CAPTURE(name);

@@ -5,14 +5,17 @@
 /// MSVC's library. The standard's distributions and std::shuffle do not: each library has its
 /// own algorithms (docs/design.md, "Random numbers").
 ///
-/// The algorithms are those of libstdc++ 12 (GCC's standard library, Debian 12's), written out
-/// here: every result the project has published was drawn with them, and with libstdc++ these
-/// functions give the same values bit for bit (tests/core/random.cpp compares them there).
+/// The algorithms are those of libstdc++ 12 (GCC's standard library, Debian 12's) on a 64-bit
+/// platform, written out here: every result the project has published was drawn with them, and
+/// there these functions give the same values bit for bit (tests/core/random.cpp compares them).
 ///   uniform_canonical   std::generate_canonical<double, 53>
 ///   NormalSource        std::normal_distribution<double> (Marsaglia's polar method)
 ///   uniform_below       std::uniform_int_distribution<std::uint64_t> (Lemire's method)
 ///   shuffle             std::shuffle (Fisher-Yates, two positions per draw when they fit)
-/// Up to the last bit of std::log and std::sqrt, which the common C libraries round alike.
+/// "The same" assumes the same floating-point evaluation: std::sqrt is exact (IEEE 754), std::log
+/// is rounded alike by the common C libraries, and a compiler that fuses a multiply and an add
+/// (-ffp-contract=fast with FMA instructions: aarch64, or x86-64 built for v3 and above) rounds
+/// x * x + y * y differently; build with -ffp-contract=off there to draw x86-64's values.
 #pragma once
 
 #include <netsketch/config.hpp>
@@ -55,27 +58,33 @@ inline void multiply_wide(std::uint64_t a, std::uint64_t b, std::uint64_t& high,
   high = p3 + (p1 >> 32) + (p2 >> 32) + (middle >> 32);
 }
 
+// A draw from 0 (libstdc++ forgets min() here; every standard engine of these ranges has min() 0).
+template <typename Urbg>
+std::uint64_t draw_from_zero(Urbg& g) {
+  return static_cast<std::uint64_t>(g()) - static_cast<std::uint64_t>(Urbg::min());
+}
+
 /// Lemire's nearly divisionless method, for a generator of exactly 64 bits: [0, n), n >= 1.
 template <typename Urbg>
 std::uint64_t lemire_64(Urbg& g, std::uint64_t n) {
   std::uint64_t high = 0, low = 0;
-  multiply_wide(static_cast<std::uint64_t>(g()), n, high, low);
+  multiply_wide(draw_from_zero(g), n, high, low);
   if (low < n) {
     const std::uint64_t threshold = (0 - n) % n;
-    while (low < threshold) multiply_wide(static_cast<std::uint64_t>(g()), n, high, low);
+    while (low < threshold) multiply_wide(draw_from_zero(g), n, high, low);
   }
   return high;
 }
 
-/// The same for a generator of exactly 32 bits, n in [1, 2^32].
+/// The same for a generator of exactly 32 bits, n in [1, 2^32 - 1].
 template <typename Urbg>
 std::uint64_t lemire_32(Urbg& g, std::uint32_t n) {
-  std::uint64_t product = static_cast<std::uint64_t>(g()) * n;
+  std::uint64_t product = draw_from_zero(g) * n;
   auto low = static_cast<std::uint32_t>(product);
   if (low < n) {
     const std::uint32_t threshold = static_cast<std::uint32_t>(0u - n) % n;
     while (low < threshold) {
-      product = static_cast<std::uint64_t>(g()) * n;
+      product = draw_from_zero(g) * n;
       low = static_cast<std::uint32_t>(product);
     }
   }
