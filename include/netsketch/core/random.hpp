@@ -58,7 +58,8 @@ inline void multiply_wide(std::uint64_t a, std::uint64_t b, std::uint64_t& high,
   high = p3 + (p1 >> 32) + (p2 >> 32) + (middle >> 32);
 }
 
-// A draw from 0 (libstdc++ forgets min() here; every standard engine of these ranges has min() 0).
+// One value of `g`, counted from its min(). (libstdc++'s Lemire paths leave min() out; every
+// standard engine with those ranges has min() 0, so the values are the same.)
 template <typename Urbg>
 std::uint64_t draw_from_zero(Urbg& g) {
   return static_cast<std::uint64_t>(g()) - static_cast<std::uint64_t>(Urbg::min());
@@ -95,7 +96,6 @@ std::uint64_t lemire_32(Urbg& g, std::uint32_t n) {
 template <typename Urbg>
 std::uint64_t uniform_through(Urbg& g, std::uint64_t range) {
   constexpr std::uint64_t generated = generator_range<Urbg>();
-  constexpr auto lowest = static_cast<std::uint64_t>(Urbg::min());
   if (generated > range) {  // fewer values wanted than the generator gives
     const std::uint64_t n = range + 1;
     if constexpr (generated == std::numeric_limits<std::uint64_t>::max()) {
@@ -105,7 +105,7 @@ std::uint64_t uniform_through(Urbg& g, std::uint64_t range) {
     } else {
       const std::uint64_t scaling = generated / n, past = n * scaling;
       std::uint64_t r = 0;
-      do r = static_cast<std::uint64_t>(g()) - lowest;
+      do r = draw_from_zero(g);
       while (r >= past);
       return r / scaling;
     }
@@ -118,12 +118,12 @@ std::uint64_t uniform_through(Urbg& g, std::uint64_t range) {
       std::uint64_t r = 0, high = 0;
       do {
         high = base * uniform_through(g, range / base);
-        r = high + (static_cast<std::uint64_t>(g()) - lowest);
+        r = high + draw_from_zero(g);
       } while (r > range || r < high);  // the second test catches a wrap-around
       return r;
     }
   }
-  return static_cast<std::uint64_t>(g()) - lowest;
+  return draw_from_zero(g);
 }
 
 }  // namespace detail
@@ -139,8 +139,7 @@ double uniform_canonical(Urbg& g) {
   const std::size_t draws = std::max<std::size_t>(1, (digits + log2r - 1) / log2r);
   double sum = 0, scale = 1;
   for (std::size_t k = draws; k != 0; --k) {
-    sum += static_cast<double>(static_cast<std::uint64_t>(g()) - static_cast<std::uint64_t>(Urbg::min())) *
-           scale;
+    sum += static_cast<double>(detail::draw_from_zero(g)) * scale;
     scale = static_cast<double>(scale * r);
   }
   const double u = sum / scale;

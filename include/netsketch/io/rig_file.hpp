@@ -37,6 +37,7 @@
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace netsketch {
@@ -291,12 +292,13 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
   std::uint32_t points = 0;
   std::size_t start = r.offset();
   if (!r.text(layout, "database layout", rig_max_text)) return false;
-  if (layout != ibug68().name)
-    return r.fail_at(start, "database layout: expected '" + ibug68().name + "', got '" + layout + "'");
+  Layout ibug = ibug68();  // the one layout a rig holds today, built once for the checks below
+  if (layout != ibug.name)
+    return r.fail_at(start, "database layout: expected '" + ibug.name + "', got '" + layout + "'");
   start = r.offset();
   if (!r.u32(points, "database point count")) return false;
-  if (int(points) != ibug68().point_count)
-    return r.fail_at(start, "database point count: expected " + std::to_string(ibug68().point_count) +
+  if (int(points) != ibug.point_count)
+    return r.fail_at(start, "database point count: expected " + std::to_string(ibug.point_count) +
                                 ", got " + std::to_string(points));
   CanonicalFrame f;
   const std::size_t frame_at = r.offset();
@@ -327,11 +329,11 @@ inline bool read_database(ByteReader& r, ExampleDatabase<double>& out) {
   }
   // The pipeline's own rule (TransferContext), which would throw: the frames are aligned on the
   // layout's stable points, so the pairs must be too.
-  const std::vector<int> layout_points = ibug68().stable_points;
-  if (stable_points != layout_points)
-    return r.fail_at(start, "database stable points: expected iBUG 68's " + std::to_string(layout_points.size()) +
+  if (stable_points != ibug.stable_points)
+    return r.fail_at(start, "database stable points: expected iBUG 68's " +
+                                std::to_string(ibug.stable_points.size()) +
                                 " (nose bridge and eye corners, as the pipeline aligns its frames)");
-  out = ExampleDatabase<double>(ibug68(), f, ExpressionAlignment::stable_points, stable_points);
+  out = ExampleDatabase<double>(std::move(ibug), f, ExpressionAlignment::stable_points, stable_points);
   start = r.offset();
   if (!r.count(n, "database pair count", rig_max_items, 2 * 4 + 2 * (4 + 16 * std::size_t(points)) + 7 * 8))
     return false;
