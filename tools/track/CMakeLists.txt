@@ -37,5 +37,11 @@ if(NETSKETCH_BUILD_TESTS)
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_track_osf.py $<TARGET_FILE:netsketch-track>
               ${NETSKETCH_DATA_DIR} ${NETSKETCH_REFERENCE_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/track_osf_out)
     set_tests_properties(tool_track_osf PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+    # The camera path without a camera: --camera-replay plays the videos as a camera delivers
+    # frames (real time, newest frame, numbered by read time, a track written on SIGINT).
+    add_test(NAME tool_track_camera
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_track_camera.py $<TARGET_FILE:netsketch-track>
+              ${NETSKETCH_DATA_DIR} ${NETSKETCH_REFERENCE_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/track_camera_out)
+    set_tests_properties(tool_track_camera PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endif()
 endif()

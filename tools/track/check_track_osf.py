@@ -114,7 +114,7 @@ check(written == shipped, "--out beside --osf writes the same track")
 
 for args, words, what in (
         (["--camera", "42", "--osf", "127.0.0.1:9"], ["--camera 42", "/dev/video42"], "a camera that is not there"),
-        ([video, "--camera", "0", "--out", os.path.join(OUT, "x.txt")], ["give one or the other"], "a VIDEO and --camera"),
+        ([video, "--camera", "0", "--out", os.path.join(OUT, "x.txt")], ["give one of them"], "a VIDEO and --camera"),
         ([video, "--osf", "host.invalid:11573"], ["--osf: expected 127.0.0.1:PORT", "loopback only"], "a non-loopback --osf"),
         ([video], ["--out FILE or --osf 127.0.0.1:PORT: required (or both)"], "neither --out nor --osf"),
         ([video, "--out", os.path.join(OUT, "x.txt"), "--pace", "none"], ["--pace: only for a VIDEO sent with --osf"],

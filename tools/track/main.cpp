@@ -4,11 +4,13 @@
 // frame the 0-based index in the video, frames without a face absent. The same format as
 // ../shared/data/tracks/*.lm68.txt, which this reproduces exactly with the default settings
 // (face_tracker.cpp says how; tools/track/check_track.cmake checks it). Errors exit with 1.
-// Live: --camera N reads a webcam instead, and --osf 127.0.0.1:PORT sends each face as an
-// OpenSeeFace packet as it is tracked (what netsketch-live reads), a video at its own frame rate
-// (--pace). --out is written as FILE.partial and renamed when complete.
+// Live: --camera N reads a webcam instead (--camera-replay VIDEO plays a video as one), and
+// --osf 127.0.0.1:PORT sends each face as an OpenSeeFace packet as it is tracked (what
+// netsketch-live reads), a video at its own frame rate (--pace). --out is written as
+// FILE.partial and renamed when complete.
 //
-//   netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT)... [--predictor PATH]
+//   netsketch-track (VIDEO | --camera N | --camera-replay VIDEO) (--out FILE | --osf 127.0.0.1:PORT)...
+//                   [--predictor PATH]
 //                   [--every N] [--max-frames N] [--upsample N]
 #include <netsketch/io/openseeface.hpp>
 #include <netsketch/io/track.hpp>
@@ -44,11 +46,16 @@
 namespace {
 
 const char* const usage =
-    "netsketch-track (VIDEO | --camera N) (--out FILE | --osf 127.0.0.1:PORT [--pace video|none])...\n"
+    "netsketch-track (VIDEO | --camera N | --camera-replay VIDEO)\n"
+    "                (--out FILE | --osf 127.0.0.1:PORT [--pace video|none])...\n"
     "                [--predictor PATH] [--every N] [--max-frames N] [--upsample N]\n"
     "  VIDEO            any video OpenCV can read (FFmpeg backend)\n"
     "  --camera N       a camera instead (OpenCV's V4L2 device /dev/videoN), until SIGINT or\n"
     "                   --max-frames\n"
+    "  --camera-replay VIDEO  a video read as a camera delivers frames: in real time at its\n"
+    "                   frame rate, the tracker taking the newest and missing the rest, numbered\n"
+    "                   by the time read, until its end, SIGINT or --max-frames (to rehearse a\n"
+    "                   live set-up, or to try the camera path without a camera)\n"
     "  --out FILE       the track to write: one line 'frame x0 y0 ... x67 y67' per frame with a\n"
     "                   face (0-based frame index; frames without a face are absent); written\n"
     "                   at the end, also after SIGINT with a camera (a video interrupted writes\n"
@@ -72,6 +79,7 @@ constexpr long progress_every = 50;  // frames read between two progress lines
 struct Settings {
   std::filesystem::path video;
   std::optional<int> camera;  // --camera N
+  std::filesystem::path camera_replay;  // --camera-replay VIDEO
   int osf_port = 0;           // --osf 127.0.0.1:PORT
   bool pace = true;           // --pace video|none
   std::filesystem::path out;
@@ -119,7 +127,8 @@ Settings parse_arguments(int argc, char** argv) {
       continue;
     }
     if (arg != "--out" && arg != "--predictor" && arg != "--every" && arg != "--max-frames" &&
-        arg != "--upsample" && arg != "--camera" && arg != "--osf" && arg != "--pace")
+        arg != "--upsample" && arg != "--camera" && arg != "--camera-replay" && arg != "--osf" &&
+        arg != "--pace")
       throw usage_error("unknown option " + arg);
     for (const auto& o : seen)
       if (o == arg) throw usage_error(arg + ": given twice, expected once");
@@ -134,6 +143,9 @@ Settings parse_arguments(int argc, char** argv) {
       const long n = parse_count(arg, value, 0);
       if (n > 99) throw usage_error("--camera: expected a device number in [0, 99], got '" + value + "'");
       s.camera = int(n);
+    } else if (arg == "--camera-replay") {
+      if (value.empty()) throw usage_error("--camera-replay: expected a video file, got ''");
+      s.camera_replay = value;
     } else if (arg == "--pace") {
       if (value != "video" && value != "none") throw usage_error("--pace: expected video or none, got '" + value + "'");
       s.pace = value == "video";
@@ -156,12 +168,13 @@ Settings parse_arguments(int argc, char** argv) {
       s.upsample = static_cast<unsigned>(n);
     }
   }
-  if (have_video == s.camera.has_value())
-    throw usage_error(have_video ? "a VIDEO and --camera: give one or the other"
-                                 : "missing the VIDEO argument (or --camera N)");
+  const int sources = int(have_video) + int(s.camera.has_value()) + int(!s.camera_replay.empty());
+  if (sources != 1)
+    throw usage_error(sources == 0 ? "missing the VIDEO argument (or --camera N, or --camera-replay VIDEO)"
+                                   : "a VIDEO, --camera and --camera-replay: give one of them");
   if (!have_out && s.osf_port == 0) throw usage_error("--out FILE or --osf 127.0.0.1:PORT: required (or both)");
   for (const auto& o : seen)
-    if (o == "--pace" && (s.osf_port == 0 || s.camera))
+    if (o == "--pace" && (s.osf_port == 0 || s.camera || !s.camera_replay.empty()))
       throw usage_error("--pace: only for a VIDEO sent with --osf (a camera has its own pace)");
   return s;
 }
@@ -180,9 +193,15 @@ int run(const Settings& s) {
                            "libdlib-data; or pass --predictor PATH)")
              : std::string(" (given with --predictor; the default, " NETSKETCH_DLIB_PREDICTOR
                            ", is installed by the Debian package libdlib-data)")));
-  if (!s.camera && !std::filesystem::is_regular_file(s.video, ec))
-    throw std::runtime_error("cannot open the video " + s.video.string() + ": no such file");
-  const std::string source = s.camera ? "camera " + std::to_string(*s.camera) : s.video.string();
+  // A camera, or a file: the VIDEO, or one replayed as a camera (which then has a camera's
+  // pace, frame numbers and end).
+  const bool replay = !s.camera_replay.empty();
+  const bool live = s.camera || replay;
+  const std::filesystem::path file = replay ? s.camera_replay : s.video;
+  const char* const file_option = replay ? "--camera-replay: " : "";
+  if (!s.camera && !std::filesystem::is_regular_file(file, ec))
+    throw std::runtime_error(file_option + ("cannot open the video " + file.string()) + ": no such file");
+  const std::string source = s.camera ? "camera " + std::to_string(*s.camera) : file.string();
   // OpenCV and FFmpeg log their own lines for an unreadable file ("moov atom not found"); our
   // message says it once. OPENCV_FFMPEG_LOGLEVEL set by the user still wins (debugging).
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
@@ -196,7 +215,7 @@ int run(const Settings& s) {
   // A camera through V4L2, Linux's own interface.
   cv::VideoCapture video;
   if (s.camera) video.open(*s.camera, cv::CAP_V4L2);
-  else video.open(s.video.string(), cv::CAP_FFMPEG);
+  else video.open(file.string(), cv::CAP_FFMPEG);
   // A camera's newest frame, not its oldest buffered one: tracking (about 10 frames/s at
   // --upsample 1, 28 at 0) is slower than most cameras, and a queue would only add latency.
   if (s.camera && video.isOpened() && !video.set(cv::CAP_PROP_BUFFERSIZE, 1))
@@ -205,7 +224,7 @@ int run(const Settings& s) {
   if (!video.isOpened())
     throw std::runtime_error(s.camera ? "--camera " + std::to_string(*s.camera) + ": cannot open /dev/video" +
                                             std::to_string(*s.camera) + " (no such camera, or it is in use)"
-                                      : "cannot open the video " + s.video.string() +
+                                      : file_option + ("cannot open the video " + file.string()) +
                                             " (OpenCV's FFmpeg backend cannot read it)");
   const double fps = video.get(cv::CAP_PROP_FPS);
   const auto reported = s.camera ? 0L : static_cast<long>(video.get(cv::CAP_PROP_FRAME_COUNT));  // an estimate
@@ -227,12 +246,13 @@ int run(const Settings& s) {
                height, fps, reported > 0 ? std::to_string(reported).c_str() : "an unknown number of", s.upsample,
                s.every > 1 ? (", one frame in " + std::to_string(s.every)).c_str() : "",
                s.osf_port ? (", OpenSeeFace packets to 127.0.0.1:" + std::to_string(s.osf_port)).c_str() : "");
-  // A video sent live is paced (--pace video, the default with --osf): frame i is due at i / fps,
-  // and one that comes due while the tracker is still busy with an earlier one is skipped
-  // (decoded, not tracked), as a live tracker drops frames, so the packets never fall behind the
-  // video. --pace none tracks every frame as fast as it can.
-  const bool paced = s.osf_port && !s.camera && fps > 0 && s.pace;
+  // A video sent live is paced (--pace video, the default with --osf), and so is a replayed
+  // camera: frame i is due at i / fps, and one whose successor is already due when the tracker
+  // is free again is skipped (decoded, not tracked), as a camera that keeps only its newest frame
+  // drops them, so the packets never fall behind the video. --pace none tracks every frame as
+  // fast as it can.
   const double frame_rate = fps > 0 ? fps : 30;
+  const bool paced = (s.osf_port && !s.camera && fps > 0 && s.pace) || replay;
   const auto at = [](double seconds) {
     return std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
   };
@@ -261,9 +281,9 @@ int run(const Settings& s) {
     const long index = read;
     bool wanted = index % s.every == 0;
     if (paced) {
-      const auto due = track_start + at(double(index) / fps);
+      const auto due = track_start + at(double(index) / frame_rate);
       if (clock::now() < due) std::this_thread::sleep_until(due);
-      else if (wanted && clock::now() - due > at(1 / fps)) wanted = false, ++late;
+      else if (wanted && clock::now() - due > at(1 / frame_rate)) wanted = false, ++late;
     }
     // A skipped frame is demuxed and decoded (the next one needs it) but not converted to BGR.
     if (!(wanted ? video.read(frame) && !frame.empty() : video.grab())) break;
@@ -281,7 +301,7 @@ int run(const Settings& s) {
       // A camera's frames are numbered by the time they were read (x its frame rate), so the
       // track it writes replays at the pace it was taken, gaps where frames were not tracked.
       const std::int64_t number =
-          s.camera ? std::max<std::int64_t>(last_number + 1, std::llround(read_at * frame_rate)) : index;
+          live ? std::max<std::int64_t>(last_number + 1, std::llround(read_at * frame_rate)) : index;
       last_number = number;
       if (out) {
         frames.push_back(number);
@@ -290,7 +310,7 @@ int run(const Settings& s) {
       if (osf) {
         Eigen::Matrix<double, 2, 68> face;
         for (int i = 0; i < 68; ++i) face(0, i) = double(landmarks[std::size_t(2 * i)]), face(1, i) = double(landmarks[std::size_t(2 * i + 1)]);
-        packet_face.time = s.camera ? read_at : double(index) / frame_rate;  // when the frame was taken
+        packet_face.time = live ? read_at : double(index) / frame_rate;  // when the frame was taken
         packet_face.width = float(frame.cols), packet_face.height = float(frame.rows);
         if (netsketch::ibug68_to_openseeface(face, packet_face) == netsketch::Status::ok &&
             osf->send_to(packet, netsketch::encode_openseeface(packet_face, packet, sizeof packet), s.osf_port))
@@ -303,7 +323,7 @@ int run(const Settings& s) {
                    expected > 0 ? " of " : "", expected > 0 ? std::to_string(expected).c_str() : "",
                    with_face, per_second(tracked, seconds_since(track_start)));
   }
-  if (tools::stop_requested() && (!s.camera || read == 0)) {
+  if (tools::stop_requested() && (!live || read == 0)) {
     // A video has an end: a track cut short by SIGINT is not the video's, so none is written
     // (FILE.partial goes with `out`).
     std::fprintf(stderr, "netsketch-track: interrupted after %ld frames%s\n", read,
@@ -330,16 +350,18 @@ int run(const Settings& s) {
   std::fprintf(
       stderr,
       "netsketch-track: read %ld frames, tracked %ld, a face in %ld (%.0f%%)%s; "
-      "%.2f s (%.1f tracked frames/s)%s%s\n",
+      "%.2f s (%.1f tracked frames/s)%s%s%s\n",
       read, tracked, with_face, tracked > 0 ? 100.0 * static_cast<double>(with_face) / static_cast<double>(tracked) : 0.0,
       several > 0
           ? (", several faces in " + std::to_string(several) + " (kept the largest)").c_str()
           : "",
       t, per_second(tracked, t_track), out ? ("; wrote " + s.out.string()).c_str() : "",
       osf ? ("; sent " + std::to_string(sent) + " OpenSeeFace packets" +
-             (late ? ", " + std::to_string(late) + " frames skipped to keep the video's pace" : std::string()))
+             (late && !replay ? ", " + std::to_string(late) + " frames skipped to keep the video's pace" : std::string()))
                 .c_str()
-          : "");
+          : "",
+      replay ? ("; " + std::to_string(late) + " frames missed while the tracker was busy (as a camera drops them)").c_str()
+             : "");
   return 0;
 }
 
