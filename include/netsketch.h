@@ -69,7 +69,7 @@ typedef struct netsketch_rig netsketch_rig;
 typedef struct netsketch_performer netsketch_performer;
 
 /* What a rig is built from: netsketch-animate's --database, --sketch, --landmarks, --k and
- * --lambda (docs/usage.md). Fill it with netsketch_rig_sources_default() first. */
+ * --lambda (`netsketch-animate --help`). Fill it with netsketch_rig_sources_default() first. */
 typedef struct netsketch_rig_sources {
   /* The example database: `database_count` sources as netsketch-animate's --database takes them
    * (a directory of London pairs, "ICT_FILE,identities=N,seed=S", ...). */
