@@ -152,17 +152,18 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
                         core/knn.cpp core/sketch.cpp core/random.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
-                        deformation/thin_plate_spline.cpp deformation/warp_folds.cpp)
+                        deformation/thin_plate_spline.cpp deformation/warp_folds.cpp
+                        deformation/kernels.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
                         deformation/parabola_offset.cpp deformation/offset.cpp
-                        deformation/concepts.cpp)
+                        deformation/concepts.cpp deformation/correspondence_spline.cpp)
   netsketch_unity_group(model_net solvers model/net.cpp model/parameter_selection.cpp
                         model/example_database.cpp model/face_matching.cpp model/evaluation.cpp)
   netsketch_unity_group(model_shape geometry model/active_shape_model.cpp
                         model/morphable_model.cpp model/displacement_transfer.cpp)
   netsketch_unity_group(pipeline solvers pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/live_transfer.cpp pipeline/performer.cpp
-                        pipeline/correspondence_spline.cpp pipeline/frame_plausibility.cpp
+                        pipeline/frame_plausibility.cpp
                         pipeline/face_parameters.cpp tools/frame_choice.cpp
                         tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.

@@ -12,7 +12,8 @@ may include its own layer and those below it, always as <netsketch/...> (never a
 path); detail/ holds helpers any layer may use, and may itself use only the base, core and
 detail. Reading and writing files is io's job: <fstream> and <filesystem> appear only in io/
 and in detail headers only io includes (text_io.hpp, io's shared reader, and the detail headers
-that include it). Each finding names
+that include it). The umbrella includes every header of base, core, deformation, model and
+pipeline, so that "the whole API but io" stays true as headers are added. Each finding names
 the file, the line and the rule, and the exit status is 1 when there is any.
 """
 import pathlib
@@ -99,6 +100,15 @@ def problems(root):
             elif theirs != "detail" and RANKS[theirs] > RANKS[own]:
                 found.append(f"{where}: {own} includes {theirs} (netsketch/{target}), a higher layer: "
                              f"includes go from {own} down only")
+    umbrella = root / "netsketch.hpp"
+    if umbrella.is_file():
+        text = umbrella.read_text(encoding="utf-8")
+        for path in headers:
+            relative = path.relative_to(root).as_posix()
+            if layer_of(relative) in ("base", "core", "deformation", "model", "pipeline") and \
+                    f"<netsketch/{relative}>" not in text:
+                found.append(f"{umbrella}:1: the umbrella does not include netsketch/{relative} "
+                             "(it is to hold every header but io/ and detail/)")
     return found
 
 
@@ -131,6 +141,14 @@ def self_test(root):
             if len(found) != 1 or not named:
                 failures.append(f"self-test: '{injected}' added to {file}: expected one finding "
                                 f"'{expected}' at line 2, got {found}")
+    # A new core header the umbrella does not include.
+    with tempfile.TemporaryDirectory() as scratch:
+        copy = pathlib.Path(scratch) / "netsketch"
+        shutil.copytree(root, copy)
+        (copy / "core" / "added_header.hpp").write_text("#pragma once\n", encoding="utf-8")
+        found = problems(copy)
+        if len(found) != 1 or "does not include netsketch/core/added_header.hpp" not in found[0]:
+            failures.append(f"self-test: a new core header left out of the umbrella: expected one finding, got {found}")
     return failures
 
 

@@ -12,16 +12,10 @@
 
 #include <cmath>
 #include <string>
-#include <type_traits>
 
 namespace netsketch {
 inline namespace NETSKETCH_ABI {
 namespace detail {
-
-/// Offline arithmetic runs in at least double whatever the per-frame Scalar is: a decomposition
-/// is paid once, and float should lose digits only where it must (per frame).
-template <typename Scalar>
-using offline_real_t = std::conditional_t<(sizeof(Scalar) < sizeof(double)), double, Scalar>;
 
 /// The checks of a d x K example matrix (columns: faces flattened x0 y0 x1 y1 ..., the layout
 /// of ExampleSet::expression_matrix): d even and >= 2, K >= 1, every entry finite. `name` is the

@@ -6,6 +6,7 @@
 #include <netsketch/config.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/detail/report.hpp>
+#include <netsketch/detail/setup_real.hpp>
 #include <netsketch/detail/shape_model.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_set.hpp>
@@ -179,7 +180,7 @@ class ActiveShapeModel {
 
   template <typename D>
   void setup_(const Eigen::MatrixBase<D>& examples) {
-    using Real = detail::offline_real_t<Scalar>;
+    using Real = detail::setup_real_t<Scalar>;
     using RealMatrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
     using RealVector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
     const Eigen::Index d = examples.rows(), k = examples.cols();

@@ -9,7 +9,7 @@
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/component_nets.hpp>
-#include <netsketch/pipeline/correspondence_spline.hpp>
+#include <netsketch/deformation/correspondence_spline.hpp>
 #include <netsketch/pipeline/source_calibration.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 

@@ -4,7 +4,7 @@
 #include "test_errors.hpp"
 
 #include <netsketch/deformation/thin_plate_spline.hpp>
-#include <netsketch/pipeline/correspondence_spline.hpp>
+#include <netsketch/deformation/correspondence_spline.hpp>
 
 #include <doctest/doctest.h>
 

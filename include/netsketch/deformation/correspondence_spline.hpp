@@ -1,11 +1,14 @@
 /// @file
 /// CorrespondenceSpline: a thin-plate spline refitted every frame between two point sets that
-/// BOTH change (level 2's T_exp, Eq. 9-10), without allocating.
+/// BOTH change (level 2's T_exp, Eq. 9-10), without allocating. Its kernel and set-up precision
+/// are ThinPlateSpline's (kernels::ThinPlate, detail::setup_real_t); only the solve differs.
 #pragma once
 
 #include <netsketch/config.hpp>
 #include <netsketch/core/finite.hpp>
 #include <netsketch/core/shape.hpp>
+#include <netsketch/deformation/kernels.hpp>
+#include <netsketch/detail/setup_real.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/status.hpp>
 
@@ -128,13 +131,12 @@ class CorrespondenceSpline {
   }
 
  private:
-  // Set-up arithmetic in at least double: float pixel coordinates lose the kernel's small terms.
-  using Real = std::conditional_t<(sizeof(Scalar) < sizeof(double)), double, Scalar>;
+  using Real = detail::setup_real_t<Scalar>;
   using Matrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
   using Vec2 = Eigen::Matrix<Real, 2, 1>;
 
-  // r^2 log r from r^2: 0.5 r^2 log r^2, and 0 at r = 0 (its limit).
-  static Real kernel(Real r2) noexcept { return r2 > 0 ? Real(0.5) * r2 * std::log(r2) : Real(0); }
+  // r^2 log r from r^2, in the normalised coordinates (shape 1: the frame's scale is divided out).
+  static Real kernel(Real r2) noexcept { return kernels::ThinPlate{}(r2); }
 
   Eigen::Index n_;
   Real eta_;
