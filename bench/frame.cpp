@@ -191,7 +191,7 @@ struct BakedInputs {
       baked.sketch = netsketch::read_sketch<double>(b.sketch, b.landmarks);
       const typename Transfer::Rig rig(netsketch::rig_inputs(baked));
       baked.settings.component_parameters.clear();
-      for (const auto& c : rig.template level<1>().components()) baked.settings.component_parameters.push_back(c.parameters);
+      for (const auto& c : rig.template level<2>().components()) baked.settings.component_parameters.push_back(c.parameters);
       b.file = netsketch::encode_rig(baked);
       return b;
     }();

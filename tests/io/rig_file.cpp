@@ -326,15 +326,15 @@ TEST_CASE("rig file: a rig built from its baked file animates exactly as the rig
   settings.selection.trials = 1;
   const auto original = std::make_shared<const BakedTransfer::Rig>(netsketch::rig_inputs(baked), settings);
   baked.settings = settings;
-  for (const auto& c : original->level<1>().components()) baked.settings.component_parameters.push_back(c.parameters);
+  for (const auto& c : original->level<2>().components()) baked.settings.component_parameters.push_back(c.parameters);
   const std::string file = netsketch::encode_rig(baked);
   netsketch::BakedRig loaded;
   std::string message;
   REQUIRE(netsketch::decode_rig(baked_bytes(file), file.size(), loaded, message) == netsketch::Status::ok);
   const auto rebuilt = std::make_shared<const BakedTransfer::Rig>(netsketch::rig_inputs(loaded), loaded.settings);
   // The choice was made once, not again: the same K and lambda per component.
-  const auto& a = original->level<1>().components();
-  const auto& b = rebuilt->level<1>().components();
+  const auto& a = original->level<2>().components();
+  const auto& b = rebuilt->level<2>().components();
   REQUIRE(a.size() == b.size());
   for (std::size_t c = 0; c < a.size(); ++c) {
     CHECK(a[c].parameters.k == b[c].parameters.k);

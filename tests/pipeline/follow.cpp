@@ -302,11 +302,11 @@ TEST_CASE("pipeline/component_refinement_level: expression gain damps and exagge
   half.prepare(in, with_mouth_gain(0.5));
   triple.prepare(in, with_mouth_gain(3));
   // The mouth's example reach, from the level itself: positive and the same for every gain.
-  const auto& reach = triple.level<1>().example_reach();
+  const auto& reach = triple.level<2>().example_reach();
   REQUIRE(reach.size() == 7);
   const double mouth_reach = reach[5];  // iBUG 68's components: eyes, brows, nose, mouth, contour
   CHECK(mouth_reach > 0);
-  CHECK(plain.level<1>().example_reach()[5] == mouth_reach);
+  CHECK(plain.level<2>().example_reach()[5] == mouth_reach);
   auto p = plain.make_output(), z = still.make_output(), h = half.make_output(), t = triple.make_output();
   // The target's neutral in its own pixels: the transfer's output for the rest frame.
   const Face neutral_mouth = in.target_neutral.middleCols(48, 20);

@@ -104,7 +104,7 @@ TEST_CASE("pipeline/hierarchical_transfer: level 1 gives the known expressions' 
   for (Eigen::Index e = 0; e < Eigen::Index(in.expression_labels.size()); ++e) {
     REQUIRE(level1.step(in.source_expressions[static_cast<std::size_t>(e)], out) == Status::ok);
     CHECK(out.weights(e + 1) == doctest::Approx(1.0).epsilon(1e-6));
-    const Face& known = level1.level<0>().target_expressions()[static_cast<std::size_t>(e + 1)];
+    const Face& known = level1.level<1>().target_expressions()[static_cast<std::size_t>(e + 1)];
     Face known_pixels(2, 68);
     REQUIRE(level1.context().target_canonical.inverse().apply(known, known_pixels) == Status::ok);
     CHECK((out.landmarks - known_pixels).cwiseAbs().maxCoeff() < 1e-4);
@@ -224,7 +224,7 @@ TEST_CASE("pipeline/hierarchical_transfer: level 2's chosen parameters fed back 
   netsketch::TransferSettings fixed = selected;
   fixed.select_component_parameters = false;
   fixed.component.lambda = 100.0;  // must be ignored in favour of component_parameters
-  for (const auto& comp : a.level<1>().components()) fixed.component_parameters.push_back(comp.parameters);
+  for (const auto& comp : a.level<2>().components()) fixed.component_parameters.push_back(comp.parameters);
   REQUIRE(fixed.component_parameters.size() == 7);
   Full b;
   b.prepare(in, fixed);

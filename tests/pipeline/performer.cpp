@@ -15,6 +15,9 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -220,4 +223,28 @@ TEST_CASE("Performer::step into a TransferOutputView: the caller's buffers get t
   auto short_view = netsketch::view_output(landmarks.data(), n, strokes.data(), m - 1);
   CHECK(into_double.step(track.shape(5), short_view) == netsketch::Status::size_mismatch);
   CHECK(strokes == kept);
+}
+
+TEST_CASE("TransferRig: level<N>() is the paper's level N wherever it sits; at<I>() counts from 0") {
+  using netsketch::DisplacementLevel;
+  using netsketch::RenderLevel;
+  using Skipping = netsketch::TransferRig<DisplacementLevel<double>, RenderLevel<double>>;
+  // Without level 2, level 3 is the second level: level<3>() finds it, at<1>() too.
+  static_assert(std::is_same_v<decltype(std::declval<const Skipping&>().level<3>()), const RenderLevel<double>&>);
+  static_assert(std::is_same_v<decltype(std::declval<const Skipping&>().at<1>()), const RenderLevel<double>&>);
+  static_assert(std::is_same_v<decltype(std::declval<const Skipping&>().level<1>()), const DisplacementLevel<double>&>);
+  static_assert(netsketch::detail::position_of_level<3, 1, 3>() == 1);
+  static_assert(netsketch::detail::position_of_level<2, 1, 3>() == -1);
+  static_assert(netsketch::detail::levels_rise<1, 2, 3>() && netsketch::detail::levels_rise<1, 3>());
+  static_assert(!netsketch::detail::levels_rise<1, 3, 2>() && !netsketch::detail::levels_rise<1, 2, 2>());
+
+  // On a built rig they name the same objects.
+  RigFollow transfer;
+  transfer.prepare(netsketch_test::pipeline_inputs(), rig_settings());
+  const auto& rig = transfer.rig();
+  CHECK(static_cast<const void*>(&rig.level<1>()) == static_cast<const void*>(&rig.at<0>()));
+  CHECK(static_cast<const void*>(&rig.level<2>()) == static_cast<const void*>(&std::get<1>(rig.levels())));
+  CHECK(static_cast<const void*>(&rig.level<3>()) == static_cast<const void*>(&rig.at<2>()));
+  CHECK(&transfer.level<2>() == &rig.level<2>());
+  CHECK(transfer.level<2>().components().size() == 7);  // iBUG 68's components
 }

@@ -168,7 +168,7 @@ inline CaseScores run_case(const netsketch::ExampleDatabase<double>& full, const
     proposed.prepare(in, settings);
     proposed_out = proposed.make_output();
     settings.component_parameters.clear();
-    for (const auto& comp : proposed.level<1>().components()) settings.component_parameters.push_back(comp.parameters);
+    for (const auto& comp : proposed.level<2>().components()) settings.component_parameters.push_back(comp.parameters);
   }
   const Set label_set = db.examples().with_label(c.label);
   const netsketch::DisplacementTransfer<double> blanz(target_neutral, source_neutral);

@@ -106,8 +106,9 @@ class HierarchicalTransfer {
     static const TransferFrame<Scalar> none{};
     return performer_ ? performer_->frame() : none;
   }
-  template <std::size_t I>
-  const auto& level() const { return performer_->rig().template level<I>(); }
+  /// The level numbered N as in the paper (TransferRig::level).
+  template <int N>
+  const auto& level() const { return performer_->rig().template level<N>(); }
 
  private:
   std::optional<Performer> performer_;

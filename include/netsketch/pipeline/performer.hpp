@@ -161,13 +161,13 @@ class Performer {
   std::tuple<typename Levels::State...> make_states(std::index_sequence<I...>) {
     // A braced list runs left to right: each level sizes the frame after the one before.
     return std::tuple<typename Levels::State...>{
-        rig_->template level<I>().make_state(rig_->context(), calibration_, frame_)...};
+        rig_->template at<I>().make_state(rig_->context(), calibration_, frame_)...};
   }
   template <std::size_t... I>
   Status run_levels(std::index_sequence<I...>) noexcept {
     Status s = Status::ok;
     // Left to right, stopping at the first failure.
-    ((s = (s == Status::ok ? rig_->template level<I>().step(rig_->context(), calibration_,
+    ((s = (s == Status::ok ? rig_->template at<I>().step(rig_->context(), calibration_,
                                                              std::get<I>(states_), frame_)
                            : s)),
      ...);

@@ -30,6 +30,22 @@ struct recalibrates_live : std::false_type {};
 template <typename Level>
 struct recalibrates_live<Level, std::void_t<decltype(Level::recalibrates_live)>>
     : std::bool_constant<Level::recalibrates_live> {};
+/// Whether the paper's level numbers rise strictly along a composition (1, 2, 3; 1, 3; ...).
+template <int... Numbers>
+constexpr bool levels_rise() noexcept {
+  const int n[] = {Numbers...};
+  for (std::size_t i = 1; i < sizeof...(Numbers); ++i)
+    if (n[i] <= n[i - 1]) return false;
+  return true;
+}
+/// The position in a composition of the level numbered N (-1: none). Levels rise, so at most one.
+template <int N, int... Numbers>
+constexpr int position_of_level() noexcept {
+  const int n[] = {Numbers...};
+  for (std::size_t i = 0; i < sizeof...(Numbers); ++i)
+    if (n[i] == N) return int(i);
+  return -1;
+}
 }  // namespace detail
 
 template <typename Scalar_>
@@ -55,6 +71,8 @@ class TransferRig {
                 "DisplacementLevel use ComponentRefinementLevel");
   static_assert((std::is_same_v<typename Levels::Scalar, Scalar> && ...),
                 "TransferRig: every level must use one Scalar");
+  static_assert(detail::levels_rise<Levels::level...>(),
+                "TransferRig: the levels go in the paper's order, each at most once (1, 2, 3; 1, 3; ...)");
   static constexpr bool renders = (... || (Levels::level == 3));
   /// Whether a performer's rest pose can be replaced live (Performer::recalibrate).
   static constexpr bool recalibrates_live = detail::recalibrates_live<First>::value;
@@ -67,8 +85,17 @@ class TransferRig {
   }
 
   const TransferContext<Scalar>& context() const noexcept { return context_; }
+  /// The composition's level numbered N as in the paper (1 structure curves, 2 components, 3 the
+  /// sketch's strokes), wherever it sits: TransferRig<L1, L3>::level<3>() is its L3.
+  template <int N>
+  const auto& level() const noexcept {
+    constexpr int position = detail::position_of_level<N, Levels::level...>();
+    static_assert(position >= 0, "TransferRig::level<N>: the composition has no level N");
+    return std::get<std::size_t(position)>(levels_);
+  }
+  /// The I-th level of the composition, counting from 0 as std::get does (the per-level loops').
   template <std::size_t I>
-  const auto& level() const noexcept { return std::get<I>(levels_); }
+  const auto& at() const noexcept { return std::get<I>(levels_); }
   const std::tuple<Levels...>& levels() const noexcept { return levels_; }
 
  private:
