@@ -42,6 +42,7 @@ if(NETSKETCH_BUILD_TESTS)
     add_test(NAME tool_track_camera
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_track_camera.py $<TARGET_FILE:netsketch-track>
               ${NETSKETCH_DATA_DIR} ${NETSKETCH_REFERENCE_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/track_camera_out)
-    set_tests_properties(tool_track_camera PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+    # RUN_SERIAL: its frame numbers come from wall time, so a neighbour's load shows in them.
+    set_tests_properties(tool_track_camera PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" RUN_SERIAL ON)
   endif()
 endif()

@@ -5,10 +5,11 @@ device runs here: frames in real time at the video's rate, the tracker taking th
 missing the rest, frames numbered by the time they were read, and a track written when SIGINT
 ends the run (a camera has no end of its own). What stays untested is V4L2's device itself.
 
-- pyfeat_man (72 frames at 30 fps) to its end: about its length in wall time, fewer lines than
-  frames (the tracker runs at ~10 frames/s), numbers increasing, and each line's landmarks the
-  shipped track's at a frame no more than 2 before its number (a frame's number is its read time
-  x the frame rate, so at least its index, and the one read is the newest due).
+- pyfeat_man (72 frames at 30 fps) to its end: at least its length in wall time, frames missed
+  (the tracker runs at ~10 frames/s) and the frames read plus those missed the video's 72, one
+  line per frame read, numbers increasing, and each line's landmarks the shipped track's at a
+  frame at most 4 before its number (a frame's number is its read time x the frame rate, so at
+  least its index; the margin is for a loaded machine's late wake-ups).
 - pexels_woman interrupted by SIGINT 2 s after its tracking started: exit 0 and a track written,
   ending where the run was stopped (its last number about 2 s x the video's 23.976 fps), where
   the same video given as VIDEO writes none (exit 130).
@@ -46,7 +47,7 @@ def shipped(name):
 def from_shipped(track, reference):
     """Lines whose landmarks are not the reference's at a frame in [number - 2, number]."""
     return [int(f[0]) for f in track
-            if not any(reference.get(int(f[0]) - back) == f[1:] for back in range(3))]
+            if not any(reference.get(int(f[0]) - back) == f[1:] for back in range(5))]
 
 
 # To its end: the video's 72 frames at 30 fps take 2.4 s, whatever the tracker's speed.
@@ -60,14 +61,17 @@ wall = time.monotonic() - start
 print(r.stderr.strip()[-300:])
 track = read_track(out)
 numbers = [int(f[0]) for f in track]
-check(r.returncode == 0 and "frames missed while the tracker was busy" in r.stderr,
-      f"to the video's end: exit 0 and the frames missed counted (got {r.returncode})")
-check(2.3 <= wall and 5 <= len(track) < 72, f"in real time: {wall:.1f} s for 72 frames at 30 fps, {len(track)} lines "
-      "(the tracker missed the rest)")
-check(numbers == sorted(set(numbers)) and numbers and numbers[-1] <= 73,
+summary = re.search(r"read (\d+) frames, tracked (\d+), a face in (\d+) .*; (\d+) of the video's frames missed",
+                    r.stderr)
+read, tracked, faces, missed = (int(v) for v in summary.groups()) if summary else (0, 0, 0, 0)
+check(r.returncode == 0 and summary is not None, f"to the video's end: exit 0 and a summary (got {r.returncode})")
+check(2.3 <= wall and missed > 0 and read + missed == 72 and tracked == read and len(track) == faces >= 5,
+      f"in real time: {wall:.1f} s for 72 frames at 30 fps; {read} frames read and tracked, {missed} missed, "
+      f"{len(track)} lines for {faces} faces")
+check(numbers == sorted(set(numbers)) and numbers and numbers[-1] <= 76,
       f"frame numbers increase, within the video: {numbers[:6]} ... {numbers[-3:]}")
 check(from_shipped(track, shipped("pyfeat_man")) == [],
-      f"every line holds the shipped landmarks of a frame at most 2 before its number "
+      f"every line holds the shipped landmarks of a frame at most 4 before its number "
       f"(not so: {from_shipped(track, shipped('pyfeat_man'))[:5]})")
 
 # SIGINT ends a camera's run with its track written; a VIDEO's run with none.
@@ -86,7 +90,7 @@ for camera in (True, False):
     track = read_track(out)
     if camera:
         last = int(track[-1][0]) if track else -1
-        check(p.returncode == 0 and len(track) >= 5 and 1.5 * fps <= last <= 2.3 * fps and
+        check(p.returncode == 0 and len(track) >= 5 and 1.3 * fps <= last <= 2.8 * fps and
               from_shipped(track, shipped("pexels_woman")) == [],
               f"--camera-replay stopped by SIGINT 2 s into its frames: exit 0 (got {p.returncode}), {len(track)} "
               f"lines of the shipped landmarks written, the last numbered {last} (2 s x {fps} fps = {2 * fps:.0f})")

@@ -228,7 +228,8 @@ int run(const Settings& s) {
                                             " (OpenCV's FFmpeg backend cannot read it)");
   const double fps = video.get(cv::CAP_PROP_FPS);
   const auto reported = s.camera ? 0L : static_cast<long>(video.get(cv::CAP_PROP_FRAME_COUNT));  // an estimate
-  const long expected = reported > 0 ? std::min(reported, s.max_frames) : 0;
+  // A replayed camera, like a camera, delivers an unknown share of the video's frames.
+  const long expected = reported > 0 && !replay ? std::min(reported, s.max_frames) : 0;
   const int width = static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH));
   const int height = static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT));
 
@@ -269,6 +270,10 @@ int run(const Settings& s) {
   cv::Mat frame;
   track::Landmarks landmarks{};
   long read = 0, tracked = 0, with_face = 0, several = 0, late = 0;
+  // The video's frame index. A file's frames are each read in turn (position == read); a replayed
+  // camera passes over the frames it missed, which a camera never delivers: they count in
+  // neither `read` nor --max-frames, and --every counts the delivered ones, as with --camera.
+  long position = 0;
   std::int64_t last_number = -1;
   const auto seconds_since = [](clock::time_point t) {
     return std::chrono::duration<double>(clock::now() - t).count();
@@ -278,15 +283,23 @@ int run(const Settings& s) {
   };
   const auto track_start = clock::now();
   while (read < s.max_frames && !tools::stop_requested()) {
-    const long index = read;
-    bool wanted = index % s.every == 0;
+    const long index = position;
+    bool wanted = (replay ? read : index) % s.every == 0;
+    bool missed = false;  // a replayed camera's frame whose successor is already due
+    bool skipped = false;  // a paced video's wanted frame, too late to track
     if (paced) {
       const auto due = track_start + at(double(index) / frame_rate);
       if (clock::now() < due) std::this_thread::sleep_until(due);
-      else if (wanted && clock::now() - due > at(1 / frame_rate)) wanted = false, ++late;
+      else if (clock::now() - due > at(1 / frame_rate)) {
+        if (replay) missed = true;
+        else if (wanted) wanted = false, skipped = true;
+      }
     }
     // A skipped frame is demuxed and decoded (the next one needs it) but not converted to BGR.
-    if (!(wanted ? video.read(frame) && !frame.empty() : video.grab())) break;
+    if (!(wanted && !missed ? video.read(frame) && !frame.empty() : video.grab())) break;
+    ++position;
+    late += missed || skipped;  // counted once the frame is known to exist
+    if (missed) continue;
     const double read_at = seconds_since(track_start);
     ++read;
     if (!wanted) continue;
@@ -360,7 +373,7 @@ int run(const Settings& s) {
              (late && !replay ? ", " + std::to_string(late) + " frames skipped to keep the video's pace" : std::string()))
                 .c_str()
           : "",
-      replay ? ("; " + std::to_string(late) + " frames missed while the tracker was busy (as a camera drops them)").c_str()
+      replay ? ("; " + std::to_string(late) + " of the video's frames missed while the tracker was busy (a camera drops them)").c_str()
              : "");
   return 0;
 }

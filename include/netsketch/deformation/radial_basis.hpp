@@ -1,6 +1,6 @@
 /// @file
 /// RadialBasis<Kernel>: radial basis function warps with a linear polynomial tail (Eq. 9-10 with
-/// any kernel), their kernels, and the precomputed evaluator for fixed query points.
+/// any kernel of deformation/kernels.hpp) and the precomputed evaluator for fixed query points.
 #pragma once
 
 #include <netsketch/config.hpp>

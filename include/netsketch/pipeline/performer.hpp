@@ -143,9 +143,9 @@ class Performer {
   const std::shared_ptr<const Rig>& shared_rig() const noexcept { return rig_; }
   const SourceCalibration<Scalar>& calibration() const noexcept { return calibration_; }
   const TransferFrame<Scalar>& frame() const noexcept { return frame_; }
-  /// Level I's per-performer part (its State).
+  /// The per-performer part (State) of the rig's at<I>(): the I-th level, counting from 0.
   template <std::size_t I>
-  const auto& state() const noexcept { return std::get<I>(states_); }
+  const auto& state_at() const noexcept { return std::get<I>(states_); }
 
  private:
   static std::shared_ptr<const Rig> checked(std::shared_ptr<const Rig> rig) {
