@@ -56,10 +56,12 @@ void write_message(char* message, std::size_t size, const char* text) noexcept {
   std::snprintf(message, size, "%s", text);
 }
 
-// Runs a set-up call: an exception becomes its status and its message (what()).
+// Runs a set-up call: an exception becomes its status and its message (what()), and an engine's
+// set-up error handler (errors.hpp) is not called for it.
 template <typename F>
 netsketch_status guarded(char* message, std::size_t size, F&& call) noexcept {
   write_message(message, size, "");
+  const netsketch::error_hook::Quiet quiet;  // the caller gets the status: no handler call
   try {
     return call();
   } catch (const netsketch::parse_error& e) {

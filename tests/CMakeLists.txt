@@ -17,7 +17,8 @@ endfunction()
 
 if(NETSKETCH_TEST_SUITE)
   # One test executable; one source file per public header (tests/<dir>/<header>.cpp).
-  set(netsketch_suite_dirs core io deformation model pipeline tools)
+  # base/: the headers at the top (errors.hpp, ...).
+  set(netsketch_suite_dirs base core io deformation model pipeline tools)
   set(NETSKETCH_TEST_SOURCES "")
   foreach(dir ${netsketch_suite_dirs})
     file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -150,14 +151,15 @@ if(NETSKETCH_UNITY_TESTS)
                         pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
   # core/sketch.cpp here, not with the other core files: the geometry half was the longer by 34 s.
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
-                        core/knn.cpp core/sketch.cpp core/random.cpp)
+                        core/knn.cpp core/sketch.cpp core/random.cpp base/errors.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp deformation/warp_folds.cpp
                         deformation/kernels.cpp)
   netsketch_unity_group(deformation_parabola solvers deformation/parabola.cpp
                         deformation/parabola_offset.cpp deformation/offset.cpp
                         deformation/concepts.cpp deformation/correspondence_spline.cpp)
-  netsketch_unity_group(model_net solvers model/net.cpp model/parameter_selection.cpp
+  netsketch_unity_group(model_net solvers model/net.cpp model/blendshapes.cpp model/net_parameters.cpp
+                        model/parameter_selection.cpp
                         model/example_database.cpp model/face_matching.cpp model/evaluation.cpp)
   netsketch_unity_group(model_shape geometry model/active_shape_model.cpp
                         model/morphable_model.cpp model/displacement_transfer.cpp)
@@ -168,7 +170,7 @@ if(NETSKETCH_UNITY_TESTS)
                         tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp
-                        io/ict.cpp io/openseeface.cpp io/osc.cpp io/vmc.cpp io/pts.cpp io/mediapipe.cpp)
+                        io/ict.cpp io/ict_pairs.cpp io/openseeface.cpp io/osc.cpp io/vmc.cpp io/pts.cpp io/mediapipe.cpp)
   netsketch_unity_group(io_sketch geometry io/sketch_io.cpp io/svg.cpp io/tem.cpp io/text_io.cpp
                         io/track.cpp io/utf8.cpp io/openface_csv.cpp)
   # The no-allocation cases: one unit (no_malloc.cpp, with the counting operator new and

@@ -8,7 +8,8 @@
 #define NETSKETCH_VERSION_STRING "0.1.0"
 
 // Engines built with -fno-exceptions still get every validator (they return a Status); the
-// throwing set-up calls then write their message to stderr and abort (errors.hpp).
+// throwing set-up calls then hand their error to the set-up error handler, if one is installed,
+// write their message to stderr and abort (errors.hpp).
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
 #define NETSKETCH_HAS_EXCEPTIONS 1
 #else

@@ -6,9 +6,16 @@
 // steps (counted at glibc's entry points, counting_malloc.c, with a positive control), a NaN
 // frame is refused and the last output kept, and every frame's landmarks equal netsketch-animate
 // --rig's landmarks.csv for the same rig, track and neutral frame (to 1e-6 px: -ffast-math may
-// reorder the double arithmetic). Prints what it found; exits 1 naming the first failure.
-//   netsketch_baked_rig RIG TRACK LANDMARKS_CSV
+// reorder the double arithmetic). With DATA, the same rig is also built from the data files, as
+// netsketch-bake read them (the London pairs, 40 ICT identities, sketch 001), in this unit,
+// without exceptions, with the baked rig's settings (its K and lambda, so no cross-validation):
+// a second performer on it must step every frame with the baked rig's status and to its output,
+// to 1e-6 px (the pairs are aligned here under -ffast-math, the baked ones were not, so the last
+// bits differ). Prints what it found; exits 1 naming the first failure.
+//   netsketch_baked_rig RIG TRACK LANDMARKS_CSV [DATA]
+#include <netsketch/io/example_database_sources.hpp>
 #include <netsketch/io/rig_file.hpp>
+#include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/track.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
@@ -73,11 +80,18 @@ std::map<long, std::vector<double>> read_landmarks_csv(const char* path) {
   return rows;
 }
 
+std::string from_files_text(long frames, double worst) {
+  char text[160];
+  std::snprintf(text, sizeof text, "built from the data files: %ld frames stepped as on the baked rig, largest "
+                "difference %.2e px", frames, worst);
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: netsketch_baked_rig RIG TRACK LANDMARKS_CSV\n");
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "usage: netsketch_baked_rig RIG TRACK LANDMARKS_CSV [DATA]\n");
     return 2;
   }
   netsketch::BakedRig baked;
@@ -134,9 +148,41 @@ int main(int argc, char** argv) {
   check(compared == long(frames.size()), "every frame stepped and compared");
   check(worst <= 1e-6, "every frame's landmarks equal netsketch-animate's (1e-6 px)");
   check(!netsketch_test_counting || step_allocations == 0, "no allocation in the steps");
+
+  // The same rig from the data files, in this unit without exceptions: the path an engine takes
+  // when it ships the data rather than a rig file (a bad file would reach a set-up error handler,
+  // then abort: tests/engine_builds/no_exceptions.cpp).
+  long same_from_files = -1;
+  double worst_from_files = 0;
+  if (argc == 5) {
+    const std::string data = argv[4];
+    netsketch::BakedRig from_files;
+    from_files.database = netsketch::read_example_database<double>(
+        {data + "/london", data + "/ict/ict_lm68.txt,identities=40,seed=1"});
+    from_files.sketch = netsketch::read_sketch<double>(data + "/london/sketch/001.tem", data + "/london/neutral/001.pts");
+    from_files.settings = baked.settings;  // K and lambda as baked: no cross-validation
+    const auto files_rig = std::make_shared<const Transfer::Rig>(netsketch::rig_inputs(from_files), baked.settings);
+    netsketch::LiveTransfer<Transfer> again, baked_again;
+    again.prepare(files_rig, frames.front(), {}, netsketch::LiveSettings{});
+    baked_again.prepare(rig, frames.front(), {}, netsketch::LiveSettings{});
+    auto a = again.make_output(), b = baked_again.make_output();
+    same_from_files = 0;
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const double t = double(numbers[f]) / 25.0;
+      const netsketch::Status sa = again.step(frames[f], t, a), sb = baked_again.step(frames[f], t, b);
+      if (sa != sb) continue;
+      ++same_from_files;
+      worst_from_files = std::fmax(worst_from_files, (a.landmarks - b.landmarks).cwiseAbs().maxCoeff());
+      worst_from_files = std::fmax(worst_from_files, (a.sketch_points - b.sketch_points).cwiseAbs().maxCoeff());
+    }
+    check(same_from_files == long(frames.size()), "the rig built from the data files gives the baked one's status on every frame");
+    check(worst_from_files <= 1e-6, "... and its output (1e-6 px)");
+  }
   std::printf("baked_rig: %s: %ld of %zu frames, largest difference from netsketch-animate --rig %.2e px; "
-              "allocations over the steps: %s\n",
+              "allocations over the steps: %s; %s\n",
               argv[1], compared, frames.size(), worst,
-              netsketch_test_counting ? std::to_string(step_allocations).c_str() : "not counted here (a sanitizer owns malloc)");
+              netsketch_test_counting ? std::to_string(step_allocations).c_str() : "not counted here (a sanitizer owns malloc)",
+              same_from_files < 0 ? "not built from the data files (no DATA)"
+                                  : from_files_text(same_from_files, worst_from_files).c_str());
   return failures == 0 ? 0 : 1;
 }

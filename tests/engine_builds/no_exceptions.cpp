@@ -6,9 +6,13 @@
 //   netsketch_no_exceptions status   per-frame calls on bad input: prints "ok", exits 0
 //   netsketch_no_exceptions setup    a 3-point face given as a source neutral: aborts
 //   netsketch_no_exceptions parse    a .pts without its header: aborts
+//   netsketch_no_exceptions hook     the same with a set-up error handler installed: the handler
+//                                    (the engine's log) gets kind, file, line and message, and
+//                                    ends the process with the engine's own exit code, 42
 #include <netsketch/io/csv.hpp>
 #include <netsketch/io/example_pairs.hpp>
 #include <netsketch/io/ict.hpp>
+#include <netsketch/io/ict_pairs.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/io/sketch_io.hpp>
 #include <netsketch/io/svg.hpp>
@@ -39,6 +43,14 @@ int per_frame_statuses() {
   return 0;
 }
 
+// An engine's handler: its log gets the error, then it ends the process its own way.
+void engine_handler(const netsketch::SetupError& error, void* user) {
+  std::fprintf(stderr, "%s: set-up error (kind %d, status %d): %s\n", static_cast<const char*>(user),
+               static_cast<int>(error.kind), error.status, error.message);
+  std::fflush(stderr);
+  std::_Exit(42);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,6 +66,13 @@ int main(int argc, char** argv) {
     const auto face = netsketch::read_pts(in, "face.pts");  // aborts, with the message
     return face.cols() > 0 ? 3 : 4;
   }
-  std::fprintf(stderr, "usage: %s status|setup|parse\n", argv[0]);
+  if (std::strcmp(mode, "hook") == 0) {
+    static char engine[] = "engine log";
+    netsketch::set_setup_error_handler(engine_handler, engine);
+    std::istringstream in("n_points: 68\n");
+    const auto face = netsketch::read_pts(in, "face.pts");  // the handler ends the process
+    return face.cols() > 0 ? 3 : 4;
+  }
+  std::fprintf(stderr, "usage: %s status|setup|parse|hook\n", argv[0]);
   return 2;
 }

@@ -57,16 +57,19 @@ namespace detail {
 /// Out of line and cold, like raise_invalid_argument.
 [[noreturn]] NETSKETCH_COLD inline void raise_parse_error(const std::string& file, long line,
                                                           const std::string& what) {
+  const std::string message = file + ":" + std::to_string(line) + ": " + what;  // parse_error's what()
+  ::netsketch::error_hook::report(SetupErrorKind::parse_error, -1, message);
 #if NETSKETCH_HAS_EXCEPTIONS
   throw netsketch::parse_error(file, line, what);
 #else
-  abort_with_message(file + ":" + std::to_string(line) + ": " + what);
+  abort_with_message(message);
 #endif
 }
 
 /// Writers' failures (a file that cannot be created, a full disk) are not parse errors: they throw
 /// std::runtime_error, which parse_error also derives from.
 [[noreturn]] NETSKETCH_COLD inline void raise_io_error(const std::string& what) {
+  ::netsketch::error_hook::report(SetupErrorKind::io_error, -1, what);
 #if NETSKETCH_HAS_EXCEPTIONS
   throw std::runtime_error(what);
 #else
