@@ -5,7 +5,7 @@
 // On success: every shape is 3 x 68 and finite, identity modes exist; the generated pairs have
 // the asked-for count, 68 finite points per face, and the same neutral for each identity.
 #include <netsketch/core/shape.hpp>
-#include <netsketch/io/ict.hpp>
+#include <netsketch/io/ict_pairs.hpp>
 #include <sstream>
 #include <string>
 

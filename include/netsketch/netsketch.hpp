@@ -39,6 +39,7 @@
 #include <netsketch/model/morphable_model.hpp>
 #include <netsketch/model/neighbour_examples.hpp>
 #include <netsketch/model/net.hpp>
+#include <netsketch/model/net_parameters.hpp>
 #include <netsketch/model/parameter_selection.hpp>
 #include <netsketch/model/simplex_reconstruction.hpp>
 

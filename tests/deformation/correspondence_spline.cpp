@@ -21,7 +21,7 @@ SplinePoints random_points(std::mt19937& rng, Eigen::Index n, double scale, doub
 }
 }  // namespace
 
-TEST_CASE("correspondence_spline: interpolates like ThinPlateSpline with a tiny eta") {
+TEST_CASE("deformation/correspondence_spline: interpolates like ThinPlateSpline with a tiny eta") {
   std::mt19937 rng(5);
   for (int rep = 0; rep < 10; ++rep) {
     const SplinePoints u = random_points(rng, 30, 60, 150), v = u + random_points(rng, 30, 5, 0);
@@ -40,7 +40,7 @@ TEST_CASE("correspondence_spline: interpolates like ThinPlateSpline with a tiny 
   }
 }
 
-TEST_CASE("correspondence_spline: affine maps are reproduced for any eta") {
+TEST_CASE("deformation/correspondence_spline: affine maps are reproduced for any eta") {
   std::mt19937 rng(6);
   Eigen::Matrix2d A;
   A << 1.1, 0.2, -0.1, 0.9;
@@ -63,7 +63,7 @@ TEST_CASE("correspondence_spline: affine maps are reproduced for any eta") {
   CHECK((out.cast<double>() - ((A * q).colwise() + t)).cwiseAbs().maxCoeff() < 1e-3);
 }
 
-TEST_CASE("correspondence_spline: coincident samples, degenerate and bad input") {
+TEST_CASE("deformation/correspondence_spline: coincident samples, degenerate and bad input") {
   std::mt19937 rng(7);
   SplinePoints u = random_points(rng, 12, 50, 100);
   u.col(5) = u.col(4);  // a closed mouth: upper and lower arcs meet

@@ -16,7 +16,7 @@
 
 namespace k = netsketch::kernels;
 
-TEST_CASE("kernels: closed forms at r = 0.5 and r = 2, shape 1.5") {
+TEST_CASE("deformation/kernels: closed forms at r = 0.5 and r = 2, shape 1.5") {
   const double e = 1.5;
   for (const double r : {0.5, 2.0}) {
     const double er = e * r, r2 = r * r;
@@ -28,7 +28,7 @@ TEST_CASE("kernels: closed forms at r = 0.5 and r = 2, shape 1.5") {
   }
 }
 
-TEST_CASE("kernels: the thin-plate kernel is 0 at r = 0 (its limit), never NaN, in float too") {
+TEST_CASE("deformation/kernels: the thin-plate kernel is 0 at r = 0 (its limit), never NaN, in float too") {
   CHECK(k::ThinPlate{}(0.0) == 0.0);
   CHECK(k::ThinPlate{}(0.0f) == 0.0f);
   CHECK(k::ThinPlate{}(1.0) == 0.0);  // r = 1: log 1
@@ -36,7 +36,7 @@ TEST_CASE("kernels: the thin-plate kernel is 0 at r = 0 (its limit), never NaN, 
   CHECK(k::ThinPlate{2}(0.25f) == doctest::Approx(0.0f));  // e r = 1
 }
 
-TEST_CASE("kernels: every kernel's name is its own") {
+TEST_CASE("deformation/kernels: every kernel's name is its own") {
   CHECK(std::string(k::Gaussian::name) == "gaussian");
   CHECK(std::string(k::Multiquadric::name) == "multiquadric");
   CHECK(std::string(k::InverseMultiquadric::name) == "inverse_multiquadric");
@@ -73,7 +73,7 @@ double weighted_sum(const Kernel& phi, const SideConditions& c, const Eigen::Vec
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("kernels: normalized(s, f) gives the same interpolant up to what the tail absorbs", Kernel,
+TEST_CASE_TEMPLATE("deformation/kernels: normalized(s, f) gives the same interpolant up to what the tail absorbs", Kernel,
                    k::Gaussian, k::Multiquadric, k::InverseMultiquadric, k::Polyharmonic3, k::ThinPlate) {
   const SideConditions c;
   REQUIRE(std::abs(c.weights.sum()) < 1e-12);

@@ -43,7 +43,7 @@ netsketch::TransferSettings baked_unusual_settings() {
   s.selection.folds = 5;
   s.reapply_head_motion = true;
   s.head_motion = {0.5, 2, 3};
-  s.sketch_regularization = 11;
+  s.sketch_smoothing = 11;
   s.max_neutral_crossing = 0.07;
   s.close_crossed_pairs = false;
   s.head_pose = netsketch::HeadPoseFit::similarity;  // not the default, so a field left unread shows
@@ -148,7 +148,7 @@ TEST_CASE("rig file: every field read back bit for bit") {
   CHECK(s.head_motion.min_scale == e.head_motion.min_scale);
   CHECK(s.head_motion.max_scale == e.head_motion.max_scale);
   CHECK(s.head_motion.max_shift == e.head_motion.max_shift);
-  CHECK(s.sketch_regularization == e.sketch_regularization);
+  CHECK(s.sketch_smoothing == e.sketch_smoothing);
   CHECK(s.max_neutral_crossing == e.max_neutral_crossing);
   CHECK(s.close_crossed_pairs == e.close_crossed_pairs);
   CHECK(s.head_pose == e.head_pose);
@@ -225,7 +225,7 @@ TEST_CASE("rig file: settings the rig's build would refuse are refused when read
   refused_for([](netsketch::BakedRig& r) { r.settings.component_motion[1].gain = -1; }, "gain: expected >= 0");
   refused_for([](netsketch::BakedRig& r) { r.settings.head_motion.min_scale = 2; }, "settings.head_motion");
   refused_for([](netsketch::BakedRig& r) { r.settings.selection.trials = 0; }, "settings.selection.trials");
-  refused_for([](netsketch::BakedRig& r) { r.settings.sketch_regularization = -1; }, "sketch_regularization");
+  refused_for([](netsketch::BakedRig& r) { r.settings.sketch_smoothing = -1; }, "sketch_smoothing");
   refused_for([](netsketch::BakedRig& r) { r.settings.head_pose = static_cast<netsketch::HeadPoseFit>(2); },
               "settings.head_pose: expected 0 (similarity) or 1 (rotation_3d), got 2");
   refused_for([](netsketch::BakedRig& r) { r.sketch.landmarks.col(45) = r.sketch.landmarks.col(36); },

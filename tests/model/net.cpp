@@ -1,4 +1,4 @@
-// Tests for model/net.hpp, model/neighbour_examples.hpp and model/blendshapes.hpp: the special
+// Tests for model/net.hpp and model/neighbour_examples.hpp: the special
 // cases' closed forms, reproduction inside the hull, optimality of Eq. 3 against an independently
 // formed QP, the lambda limit, fixed == dynamic sizes, invalid input, and the models' per-frame
 // contract (reconstruct_contract.hpp). core/knn.hpp has its own file.
@@ -10,7 +10,6 @@
 #include <netsketch/deformation/offset.hpp>
 #include <netsketch/deformation/parabola_offset.hpp>
 #include <netsketch/deformation/thin_plate_spline.hpp>
-#include <netsketch/model/blendshapes.hpp>
 #include <netsketch/model/evaluation.hpp>
 #include <netsketch/model/net.hpp>
 
@@ -254,34 +253,6 @@ TEST_CASE("model/net: invalid input") {
   netsketch_test::check_output_forms(net, loo.smile, 1e-9);
 }
 
-TEST_CASE("model/blendshapes: special case 1 recovers a blend of the face's own examples exactly") {
-  // One London face's neutral and smile plus two synthetic variants: the target's own examples.
-  const ExampleSet<double>& set = london_database().examples();
-  std::vector<Face> own{set.neutral(4), set.expression(4), set.expression(4), set.neutral(4)};
-  own[2].row(1).array() += 3.0 * Eigen::RowVectorXd::LinSpaced(68, 0, 1).array();  // jaw drop-like
-  own[3].row(0) *= 1.02;
-  netsketch::Blendshapes<double> blend(own);
-  const Eigen::Vector4d w(0.1, 0.5, 0.3, 0.1);
-  const Face s = w(0) * own[0] + w(1) * own[1] + w(2) * own[2] + w(3) * own[3];
-  Face out(2, 68);
-  REQUIRE(blend.reconstruct(s, out) == Status::ok);
-  CHECK((out - s).cwiseAbs().maxCoeff() < 1e-8);
-  CHECK((blend.weights() - w).cwiseAbs().maxCoeff() < 1e-7);  // affinely independent: unique
-  // Outside the hull it returns the nearest blend: the residual is orthogonal to every feasible
-  // direction that would lower it (duality gap zero).
-  Face far = s;
-  far.row(0).array() += 5.0;
-  REQUIRE(blend.reconstruct(far, out) == Status::ok);
-  Eigen::MatrixXd E(136, 4);
-  for (Index j = 0; j < 4; ++j) E.col(j) = netsketch::as_flat(own[static_cast<std::size_t>(j)]);
-  const Eigen::VectorXd f = netsketch::as_flat(far);
-  CHECK(double(duality_gap(E, E, f, f, 0.0, blend.weights())) < 1e-9 * f.squaredNorm());
-  CHECK_THROWS_AS(netsketch::Blendshapes<double>(std::vector<Face>{}), netsketch::invalid_argument);
-  std::vector<Face> mixed{own[0], own[1].leftCols(60)};
-  CHECK(message_of([&] { netsketch::Blendshapes<double>{mixed}; }, Status::size_mismatch)
-            .find("example 1: expected 68 landmarks, got 60") != std::string::npos);
-}
-
 TEST_CASE("model/net: a target with the wrong row count throws before it is copied") {
   // target_ has 2 rows at compile time: a Dynamic 3 x 68 or transposed 68 x 2 target used to be
   // copied into it before any check, tripping Eigen's resize assertion (abort) instead of the
@@ -380,17 +351,3 @@ TEST_CASE("model/net: identical examples or one example or duplicated neighbours
   CHECK((a - b).cwiseAbs().maxCoeff() < 1e-6);
 }
 
-TEST_CASE("model/blendshapes: a count that differs from K or N is named") {
-  // These used to surface the solver's messages, naming neither Blendshapes nor the examples and
-  // counting N in flat coordinates ("SimplexLeastSquares: d: expected 120, got 136").
-  const ExampleSet<double>& set = london_database().examples();
-  const std::vector<Face> three{set.neutral(0), set.expression(0), set.neutral(1)};
-  CHECK(message_of([&] { netsketch::Blendshapes<double, 4>{three}; }, Status::size_mismatch)
-            .find("Blendshapes: examples: expected 4 faces (the compile-time K), got 3") !=
-        std::string::npos);
-  CHECK(message_of([&] { netsketch::Blendshapes<double, 3, 60>{three}; }, Status::size_mismatch)
-            .find("Blendshapes: example 0: expected 60 landmarks (the compile-time N), got 68") !=
-        std::string::npos);
-  netsketch::Blendshapes<double, 3, 68> fixed(three);
-  CHECK(fixed.examples() == 3);
-}

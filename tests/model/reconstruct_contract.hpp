@@ -1,8 +1,8 @@
 /// @file
-/// The per-frame contract the models' reconstruct(input, out) keeps (NET, MorphableModel,
-/// ActiveShapeModel, DisplacementTransfer; Blendshapes takes weights, not a face, and has its
-/// own tests), written once and run by each model's test file on its own model: any 2 x n output expression works (a Map over an engine's buffer, a block, the
-/// input itself), and a bad frame returns its Status and writes nothing.
+/// The per-frame contract the models' reconstruct(input, out) keeps (NET, Blendshapes,
+/// MorphableModel, ActiveShapeModel, DisplacementTransfer), written once and run by each model's
+/// test file on its own model: any 2 x n output expression works (a Map over an engine's buffer,
+/// a block, the input itself), and a bad frame returns its Status and writes nothing.
 #pragma once
 
 #include <netsketch/core/shape.hpp>

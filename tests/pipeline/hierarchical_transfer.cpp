@@ -173,11 +173,11 @@ TEST_CASE("pipeline/hierarchical_transfer: the animated target follows the real 
 // warp's Jacobian determinant at the stroke point is then a central difference of the outputs
 // (deformation/warp_folds.hpp). A determinant <= 0 turns the strokes there inside out.
 namespace {
-long frames_with_a_fold(const std::string& target, double sketch_regularization) {
+long frames_with_a_fold(const std::string& target, double sketch_smoothing) {
   auto in = pipeline_inputs(target);
   in.sketch_points = netsketch::fold_stencil(in.sketch_points, 0.5);
   netsketch::TransferSettings s = fast_settings();
-  s.sketch_regularization = sketch_regularization;
+  s.sketch_smoothing = sketch_smoothing;
   Full transfer;
   transfer.prepare(in, s);
   auto out = transfer.make_output();
@@ -202,7 +202,7 @@ TEST_CASE("pipeline/hierarchical_transfer: the default sketch smoothing never fo
   MESSAGE("sketch 001, frames with a fold over the Pexels track at eta 0: " << exact);
   CHECK(exact > 50);
   for (const std::string target : {"001", "002"}) {
-    const long smoothed = frames_with_a_fold(target, netsketch::TransferSettings{}.sketch_regularization);
+    const long smoothed = frames_with_a_fold(target, netsketch::TransferSettings{}.sketch_smoothing);
     MESSAGE("sketch " << target << ", frames with a fold over the Pexels track, default eta: " << smoothed);
     CHECK(smoothed == 0);
   }
@@ -359,9 +359,9 @@ TEST_CASE("pipeline/hierarchical_transfer: offline errors name the input") {
             .find("database: expected pairs aligned on the layout's stable points") != std::string::npos);
   in = pipeline_inputs();
   netsketch::TransferSettings negative = fast_settings();
-  negative.sketch_regularization = -1;
+  negative.sketch_smoothing = -1;
   CHECK(message_of([&] { a.prepare(in, negative); }, Status::invalid_parameter)
-            .find("sketch_regularization: expected a finite value >= 0") != std::string::npos);
+            .find("sketch_smoothing: expected a finite value >= 0") != std::string::npos);
   in.database = nullptr;
   CHECK(message_of([&] { a.prepare(in, fast_settings()); }, Status::degenerate_input)
             .find("database") != std::string::npos);

@@ -93,7 +93,7 @@ const char* usage =
     "  default: a TPS cannot open dlib's coincident closed lips) or tps (the paper's). --k N\n"
     "  --lambda L: level 2's NET, N of each label's nearest pairs (1 to the pairs of the\n"
     "  database's largest label; a label with fewer gives all its pairs), L in [0, 1e6]; give both\n"
-    "  or neither. --sketch-smoothing: level 3's eta (TransferSettings::sketch_regularization) in\n"
+    "  or neither. --sketch-smoothing: level 3's eta (TransferSettings::sketch_smoothing) in\n"
     "  [0, 1e6]; 0 follows the feature points exactly but folds strokes where closed lips open.\n"
     "  --head-pose: how the performer's head motion is taken out, rotation_3d (the default of\n"
     "  --method follow: a 3D pose of a mean face's depth, so a head turned out of the image plane\n"
@@ -548,7 +548,7 @@ Outcome run_job(const Job& job, const Request& r, Report& report) {
                formatted(" of the unsmoothed output's; the mouth opening lags by %ld frames", o.smoothing_lag));
   if (o.folded_frames >= 0)
     report.out(formatted("sketch warp (level 3, eta %g): %ld frames fold somewhere; feature points "
-                         "lag by at most %.4f eye distances", r.rig.settings.sketch_regularization,
+                         "lag by at most %.4f eye distances", r.rig.settings.sketch_smoothing,
                          o.folded_frames, o.largest_lag));
   animate::write_file(job.out / animate::done_marker,
                       formatted("netsketch-animate: complete: %ld frames, %ld failed steps\n",
@@ -940,7 +940,7 @@ void write_batch_csv(const std::vector<Job>& jobs, const std::vector<JobResult>&
   csv.add_comment("smoothing", r.live.smoothing ? "on (jitter_ratio: still stretches' jitter over the unsmoothed output's; smoothing_lag: frames)" : "off");
   csv.add_comment("levels", r.rig.levels);
   csv.add_comment("deformation", r.rig.deformation);
-  csv.add_comment("sketch smoothing", examples::short_number(r.rig.settings.sketch_regularization));
+  csv.add_comment("sketch smoothing", examples::short_number(r.rig.settings.sketch_smoothing));
   const auto optional_field = [](const std::optional<double>& v) {
     return v ? netsketch::CsvField(*v) : netsketch::CsvField("");
   };

@@ -203,7 +203,7 @@ class SmoothingCheck {
 
 /// Does level 3's warp fold the sketch? The warp's Jacobian determinant at every stroke point, by
 /// central differences through a spline built like RenderLevel's (the target's neutral feature
-/// points, TransferSettings::sketch_regularization, canonical units): a determinant <= 0 means
+/// points, TransferSettings::sketch_smoothing, canonical units): a determinant <= 0 means
 /// the strokes around that point are turned inside out. Also how far the warp carries the feature
 /// points from where they should be (the lag regularisation costs), relative to the eye distance.
 class WarpCheck {
@@ -211,7 +211,7 @@ class WarpCheck {
   using Points = Eigen::Matrix<double, 2, Eigen::Dynamic>;
 
   explicit WarpCheck(const netsketch::TransferContext<double>& ctx)
-      : spline_(ctx.target_neutral, ctx.settings.sketch_regularization),
+      : spline_(ctx.target_neutral, ctx.settings.sketch_smoothing),
         strokes_(spline_.make_evaluator(netsketch::fold_stencil(ctx.sketch_canonical, step))),
         landmarks_(spline_.make_evaluator(ctx.target_neutral)),
         moved_(2, 4 * ctx.sketch_canonical.cols()),

@@ -115,8 +115,8 @@ inline RigOptions parse_rig_options(examples::Options& options) {
       options.get_choice("--head-pose", r.method == "paper" ? "similarity" : "rotation_3d", {"rotation_3d", "similarity"});
   r.settings.head_pose = head_pose == "similarity" ? netsketch::HeadPoseFit::similarity : netsketch::HeadPoseFit::rotation_3d;
   r.settings.reapply_head_motion = options.get_flag("--reapply-head-motion", false);
-  r.settings.sketch_regularization = options.get_double(
-      "--sketch-smoothing", r.settings.sketch_regularization, 0, eval::ranges::max_lambda);
+  r.settings.sketch_smoothing = options.get_double(
+      "--sketch-smoothing", r.settings.sketch_smoothing, 0, eval::ranges::max_lambda);
   (void)options.get("--data", "");  // read by data_dir() below when no --database is given
   r.sources = options.get_all("--database");
   if (r.sources.empty()) {

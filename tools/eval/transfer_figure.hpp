@@ -44,10 +44,10 @@ inline std::optional<netsketch::Sketch<double>> canonical_sketch(const netsketch
 }
 
 /// `sketch` warped by the spline taking its neutral feature points to `face`, smoothed like
-/// level 3 (TransferSettings::sketch_regularization, canonical units).
+/// level 3 (TransferSettings::sketch_smoothing, canonical units).
 inline netsketch::Sketch<double> warped(const netsketch::Sketch<double>& sketch, const Face& face) {
   const netsketch::ThinPlateSpline<double> tps(sketch.landmarks,
-                                               netsketch::TransferSettings{}.sketch_regularization);
+                                               netsketch::TransferSettings{}.sketch_smoothing);
   const auto evaluator = tps.make_evaluator(sketch.stroke_points());
   tools::Points points(2, sketch.point_count());
   netsketch::Sketch<double> out = sketch;

@@ -209,7 +209,7 @@ void shuffle(RandomIt first, RandomIt last, Urbg& g) {
 
 namespace detail {
 
-// The ICT identities' draws (io/ict.hpp), older than the functions above and kept as they are:
+// The ICT identities' draws (io/ict_pairs.hpp), older than the functions above and kept as they are:
 // a seed names one database, and these define it. 53 random bits of one 64-bit draw, and
 // Box-Muller with one value per call (u1 in (0, 1] keeps the log finite).
 inline double uniform01(std::mt19937_64& rng) {

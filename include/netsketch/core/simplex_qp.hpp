@@ -460,24 +460,25 @@ class SimplexQP {
       }
       for (Eigen::Index p = 0; p < nf_; ++p) x_(free_(p)) = w_(p);
 
-      // Pricing: the most negative bound multiplier lambda_i = g_i - mu among bound variables.
+      // Pricing: the most negative bound multiplier g_i - mu among bound variables (the KKT
+      // multiplier of a_i >= 0; not NET's lambda, the weight of Eq. 3's neutral term).
       compute_gradient_();
       Eigen::Index enter = -1;
       Scalar most_negative = -tol;
       Scalar worst_free = 0, worst_bound = 0;
       bool tabu_skipped = false;
       for (Eigen::Index i = 0; i < k_; ++i) {
-        const Scalar lambda = grad_(i) - mu;
+        const Scalar multiplier = grad_(i) - mu;
         if (position_(i) >= 0) {
-          worst_free = std::max(worst_free, std::abs(lambda));
+          worst_free = std::max(worst_free, std::abs(multiplier));
           continue;
         }
-        worst_bound = std::max(worst_bound, -lambda);
-        if (lambda < most_negative) {
+        worst_bound = std::max(worst_bound, -multiplier);
+        if (multiplier < most_negative) {
           if (tabu_(i)) {
             tabu_skipped = true;
           } else {
-            most_negative = lambda;
+            most_negative = multiplier;
             enter = i;
           }
         }

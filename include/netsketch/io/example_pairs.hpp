@@ -16,7 +16,7 @@
 #include <netsketch/detail/text_io.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/io/example_pair.hpp>
-#include <netsketch/io/ict.hpp>
+#include <netsketch/io/ict_pairs.hpp>
 #include <netsketch/io/pts.hpp>
 #include <netsketch/status.hpp>
 #include <string>

@@ -152,7 +152,7 @@ inline void write_settings(ByteWriter& w, const TransferSettings& s) {
   w.i64(s.selection.folds);
   w.u8(s.reapply_head_motion);
   w.f64(s.head_motion.min_scale), w.f64(s.head_motion.max_scale), w.f64(s.head_motion.max_shift);
-  w.f64(s.sketch_regularization);
+  w.f64(s.sketch_smoothing);
   w.f64(s.max_neutral_crossing);
   w.u8(s.close_crossed_pairs);
   w.u8(static_cast<std::uint8_t>(s.head_pose));
@@ -217,7 +217,7 @@ inline bool read_settings(ByteReader& r, TransferSettings& s) {
          read_finite(r, s.head_motion.min_scale, "settings.head_motion.min_scale") &&
          read_finite(r, s.head_motion.max_scale, "settings.head_motion.max_scale") &&
          read_finite(r, s.head_motion.max_shift, "settings.head_motion.max_shift") &&
-         read_finite(r, s.sketch_regularization, "settings.sketch_regularization") &&
+         read_finite(r, s.sketch_smoothing, "settings.sketch_smoothing") &&
          read_finite(r, s.max_neutral_crossing, "settings.max_neutral_crossing") &&
          r.flag(s.close_crossed_pairs, "settings.close_crossed_pairs") && read_head_pose(r, s.head_pose);
 }
@@ -258,7 +258,7 @@ inline std::string settings_problem(const TransferSettings& s) {
   const HeadMotionBounds& h = s.head_motion;
   if (!(h.min_scale > 0 && h.min_scale <= 1 && h.max_scale >= 1 && h.max_shift > 0))
     return "settings.head_motion: expected min_scale in (0, 1], max_scale >= 1, max_shift > 0";
-  if (s.sketch_regularization < 0) return "settings.sketch_regularization: expected >= 0";
+  if (s.sketch_smoothing < 0) return "settings.sketch_smoothing: expected >= 0";
   if (s.max_neutral_crossing < 0) return "settings.max_neutral_crossing: expected >= 0";
   return {};
 }

@@ -8,6 +8,7 @@
 #include <netsketch/core/simplex_least_squares.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_set.hpp>
+#include <netsketch/model/net_parameters.hpp>
 #include <netsketch/model/neighbour_examples.hpp>
 #include <netsketch/model/simplex_reconstruction.hpp>
 #include <netsketch/status.hpp>
@@ -21,13 +22,6 @@
 
 namespace netsketch {
 inline namespace NETSKETCH_ABI {
-
-/// NET's two free parameters. The paper uses k = 10, lambda = 1; they do not transfer to other
-/// data by themselves (docs/results.md), which is what select_parameters() is for.
-struct NETParameters {
-  Eigen::Index k = 10;  ///< neighbours among the example neutral faces
-  double lambda = 1.0;  ///< weight of the neutral-similarity term of Eq. 3, >= 0
-};
 
 /// The NET model for one target neutral face.
 ///

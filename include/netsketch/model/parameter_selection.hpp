@@ -11,6 +11,7 @@
 #include <netsketch/model/example_set.hpp>
 #include <netsketch/model/neighbour_examples.hpp>
 #include <netsketch/model/net.hpp>
+#include <netsketch/model/net_parameters.hpp>
 #include <netsketch/status.hpp>
 
 #include <Eigen/Core>
@@ -25,16 +26,6 @@
 
 namespace netsketch {
 inline namespace NETSKETCH_ABI {
-
-/// The grid and the experiment of select_parameters().
-struct SelectionSettings {
-  std::vector<Eigen::Index> k{1, 2, 3, 5, 10, 20, 40, 80};       ///< candidate K (clipped to the fold's size)
-  std::vector<double> lambda{0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0};  ///< candidate lambda
-  double variance = 8.0;     ///< reference noise variance (squared units of the set's frame)
-  int trials = 2;            ///< noise draws per held-out pair
-  std::uint64_t seed = 1;    ///< of the noise
-  Eigen::Index folds = 0;    ///< held-out identities: 0 = every identity, else this many, evenly spaced
-};
 
 /// What select_parameters() chose, and the whole table it chose from.
 struct Selection {

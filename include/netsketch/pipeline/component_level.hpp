@@ -43,7 +43,7 @@ class ComponentLevel {
   static constexpr int level = 2;
   static constexpr bool reads_curve_samples = true;
 
-  using Component = typename ComponentNets<Deformation>::Component;
+  using ComponentNet = typename ComponentNets<Deformation>::ComponentNet;
 
   /// A performer's part: T_neu applied to their neutral, T_exp (fitted every frame), the NETs'
   /// QPs and buffers.
@@ -92,7 +92,7 @@ class ComponentLevel {
     return nets_.refine(state.moved, frame.face, state.nets);  // Eq. 12
   }
 
-  const std::vector<Component>& components() const noexcept { return nets_.components(); }
+  const std::vector<ComponentNet>& components() const noexcept { return nets_.components(); }
 
  private:
   ComponentNets<Deformation> nets_;

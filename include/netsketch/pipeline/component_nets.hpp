@@ -38,7 +38,8 @@ class ComponentNets {
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
   using Reconstruction = typename NET<Deformation>::Reconstruction;
 
-  struct Component {
+  /// One layout component's NET (not the layout's netsketch::Component, which names its points).
+  struct ComponentNet {
     std::vector<int> points;
     Similarity<Scalar, 2> to_frame, from_frame;  // face canonical <-> component frame
     std::optional<NET<Deformation>> net;
@@ -79,7 +80,7 @@ class ComponentNets {
       const ExampleSet<Scalar> pairs = database.component(index);
       const ExampleSet<Scalar> examples =
           candidates(ctx, with_rest ? with_rest_pairs(pairs) : pairs, target.face);
-      Component comp;
+      ComponentNet comp;
       comp.points = ctx.layout.components[c].points;
       comp.to_frame = target.transform;
       comp.from_frame = target.transform.inverse();
@@ -103,7 +104,7 @@ class ComponentNets {
   /// A performer's State: each NET's QP as the NET built it (a cold start). Allocates.
   State make_state() const {
     State state;
-    for (const Component& comp : components_) {
+    for (const ComponentNet& comp : components_) {
       Face buffer = Face::Zero(2, static_cast<Eigen::Index>(comp.points.size()));
       state.components.push_back({comp.net->reconstruction(), buffer, buffer});
     }
@@ -118,7 +119,7 @@ class ComponentNets {
     if (moved.cols() != face.cols() || state.components.size() != components_.size())
       return Status::size_mismatch;
     for (std::size_t c = 0; c < components_.size(); ++c) {
-      const Component& comp = components_[c];
+      const ComponentNet& comp = components_[c];
       typename State::PerComponent& own = state.components[c];
       for (std::size_t j = 0; j < comp.points.size(); ++j)
         own.in.col(static_cast<Eigen::Index>(j)) = moved.col(comp.points[j]);
@@ -134,7 +135,7 @@ class ComponentNets {
     return Status::ok;
   }
 
-  const std::vector<Component>& components() const noexcept { return components_; }
+  const std::vector<ComponentNet>& components() const noexcept { return components_; }
 
  private:
   static ExampleSet<Scalar> with_rest_pairs(const ExampleSet<Scalar>& pairs) {
@@ -166,7 +167,7 @@ class ComponentNets {
     return all.subset(keep);
   }
 
-  std::vector<Component> components_;
+  std::vector<ComponentNet> components_;
 };
 
 }  // namespace NETSKETCH_ABI

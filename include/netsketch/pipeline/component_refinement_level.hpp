@@ -37,7 +37,7 @@ class ComponentRefinementLevel {
  public:
   using Scalar = typename Deformation::Scalar;
   using Face = Shape<Scalar, Eigen::Dynamic, 2>;
-  using Component = typename ComponentNets<Deformation>::Component;
+  using ComponentNet = typename ComponentNets<Deformation>::ComponentNet;
   static constexpr int level = 2;
 
   /// A performer's part: the NETs' QPs and a buffer.
@@ -70,15 +70,13 @@ class ComponentRefinementLevel {
     return Status::ok;
   }
 
-  const std::vector<Component>& components() const noexcept { return nets_.components(); }
+  const std::vector<ComponentNet>& components() const noexcept { return nets_.components(); }
   /// Per component (the layout's order): how far, at most, its synthesised examples move it from
   /// the target's neutral (Frobenius norm over its points, canonical units); the clamp of a gain
   /// above 1.
   const std::vector<Scalar>& example_reach() const noexcept { return reach_; }
 
  private:
-  using Component_ = netsketch::Component;  // the layout's
-
   static void check_share(const std::string& what, double v) {
     if (!(v >= 0 && v <= 1))
       detail::raise_invalid_argument(what + ": expected a value in [0, 1], got " + std::to_string(v),
@@ -94,7 +92,7 @@ class ComponentRefinementLevel {
 
   std::vector<Scalar> example_reach(const TransferContext<Scalar>& ctx) const {
     std::vector<Scalar> reach;
-    for (const Component& comp : nets_.components()) {
+    for (const ComponentNet& comp : nets_.components()) {
       Scalar farthest = 0;
       for (std::size_t j = 0; j < comp.net->neighbours().index.size(); ++j) {
         Face example = comp.net->synthesized(static_cast<Eigen::Index>(j));

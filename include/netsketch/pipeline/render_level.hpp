@@ -23,7 +23,7 @@ inline namespace NETSKETCH_ABI {
 /// Offline: a thin-plate spline on the target's neutral feature points (canonical) and its
 /// evaluator for the sketch's stroke points, which never change: a frame's warp is one product.
 /// Per frame: the stroke points moved by the spline taking the neutral feature points to the
-/// current expression (the latest level's face), with TransferSettings::sketch_regularization as
+/// current expression (the latest level's face), with TransferSettings::sketch_smoothing as
 /// its eta. Widths, colours and layers are the sketch's own and are not touched here.
 template <typename Scalar_>
 class RenderLevel {
@@ -61,9 +61,9 @@ void RenderLevel<Scalar_>::prepare(const TransferContext<Scalar>& ctx,
   if (ctx.sketch_canonical.cols() == 0)
     detail::raise_invalid_argument("level 3: the sketch has no stroke points",
                                    Status::degenerate_input);
-  const double eta = ctx.settings.sketch_regularization;
+  const double eta = ctx.settings.sketch_smoothing;
   if (!netsketch::is_finite(eta) || eta < 0)
-    detail::raise_invalid_argument("sketch_regularization: expected a finite value >= 0, got " +
+    detail::raise_invalid_argument("sketch_smoothing: expected a finite value >= 0, got " +
                                        std::to_string(eta),
                                    Status::invalid_parameter);
   spline_.emplace(ctx.target_neutral, eta);

@@ -13,8 +13,7 @@
 #include <netsketch/deformation/parabola.hpp>
 #include <netsketch/errors.hpp>
 #include <netsketch/model/example_database.hpp>
-#include <netsketch/model/net.hpp>
-#include <netsketch/model/parameter_selection.hpp>
+#include <netsketch/model/net_parameters.hpp>
 
 #include <Eigen/Core>
 
@@ -132,15 +131,13 @@ struct TransferSettings {
   HeadPoseFit head_pose = HeadPoseFit::rotation_3d;
   bool reapply_head_motion = false;    ///< put the performer's head motion back on the target
   HeadMotionBounds head_motion;        ///< with reapply_head_motion: beyond them a frame is lost
-  /// Level 3: eta of the sketch warp's thin-plate spline (Eq. 10, canonical units). 0 interpolates
-  /// the feature points exactly, but where nearly coincident points move apart (dlib's closed
-  /// inner lips when the mouth opens) the interpolant's gradient is huge and folds the strokes
-  /// around them; a bending penalty trades a lag of the strokes behind their points for no fold.
-  /// 30 is the smallest of 0, 0.3, 1, 3, 10, 30 with no folded frame over the three shipped
-  /// tracks x two London sketches (the largest of the grid: 10 still folded 9 frames of one);
-  /// the points then lag by at most 2.4% of the eye distance, about 3 px of the 300 x 300 frame
-  /// (RMS; netsketch-animate reports both, docs/results.md section 4).
-  double sketch_regularization = 30;
+  /// Level 3: the paper's eta for the sketch warp's thin-plate spline (Eq. 10, canonical units;
+  /// netsketch-animate's --sketch-smoothing). 0 interpolates the feature points exactly, but
+  /// where nearly coincident points move apart (dlib's closed inner lips when the mouth opens)
+  /// the interpolant's gradient is huge and folds the strokes around them; a bending penalty
+  /// trades a lag of the strokes behind their points for no fold. The default is the smallest
+  /// value of a grid with no folded frame on the shipped tracks (docs/results.md section 4).
+  double sketch_smoothing = 30;
   /// How far (eye distances) a closing pair of the target's neutral face (Layout::closing_pairs:
   /// inner lips, eyelids) may cross and still be taken as closed (TransferContext); beyond it
   /// prepare() refuses the face as a failed landmark fit.
