@@ -18,20 +18,10 @@ Usage: check_track_camera.py EXE DATA VIDEO_DATA OUT
 """
 import os, re, signal, subprocess, sys, time
 
-EXE, DATA, VIDEO_DATA, OUT = sys.argv[1:5]
-videos = {name: os.path.join(VIDEO_DATA, f"video/{name}.mp4") for name in ("pyfeat_man", "pexels_woman")}
-for path in videos.values():
-    if not os.path.exists(path):
-        print(f"SKIPPED: the video {path} is not here (the repository carries no videos)")
-        sys.exit(0)
-os.makedirs(OUT, exist_ok=True)
-failures = []
+sys.dont_write_bytecode = True  # importing track_checks must leave no __pycache__ in the sources
+from track_checks import arguments, check, verdict
 
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+EXE, DATA, videos, OUT = arguments("pyfeat_man", "pexels_woman")
 
 
 def read_track(path):
@@ -111,6 +101,4 @@ for args, words, what in (
          "an empty --camera-replay")):
     r = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120)
     check(r.returncode == 1 and all(w in r.stderr for w in words), f"{what} is refused: {r.stderr.strip()[:140]}")
-if failures:
-    sys.exit(f"{len(failures)} check(s) failed")
-print("check_track_camera: all checks passed")
+verdict("check_track_camera")

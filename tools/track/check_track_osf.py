@@ -10,19 +10,11 @@ Usage: check_track_osf.py EXE DATA VIDEO_DATA OUT
 """
 import os, re, socket, struct, subprocess, sys, time
 
-EXE, DATA, VIDEO_DATA, OUT = sys.argv[1:5]
-video = os.path.join(VIDEO_DATA, "video/pyfeat_man.mp4")
-if not os.path.exists(video):
-    print(f"SKIPPED: the video {video} is not here (the repository carries no videos)")
-    sys.exit(0)
-os.makedirs(OUT, exist_ok=True)
-failures = []
+sys.dont_write_bytecode = True  # importing track_checks must leave no __pycache__ in the sources
+from track_checks import arguments, check, verdict
 
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+EXE, DATA, videos, OUT = arguments("pyfeat_man")
+video = videos["pyfeat_man"]
 
 
 # OpenSeeFace's point j for iBUG 68 point i (no 60 and 64): its mouth in its own order.
@@ -121,6 +113,4 @@ for args, words, what in (
          "--pace without --osf")):
     r = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120)
     check(r.returncode == 1 and all(w in r.stderr for w in words), f"{what} is refused: {r.stderr.strip()[:140]}")
-if failures:
-    sys.exit(f"{len(failures)} check(s) failed")
-print("check_track_osf: all checks passed")
+verdict("check_track_osf")
