@@ -48,13 +48,10 @@ struct Data {
     const auto track = netsketch::read_track(dir / "tracks/pexels_woman.lm68.txt");
     for (Eigen::Index f = 0; f < track.size(); ++f) frames.push_back(track.shape(f).template cast<S>());
     inputs.database = &db;
-    inputs.source_neutral = frames[static_cast<std::size_t>(netsketch::choose_neutral_frame(frames, db.examples()))];
-    const netsketch::SourceAlignment<S> source(inputs.source_neutral);
-    for (const auto& c : netsketch::choose_expression_frames(source, frames, db.examples(), db.examples().labels()))
-      if (c.frame >= 0) {
-        inputs.expression_labels.push_back(c.label);
-        inputs.source_expressions.push_back(frames[static_cast<std::size_t>(c.frame)]);
-      }
+    auto calibration = netsketch::choose_calibration_frames(frames, db.examples(), db.examples().labels());
+    inputs.source_neutral = std::move(calibration.neutral);
+    inputs.expression_labels = std::move(calibration.labels);
+    inputs.source_expressions = std::move(calibration.expressions);
     inputs.target_neutral = netsketch::read_pts(dir / "london/neutral/001.pts").template cast<S>();
     inputs.sketch_points = netsketch::read_tem<S>(dir / "london/sketch/001.tem").points;
   }

@@ -9,6 +9,7 @@
 
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -111,4 +112,41 @@ TEST_CASE("pipeline/expression_frames: collapsed, mirrored, teleported or garbag
       CHECK(chosen[l].frame == before[l].frame);
     }
   }
+}
+
+TEST_CASE("pipeline/expression_frames: choose_calibration_frames is the neutral choice, then each label's") {
+  const auto& db = netsketch_test::pipeline_database();
+  const std::vector<Face> frames = netsketch_test::track_frames("pexels_woman");
+  const std::vector<std::string> labels = db.examples().labels();
+  for (const netsketch::HeadPoseFit fit : {netsketch::HeadPoseFit::rotation_3d, netsketch::HeadPoseFit::similarity}) {
+    const netsketch::CalibrationFrames<double> got = netsketch::choose_calibration_frames(frames, db.examples(), labels, fit);
+    // The oracle: the two choices called one after the other.
+    const Eigen::Index neutral = netsketch::choose_neutral_frame(frames, db.examples());
+    REQUIRE(neutral >= 0);
+    CHECK(got.neutral == frames[std::size_t(neutral)]);
+    const netsketch::SourceAlignment<double> source(frames[std::size_t(neutral)], netsketch::ibug68(), fit);
+    std::vector<std::string> want_labels;
+    std::vector<Face> want_frames;
+    for (const auto& c : netsketch::choose_expression_frames(source, frames, db.examples(), labels))
+      if (c.frame >= 0) want_labels.push_back(c.label), want_frames.push_back(frames[std::size_t(c.frame)]);
+    CHECK(got.labels == want_labels);
+    REQUIRE(got.expressions.size() == want_frames.size());
+    for (std::size_t l = 0; l < want_frames.size(); ++l) CHECK(got.expressions[l] == want_frames[l]);
+    CHECK(got.labels.size() >= 3);  // Pexels shows most of the six
+  }
+  // A label no frame shows is left out; the others keep the order asked.
+  const netsketch::SourceAlignment<double> source(frames[0]);
+  std::vector<Face> synthetic(6, frames[0]);
+  synthetic[2] = frames[0] + mean_change_pixels(source, "surprise");
+  synthetic[4] = frames[0] + mean_change_pixels(source, "happiness");
+  const auto some = netsketch::choose_calibration_frames(synthetic, db.examples(), {"happiness", "anger", "surprise"});
+  CHECK(some.labels == std::vector<std::string>{"happiness", "surprise"});
+  REQUIRE(some.expressions.size() == 2);
+  CHECK(some.expressions[0] == synthetic[4]);
+  CHECK(some.expressions[1] == synthetic[2]);
+  // No plausible frame: nothing can be the neutral one, and the message says so.
+  const std::vector<Face> garbage(4, Face::Constant(2, 68, std::numeric_limits<double>::quiet_NaN()));
+  CHECK_THROWS_WITH_AS(netsketch::choose_calibration_frames(garbage, db.examples(), labels),
+                       doctest::Contains("choose_calibration_frames: no frame of the 4 given can be the neutral one"),
+                       netsketch::invalid_argument);
 }

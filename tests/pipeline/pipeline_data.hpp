@@ -12,6 +12,8 @@
 #include <netsketch/pipeline/expression_frames.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
+#include <utility>
+
 namespace netsketch_test {
 
 template <typename Scalar = double>
@@ -48,16 +50,11 @@ netsketch::TransferInputs<Scalar> pipeline_inputs(const std::string& target = "0
   const auto& track = pexels();
   std::vector<Face> frames;
   for (Eigen::Index f = 0; f < track.size(); ++f) frames.push_back(track.shape(f).cast<Scalar>());
-  const Eigen::Index neutral = netsketch::choose_neutral_frame(frames, in.database->examples());
-  REQUIRE(neutral >= 0);
-  in.source_neutral = frames[static_cast<std::size_t>(neutral)];
-  const netsketch::SourceAlignment<Scalar> source(in.source_neutral);
-  for (const auto& c : netsketch::choose_expression_frames(source, frames, in.database->examples(),
-                                                           in.database->examples().labels()))
-    if (c.frame >= 0) {
-      in.expression_labels.push_back(c.label);
-      in.source_expressions.push_back(frames[static_cast<std::size_t>(c.frame)]);
-    }
+  netsketch::CalibrationFrames<Scalar> calibration =
+      netsketch::choose_calibration_frames(frames, in.database->examples(), in.database->examples().labels());
+  in.source_neutral = std::move(calibration.neutral);
+  in.expression_labels = std::move(calibration.labels);
+  in.source_expressions = std::move(calibration.expressions);
   REQUIRE(in.expression_labels.size() >= 3);
   in.target_neutral = london("neutral", target).cast<Scalar>();
   in.sketch_points =

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <netsketch/config.hpp>
+#include <netsketch/core/head_pose.hpp>
 #include <netsketch/core/layout.hpp>
 #include <netsketch/core/shape.hpp>
 #include <netsketch/errors.hpp>
@@ -193,6 +194,43 @@ Eigen::Index choose_neutral_frame(const std::vector<Shape<Scalar, Eigen::Dynamic
                                   const ExampleSet<Scalar>& examples) {
   const auto plausibility = detail::ibug68_track_plausibility(frames_pixels, "choose_neutral_frame");
   return plausibility ? choose_neutral_frame(frames_pixels, examples, *plausibility) : -1;
+}
+
+/// A performer's calibration frames chosen from a whole performance, as TransferInputs takes
+/// them (source_neutral, expression_labels, source_expressions).
+template <typename Scalar>
+struct CalibrationFrames {
+  Shape<Scalar, Eigen::Dynamic, 2> neutral;
+  std::vector<std::string> labels;  ///< the labels some frame shows, in the order asked
+  std::vector<Shape<Scalar, Eigen::Dynamic, 2>> expressions;  ///< one frame per label
+};
+
+/// The recipe the benchmarks and tests share with netsketch-animate's --method paper (which runs
+/// it in bounded memory over a track file): the most neutral frame of an iBUG 68 performance
+/// (choose_neutral_frame), then for each of `labels` the frame that best shows it measured from
+/// that neutral (choose_expression_frames, with a SourceAlignment of `fit`); a label no frame
+/// shows is left out. Offline: allocates; throws netsketch::invalid_argument when no frame can
+/// be the neutral one (none plausible), and as those two do.
+template <typename Scalar>
+CalibrationFrames<Scalar> choose_calibration_frames(const std::vector<Shape<Scalar, Eigen::Dynamic, 2>>& frames_pixels,
+                                                    const ExampleSet<Scalar>& examples,
+                                                    const std::vector<std::string>& labels,
+                                                    HeadPoseFit fit = HeadPoseFit::rotation_3d) {
+  const Eigen::Index neutral = choose_neutral_frame(frames_pixels, examples);
+  if (neutral < 0)
+    detail::raise_invalid_argument("choose_calibration_frames: no frame of the " +
+                                       std::to_string(frames_pixels.size()) +
+                                       " given can be the neutral one (none is a plausible, alignable face)",
+                                   Status::degenerate_input);
+  CalibrationFrames<Scalar> out;
+  out.neutral = frames_pixels[static_cast<std::size_t>(neutral)];
+  const SourceAlignment<Scalar> source(out.neutral, ibug68(), fit);
+  for (const ExpressionFrame& c : choose_expression_frames(source, frames_pixels, examples, labels))
+    if (c.frame >= 0) {
+      out.labels.push_back(c.label);
+      out.expressions.push_back(frames_pixels[static_cast<std::size_t>(c.frame)]);
+    }
+  return out;
 }
 
 }  // namespace NETSKETCH_ABI
