@@ -146,12 +146,13 @@ if(NETSKETCH_UNITY_TESTS)
   # The halves are balanced by measured cost (docs/ci.md): "solvers" holds the pipeline, NET, the
   # QP, the curves and the data readers, "geometry" the shape models, splines, alignment and the
   # sketch, SVG and track readers.
-  netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp
+  netsketch_unity_group(core_alignment geometry core/alignment.cpp core/finite.cpp core/mean_face.cpp
                         core/layout.cpp core/one_euro_filter.cpp core/head_pose.cpp
                         pipeline/source_alignment.cpp pipeline/expression_frames.cpp)
   # core/sketch.cpp here, not with the other core files: the geometry half was the longer by 34 s.
   netsketch_unity_group(core_simplex solvers core/simplex_qp.cpp core/simplex_least_squares.cpp
-                        core/knn.cpp core/sketch.cpp core/random.cpp base/errors.cpp)
+                        core/knn.cpp core/sketch.cpp core/random.cpp base/errors.cpp
+                        base/status.cpp)
   netsketch_unity_group(deformation_rbf geometry deformation/radial_basis.cpp
                         deformation/thin_plate_spline.cpp deformation/warp_folds.cpp
                         deformation/kernels.cpp)

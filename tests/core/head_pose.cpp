@@ -1,10 +1,9 @@
-// Tests for core/head_pose.hpp and the mean face the iBUG 68 layout carries (core/mean_face.hpp):
-// a known pose recovered from the mean face projected by it (an oracle), a displacement in the
-// face's plane recovered exactly after the turn, robustness to tracker-sized noise, every refused
-// input with its Status, and the table checked against the shipped ICT-FaceKit file.
+// Tests for core/head_pose.hpp on the mean face the iBUG 68 layout carries: a known pose
+// recovered from the mean face projected by it (an oracle), a displacement in the face's plane
+// recovered exactly after the turn, robustness to tracker-sized noise, every refused input with
+// its Status. The table itself: tests/core/mean_face.cpp.
 #include <doctest/doctest.h>
 
-#include "test_data.hpp"
 #include "test_errors.hpp"
 
 #include <netsketch/core/head_pose.hpp>
@@ -13,9 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <string>
 
 namespace {
@@ -173,35 +170,6 @@ TEST_CASE("core/head_pose: refused inputs, outputs unchanged") {
   const HeadPose<double> turned = known_pose(65, 0, 0);
   CHECK(netsketch::face_camera(model, project(turned, model), turned, out) == Status::ok);
   CHECK(netsketch::face_camera(model, frame, turned, out.leftCols(60)) == Status::size_mismatch);
-}
-
-TEST_CASE("core/mean_face: the table is ICT-FaceKit's generic neutral, as the shipped file has it") {
-  std::ifstream in(netsketch_test::require_data("ict/ict_lm68.txt"));
-  REQUIRE(in);
-  std::string line;
-  bool found = false;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string name;
-    fields >> name;
-    if (name != "generic_neutral_mesh") continue;
-    found = true;
-    for (int j = 0; j < 68; ++j)
-      for (int c = 0; c < 3; ++c) {
-        double v = 0;
-        REQUIRE(static_cast<bool>(fields >> v));
-        CHECK(netsketch::ibug68_ict_neutral()[std::size_t(j)][std::size_t(c)] == v);
-      }
-    double extra = 0;
-    CHECK_FALSE(static_cast<bool>(fields >> extra));
-  }
-  CHECK(found);
-  // ibug68()'s mean_face is the table in image axes: y and z flipped.
-  const netsketch::Layout layout = netsketch::ibug68();
-  REQUIRE(layout.mean_face.size() == 68);
-  CHECK(layout.mean_face[8][1] == -netsketch::ibug68_ict_neutral()[8][1]);
-  CHECK(layout.mean_face[8][1] > layout.mean_face[30][1]);  // the chin below the nose tip
-  CHECK(layout.mean_face[30][2] < layout.mean_face[0][2]);  // the nose tip nearer the camera than the ear
 }
 
 TEST_CASE("core/layout: a bad mean_face or pose_points is named") {
