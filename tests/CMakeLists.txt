@@ -167,7 +167,7 @@ if(NETSKETCH_UNITY_TESTS)
   netsketch_unity_group(pipeline solvers pipeline/hierarchical_transfer.cpp pipeline/follow.cpp
                         pipeline/live_transfer.cpp pipeline/performer.cpp
                         pipeline/frame_plausibility.cpp
-                        pipeline/face_parameters.cpp tools/frame_choice.cpp
+                        pipeline/face_parameters.cpp pipeline/identity_distance.cpp tools/frame_choice.cpp
                         tools/animate_measures.cpp io/rig_file.cpp)
   # The readers in two groups, one per half: all in one half made it the longer by 150 s.
   netsketch_unity_group(io solvers io/csv.cpp io/example_database_sources.cpp io/example_pairs.cpp

@@ -52,6 +52,7 @@
 #include <netsketch/pipeline/face_parameters.hpp>
 #include <netsketch/pipeline/frame_plausibility.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/identity_distance.hpp>
 #include <netsketch/pipeline/live_transfer.hpp>
 #include <netsketch/pipeline/performer.hpp>
 #include <netsketch/pipeline/render_level.hpp>

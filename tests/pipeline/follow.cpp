@@ -6,10 +6,10 @@
 // and, measured on a real performance against the paper's transfer, that the sketch follows.
 #include "pipeline/pipeline_data.hpp"
 #include "test_errors.hpp"
-#include "../../tools/animate/measures.hpp"
 
 #include <netsketch/pipeline/face_measures.hpp>
 #include <netsketch/pipeline/hierarchical_transfer.hpp>
+#include <netsketch/pipeline/identity_distance.hpp>
 #include <netsketch/pipeline/rest_pose.hpp>
 
 #include <doctest/doctest.h>
@@ -461,7 +461,7 @@ TEST_CASE("pipeline/rest_pose: bad settings and an unusable sample name the prob
 
 TEST_CASE("pipeline/follow: the 3D head pose keeps more of the target's identity on every shipped track") {
   // Measured against the same transfer with the 2D similarity: the target's rigid points
-  // (animate::identity_distance, issue 11's measure) stay nearer its own neutral face when the
+  // (netsketch::identity_distance, issue 11's measure) stay nearer its own neutral face when the
   // performer's head turns are taken out in 3D, and the mouth still follows.
   double total[2] = {0, 0};
   for (const std::string name : netsketch_test::shipped_tracks) {
@@ -487,7 +487,7 @@ TEST_CASE("pipeline/follow: the 3D head pose keeps more of the target's identity
       long count = 0;
       for (std::size_t f = 0; f < frames.size(); f += 4) {
         REQUIRE(follow.step(frames[f], out) == Status::ok);
-        distance[fit] += animate::identity_distance(out.landmarks, in.target_neutral);
+        distance[fit] += netsketch::identity_distance(out.landmarks, in.target_neutral, netsketch::identity_points());
         ++count;
         Face aligned(2, 68);
         netsketch::Similarity<double, 2> head;

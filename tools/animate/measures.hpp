@@ -9,6 +9,7 @@
 #include <netsketch/deformation/warp_folds.hpp>
 #include <netsketch/model/example_database.hpp>
 #include <netsketch/pipeline/face_measures.hpp>
+#include <netsketch/pipeline/identity_distance.hpp>
 #include <netsketch/pipeline/transfer_context.hpp>
 
 #include <algorithm>
@@ -62,16 +63,10 @@ class Correlation {
   double mean_a_ = 0, mean_b_ = 0, saa_ = 0, sbb_ = 0, sab_ = 0;
 };
 
-/// The points an expression hardly moves: the contour 0-16, the nose 27-35 and the eye corners
-/// 36, 39, 42, 45 (iBUG 68).
+/// The points an expression hardly moves (netsketch::identity_points: iBUG 68's contour, nose and
+/// eye corners).
 inline const std::vector<int>& rigid_points() {
-  static const std::vector<int> rigid = [] {
-    std::vector<int> r;
-    for (int p = 0; p <= 16; ++p) r.push_back(p);
-    for (int p = 27; p <= 35; ++p) r.push_back(p);
-    for (int p : {36, 39, 42, 45}) r.push_back(p);
-    return r;
-  }();
+  static const std::vector<int> rigid = netsketch::identity_points();
   return rigid;
 }
 
@@ -82,21 +77,9 @@ inline netsketch::Similarity<double, 2> rigid_fit(const Face& face, const Face& 
   return netsketch::similarity_procrustes(face, reference, w);
 }
 
-/// The identity distance (docs/results.md, "Following the performer"): the RMS residual of the
-/// rigid points after rigid_fit onto a reference face, over the RMS radius of the reference's
-/// rigid points about their centroid. 0 when the face is the reference up to a similarity.
+/// The identity distance (netsketch::identity_distance on the rigid points).
 inline double identity_distance(const Face& face, const Face& reference) {
-  Face aligned(2, face.cols());
-  (void)rigid_fit(face, reference).apply(face, aligned);
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (int p : rigid_points()) centre += reference.col(p);
-  centre /= double(rigid_points().size());
-  double residual = 0, radius = 0;
-  for (int p : rigid_points()) {
-    residual += (aligned.col(p) - reference.col(p)).squaredNorm();
-    radius += (reference.col(p) - centre).squaredNorm();
-  }
-  return std::sqrt(residual / radius);
+  return netsketch::identity_distance(face, reference, rigid_points());
 }
 
 /// Blanz's displacement transfer as the measures define it: the frame rigid_fit onto the track's
