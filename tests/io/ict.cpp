@@ -16,6 +16,7 @@
 
 #include "failing_stream.hpp"
 #include "temp_file.hpp"
+#include "io/ict_model.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -24,11 +25,6 @@ namespace fs = std::filesystem;
 using netsketch::IctModel;
 using netsketch_test::TempFile;
 
-const IctModel<>& real_model() {
-  static const IctModel<> model =
-      netsketch::read_ict_model(netsketch_test::require_data("ict/ict_lm68.txt"));
-  return model;
-}
 
 // A row of a synthetic model: `values` numbers k * 0.5 + offset.
 std::string row(const std::string& name, double offset = 0.0, int values = 204) {
@@ -47,7 +43,7 @@ void ict_expect_error(const std::string& content, long line, const std::string& 
 }  // namespace
 
 TEST_CASE("io/ict: the real model: neutral, 100 identity modes, 57 expressions") {
-  const IctModel<>& m = real_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   CHECK(m.neutral.rows() == 3);
   CHECK(m.neutral.cols() == 68);
   REQUIRE(m.identity_modes.size() == 100);  // 1 + 100 + 57 = the file's 158 rows
@@ -86,7 +82,7 @@ TEST_CASE("io/ict: the real model: neutral, 100 identity modes, 57 expressions")
 
 TEST_CASE("io/ict: the model's axes: y up, the subject's right at -x, _L is the subject's left") {
   // What the projection relies on, checked on the file rather than assumed.
-  const IctModel<>& m = real_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   const auto& n = m.neutral;
   CHECK(n(0, 36) < 0.0);  // the subject's right outer eye corner
   CHECK(n(0, 45) > 0.0);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "io/ict_model.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -23,11 +24,6 @@ using netsketch::ExamplePair;
 using netsketch::IctModel;
 using netsketch::IctSettings;
 
-const IctModel<>& pairs_model() {
-  static const IctModel<> model =
-      netsketch::read_ict_model(netsketch_test::require_data("ict/ict_lm68.txt"));
-  return model;
-}
 
 double eye_width(const Eigen::Matrix2Xd& f, int a, int b) { return (f.col(a) - f.col(b)).norm(); }
 // Mean image y (down is positive) of some landmarks.
@@ -40,7 +36,7 @@ double pairs_mean_y(const Eigen::Matrix2Xd& f, std::initializer_list<int> points
 }  // namespace
 
 TEST_CASE("io/ict_pairs: pairs: names, labels, sizes, and dlib's image orientation") {
-  const IctModel<>& m = pairs_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   const auto pairs = netsketch::generate_ict_pairs(m, 4, 1);
   REQUIRE(pairs.size() == 4 * 6);
   const char* labels[] = {"happiness", "sadness", "surprise", "fear", "anger", "disgust"};
@@ -87,7 +83,7 @@ TEST_CASE("io/ict_pairs: pairs: names, labels, sizes, and dlib's image orientati
 }
 
 TEST_CASE("io/ict_pairs: generation is deterministic for a seed, differs for another, and extends") {
-  const IctModel<>& m = pairs_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   const auto a = netsketch::generate_ict_pairs(m, 5, 1);
   const auto b = netsketch::generate_ict_pairs(m, 5, 1);
   const auto c = netsketch::generate_ict_pairs(m, 5, 2);
@@ -153,7 +149,7 @@ TEST_CASE("io/ict_pairs: generation is deterministic for a seed, differs for ano
 TEST_CASE("io/ict_pairs: each basic expression moves the landmarks the way its recipe says") {
   // Image coordinates, y down. Each check is a property of the recipe's shapes, held by every
   // one of 20 identities with the default jitter.
-  const auto pairs = netsketch::generate_ict_pairs(pairs_model(), 20, 3);
+  const auto pairs = netsketch::generate_ict_pairs(netsketch_test::shipped_ict_model(), 20, 3);
   for (const auto& p : pairs) {
     const Eigen::Matrix2Xd& n = p.neutral;
     const Eigen::Matrix2Xd& e = p.expression;
@@ -208,7 +204,7 @@ TEST_CASE("io/ict_pairs: each basic expression moves the landmarks the way its r
 TEST_CASE("io/ict_pairs: the jitter scales each recipe weight by a factor in [1 - jitter, 1]") {
   // A one-term recipe makes the expression's displacement weight * factor * the projected delta,
   // so the factor can be read back per identity.
-  const IctModel<>& m = pairs_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   IctSettings s;
   s.recipe_jitter = 0.4;
   s.recipes = {{"open", {{"jawOpen", 0.8}}}};
@@ -241,7 +237,7 @@ TEST_CASE("io/ict_pairs: the jitter scales each recipe weight by a factor in [1 
 }
 
 TEST_CASE("io/ict_pairs: float output, and a model the settings or recipes cannot use") {
-  const IctModel<>& m = pairs_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   const auto d = netsketch::generate_ict_pairs(m, 2, 7);
   const auto f = netsketch::generate_ict_pairs<float>(m, 2, 7);
   REQUIRE(f.size() == d.size());
@@ -319,7 +315,7 @@ TEST_CASE("io/ict_pairs: float output, and a model the settings or recipes canno
 TEST_CASE("io/ict_pairs: generated faces beyond max_coordinate pixels are refused, not returned") {
   // The model is in model units, so the reader takes large values; the pixel limit applies where
   // they become pixels. 1e7 px between the eyes: finite everywhere, absurd as a face.
-  const IctModel<>& m = pairs_model();
+  const IctModel<>& m = netsketch_test::shipped_ict_model();
   IctSettings far;
   far.eye_distance = 1e7;
   const std::string message = netsketch_test::message_of(
