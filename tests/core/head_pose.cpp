@@ -1,7 +1,8 @@
 // Tests for core/head_pose.hpp on the mean face the iBUG 68 layout carries: a known pose
 // recovered from the mean face projected by it (an oracle), a displacement in the face's plane
 // recovered exactly after the turn, robustness to tracker-sized noise, every refused input with
-// its Status. The table itself: tests/core/mean_face.cpp.
+// its Status, and the layout's checks of its mean face and pose points. The table itself:
+// tests/core/mean_face.cpp.
 #include <doctest/doctest.h>
 
 #include "test_errors.hpp"

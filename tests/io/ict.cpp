@@ -25,7 +25,6 @@ namespace fs = std::filesystem;
 using netsketch::IctModel;
 using netsketch_test::TempFile;
 
-
 // A row of a synthetic model: `values` numbers k * 0.5 + offset.
 std::string row(const std::string& name, double offset = 0.0, int values = 204) {
   std::string s = name;

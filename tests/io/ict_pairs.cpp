@@ -24,8 +24,7 @@ using netsketch::ExamplePair;
 using netsketch::IctModel;
 using netsketch::IctSettings;
 
-
-double eye_width(const Eigen::Matrix2Xd& f, int a, int b) { return (f.col(a) - f.col(b)).norm(); }
+double distance_between(const Eigen::Matrix2Xd& f, int a, int b) { return (f.col(a) - f.col(b)).norm(); }
 // Mean image y (down is positive) of some landmarks.
 double pairs_mean_y(const Eigen::Matrix2Xd& f, std::initializer_list<int> points) {
   double s = 0.0;
@@ -61,8 +60,8 @@ TEST_CASE("io/ict_pairs: pairs: names, labels, sizes, and dlib's image orientati
       CHECK(f.maxCoeff() < 480.0);
     }
     // The identities vary in size around the generic face's 120 px.
-    CHECK(eye_width(p.neutral, 36, 45) > 90.0);
-    CHECK(eye_width(p.neutral, 36, 45) < 150.0);
+    CHECK(distance_between(p.neutral, 36, 45) > 90.0);
+    CHECK(distance_between(p.neutral, 36, 45) < 150.0);
   }
   // Zero identity weights give the generic neutral face: its eye corners land exactly where the
   // settings put them.
@@ -155,7 +154,7 @@ TEST_CASE("io/ict_pairs: each basic expression moves the landmarks the way its r
     const Eigen::Matrix2Xd& e = p.expression;
     CAPTURE(p.identity);
     CAPTURE(p.label);
-    const double mouth = eye_width(e, 48, 54) - eye_width(n, 48, 54);
+    const double mouth = distance_between(e, 48, 54) - distance_between(n, 48, 54);
     const double corners = pairs_mean_y(e, {48, 54}) - pairs_mean_y(n, {48, 54});
     const double brows = pairs_mean_y(e, {19, 24}) - pairs_mean_y(n, {19, 24});
     const double inner_brows = pairs_mean_y(e, {21, 22}) - pairs_mean_y(n, {21, 22});

@@ -460,6 +460,7 @@ TEST_CASE("pipeline/rest_pose: bad settings and an unusable sample name the prob
 }
 
 TEST_CASE("pipeline/follow: the 3D head pose keeps more of the target's identity on every shipped track") {
+  const std::vector<int> rigid = netsketch::identity_points();
   // Measured against the same transfer with the 2D similarity: the target's rigid points
   // (netsketch::identity_distance, issue 11's measure) stay nearer its own neutral face when the
   // performer's head turns are taken out in 3D, and the mouth still follows.
@@ -487,7 +488,7 @@ TEST_CASE("pipeline/follow: the 3D head pose keeps more of the target's identity
       long count = 0;
       for (std::size_t f = 0; f < frames.size(); f += 4) {
         REQUIRE(follow.step(frames[f], out) == Status::ok);
-        distance[fit] += netsketch::identity_distance(out.landmarks, in.target_neutral, netsketch::identity_points());
+        distance[fit] += netsketch::identity_distance(out.landmarks, in.target_neutral, rigid);
         ++count;
         Face aligned(2, 68);
         netsketch::Similarity<double, 2> head;
